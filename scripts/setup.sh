@@ -7,7 +7,7 @@ packages=(
   build-essential cmake git pkg-config
   libmujoco-dev libqhull-dev          # MuJoCo 2.2.2 (its CMake config needs qhull headers)
   libosmesa6-dev liblodepng-dev       # offscreen rendering, PNG frames
-  libeigen3-dev liburdfdom-dev        # linear algebra, URDF parsing
+  libeigen3-dev liburdfdom-dev libtinyxml2-dev  # linear algebra, URDF parsing, MJCF editing
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   ffmpeg gnuplot-nox                  # video, plots
