@@ -1,0 +1,81 @@
+#pragma once
+/// @file
+/// YAML configuration with errors that name the file, the line:column and the key path, and that
+/// refuse unknown keys (a typo never falls back to a default).
+///
+///   const ConfigNode root = ConfigNode::LoadFile("trial.yaml");
+///   root.ExpectKeys({"workcell", "duration_s"});
+///   const double duration = root.GetDouble("duration_s", 10.0);   // default when absent
+///   const ConfigNode workcell = root.Child("workcell");           // ConfigError when absent
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <initializer_list>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace teleassist::core {
+
+class ConfigNode {
+ public:
+  /// @throws MissingInputError when the file cannot be read; ConfigError (file:line:col) on bad YAML.
+  static ConfigNode LoadFile(const std::filesystem::path& path);
+  /// Same from text; `file` is used in messages.
+  static ConfigNode Parse(const std::string& text, const std::string& file);
+
+  const std::string& file() const { return *file_; }
+  /// Key path from the root, e.g. `workcell.valve.angle`; empty at the root.
+  const std::string& path() const { return path_; }
+  /// `line:column` (1-based) of this node in the file.
+  std::string Place() const;
+
+  bool IsMap() const { return node_.IsMap(); }
+  bool IsNull() const { return !node_ || node_.IsNull(); }
+  bool Has(const std::string& key) const;
+  /// Keys of a map, in file order.
+  std::vector<std::string> Keys() const;
+  /// @throws ConfigError naming the first key not in `allowed` and listing the allowed keys;
+  ///         also when this node is not a map.
+  void ExpectKeys(std::initializer_list<const char*> allowed) const;
+  void ExpectKeys(const std::vector<std::string>& allowed) const;
+
+  /// @throws ConfigError when the key is absent.
+  ConfigNode Child(const std::string& key) const;
+  /// Elements of a sequence. @throws ConfigError when this is not a sequence.
+  std::vector<ConfigNode> Elements() const;
+
+  // typed values of a child key; the one-argument forms require the key, the others default
+  double GetDouble(const std::string& key) const;
+  double GetDouble(const std::string& key, double fallback) const;
+  int GetInt(const std::string& key) const;
+  int GetInt(const std::string& key, int fallback) const;
+  bool GetBool(const std::string& key) const;
+  bool GetBool(const std::string& key, bool fallback) const;
+  std::string GetString(const std::string& key) const;
+  std::string GetString(const std::string& key, const std::string& fallback) const;
+  /// A sequence of numbers; `size` < 0 accepts any length. @throws ConfigError on a wrong length.
+  Eigen::VectorXd GetVector(const std::string& key, int size = -1) const;
+  Eigen::VectorXd GetVector(const std::string& key, const Eigen::VectorXd& fallback) const;
+
+  /// This node's own value.
+  double AsDouble() const;
+  int AsInt() const;
+  bool AsBool() const;
+  std::string AsString() const;
+  Eigen::VectorXd AsVector(int size = -1) const;
+
+  /// A ConfigError at this node: `file:line:col: <path>: <problem>`.
+  [[noreturn]] void Fail(const std::string& problem) const;
+
+ private:
+  ConfigNode(YAML::Node node, std::shared_ptr<const std::string> file, std::string path);
+
+  YAML::Node node_;
+  std::shared_ptr<const std::string> file_;
+  std::string path_;
+};
+
+}  // namespace teleassist::core
