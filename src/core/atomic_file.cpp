@@ -13,7 +13,10 @@ namespace teleassist::core {
 
 std::filesystem::path TemporaryNameFor(const std::filesystem::path& target) {
   std::filesystem::path folder = target.parent_path();
-  std::string name = "." + target.filename().string() + ".tmp." + std::to_string(::getpid());
+  std::string name = ".";  // built stepwise: gcc 12 warns falsely (-Wrestrict) on "." + string
+  name += target.filename().string();
+  name += ".tmp.";
+  name += std::to_string(::getpid());
   return folder.empty() ? std::filesystem::path(name) : folder / name;
 }
 
