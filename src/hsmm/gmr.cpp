@@ -1,0 +1,253 @@
+#include "teleassist/hsmm/gmr.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "teleassist/gauss/gaussian.hpp"
+#include "teleassist/hsmm/adapt.hpp"
+
+namespace teleassist::hsmm {
+
+Gmr::Gmr(const TpHsmm& model, const GmrOptions& options)
+    : model_(model),
+      options_(options),
+      K_(model.num_states),
+      P_(model.num_frames),
+      din_(model.input_dim),
+      dout_(model.output_dim()) {
+  ValidateModel(model_);
+  if (dout_ < 1) throw std::invalid_argument("Gmr(): the model has no output part");
+  const int n = K_ * P_;
+  llt_in_.assign(n, Eigen::LLT<Eigen::MatrixXd>(din_));
+  log_norm_.assign(n, 0.0);
+  mu_in_.assign(n, Eigen::VectorXd::Zero(din_));
+  mu_out_.assign(n, Eigen::VectorXd::Zero(dout_));
+  gain_.assign(n, Eigen::MatrixXd::Zero(dout_, din_));
+  cond_cov_.assign(n, Eigen::MatrixXd::Zero(dout_, dout_));
+  m_.assign(n, Eigen::VectorXd::Zero(dout_));
+  g_.assign(n, Eigen::VectorXd::Zero(din_));
+  llt_frame_.assign(P_, Eigen::LLT<Eigen::MatrixXd>(dout_));
+  x_.resize(din_);
+  r_.resize(din_);
+  logw_.resize(K_);
+  gbar_.resize(din_);
+  v_.resize(dout_);
+  tmp_out_.resize(dout_);
+  eta_.resize(dout_);
+  phase_.resize(1);
+  M_.resize(dout_, din_);
+  sum_precision_.resize(dout_, dout_);
+  lambda_block_.resize(dout_, dout_);
+  tmp_oo_.resize(dout_, dout_);
+  tmp_oi_.resize(dout_, din_);
+  llt_sum_ = Eigen::LLT<Eigen::MatrixXd>(dout_);
+}
+
+void Gmr::Update(const AdaptedModel& adapted) {
+  if (adapted.num_states() != K_ || adapted.num_frames() != P_ || adapted.dim() != model_.dim) {
+    throw std::invalid_argument(
+        "Gmr::Update(): the adapted model has K, P, D = " + std::to_string(adapted.num_states()) +
+        ", " + std::to_string(adapted.num_frames()) + ", " + std::to_string(adapted.dim()) +
+        ", expected " + std::to_string(K_) + ", " + std::to_string(P_) + ", " +
+        std::to_string(model_.dim));
+  }
+  const double mix_sum = model_.mixing.sum();
+  for (int j = 0; j < P_; ++j) {
+    for (int k = 0; k < K_; ++k) {
+      const int n = j * K_ + k;
+      const Eigen::VectorXd& mu = adapted.frame_mean(j, k);
+      const Eigen::MatrixXd& S = adapted.frame_covariance(j, k);
+      mu_in_[n] = mu.head(din_);
+      mu_out_[n] = mu.tail(dout_);
+      llt_in_[n].compute(S.topLeftCorner(din_, din_));
+      if (llt_in_[n].info() != Eigen::Success) {
+        throw std::invalid_argument("Gmr::Update(): the input block of state " + std::to_string(k) +
+                                    " in frame " + std::to_string(j) + " is not positive definite");
+      }
+      const double log_det = 2.0 * llt_in_[n].matrixLLT().diagonal().array().log().sum();
+      log_norm_[n] =
+          std::log(model_.mixing(k) / mix_sum) + gauss::LogNormalizer(din_) - 0.5 * log_det;
+      // A_k = Σ^OI Σ^II⁻¹, i.e. A_kᵀ = Σ^II⁻¹ Σ^IO
+      tmp_oi_.transpose() = S.topRightCorner(din_, dout_);
+      gain_[n] = tmp_oi_;
+      llt_in_[n].solveInPlace(gain_[n].transpose());
+      // Eq. (9): Σ^OO − A_k Σ^IO
+      cond_cov_[n] = S.bottomRightCorner(dout_, dout_);
+      cond_cov_[n].noalias() -= gain_[n] * S.topRightCorner(din_, dout_);
+      gauss::Symmetrize(cond_cov_[n]);
+    }
+  }
+  updated_ = true;
+}
+
+GmrResult Gmr::MakeResult() const {
+  GmrResult r;
+  r.mean = Eigen::VectorXd::Zero(dout_);
+  r.covariance = Eigen::MatrixXd::Zero(dout_, dout_);
+  r.jacobian = Eigen::MatrixXd::Zero(dout_, din_);
+  r.frame_mean.assign(P_, Eigen::VectorXd::Zero(dout_));
+  r.frame_covariance.assign(P_, Eigen::MatrixXd::Zero(dout_, dout_));
+  r.frame_jacobian.assign(P_, Eigen::MatrixXd::Zero(dout_, din_));
+  r.responsibility = Eigen::MatrixXd::Zero(K_, P_);
+  return r;
+}
+
+void Gmr::PredictPhase(double s, GmrResult* result) {
+  phase_(0) = s;
+  Predict(phase_, result);
+}
+
+void Gmr::Predict(const Eigen::Ref<const Eigen::VectorXd>& input, GmrResult* result) {
+  result->valid = false;
+  if (!updated_ || input.size() != din_ || !input.allFinite()) return;
+  x_ = input;
+  // q and −q are the same rotation: use the sign of the nearest state's input quaternion
+  if (options_.align_input_quaternion && din_ == kPoseDim) {
+    double best = -1.0, sign = 1.0;
+    for (int n = 0; n < K_ * P_; ++n) {
+      const double d = x_.tail<4>().dot(mu_in_[n].tail<4>());
+      if (std::abs(d) > best) {
+        best = std::abs(d);
+        sign = d < 0.0 ? -1.0 : 1.0;
+      }
+    }
+    x_.tail<4>() *= sign;
+  }
+  const bool jac = options_.compute_jacobian;
+  for (int j = 0; j < P_; ++j) {
+    // Eq. (7): h_k ∝ π_k N(x | μ_k^I, Σ_k^II), in the log domain
+    for (int k = 0; k < K_; ++k) {
+      const int n = j * K_ + k;
+      r_ = x_ - mu_in_[n];
+      // Eq. (8): m_k = μ_k^O + A_k (x − μ_k^I)
+      m_[n] = mu_out_[n];
+      m_[n].noalias() += gain_[n] * r_;
+      llt_in_[n].matrixL().solveInPlace(r_);
+      logw_(k) = log_norm_[n] - 0.5 * r_.squaredNorm();
+      if (jac) {
+        // g_k = −Σ^II⁻¹ (x − μ^I) = −L⁻ᵀ (L⁻¹ (x − μ^I))
+        g_[n] = -r_;
+        llt_in_[n].matrixU().solveInPlace(g_[n]);
+      }
+    }
+    const double mx = logw_.maxCoeff();
+    logw_ = (logw_.array() - mx).exp();
+    logw_ /= logw_.sum();
+    result->responsibility.col(j) = logw_;
+    // Eq. (5)–(6)
+    Eigen::VectorXd& mu_j = result->frame_mean[j];
+    Eigen::MatrixXd& S_j = result->frame_covariance[j];
+    mu_j.setZero();
+    S_j.setZero();
+    for (int k = 0; k < K_; ++k) {
+      const int n = j * K_ + k;
+      const double h = logw_(k);
+      mu_j.noalias() += h * m_[n];
+      S_j.noalias() += h * cond_cov_[n];
+      S_j.noalias() += h * m_[n] * m_[n].transpose();
+    }
+    S_j.noalias() -= mu_j * mu_j.transpose();
+    gauss::Symmetrize(S_j);
+    if (jac) {
+      // J_j = Σ_k [h_k A_k + m_k (h_k (g_k − ḡ))ᵀ]
+      gbar_.setZero();
+      for (int k = 0; k < K_; ++k) gbar_.noalias() += logw_(k) * g_[j * K_ + k];
+      Eigen::MatrixXd& J_j = result->frame_jacobian[j];
+      J_j.setZero();
+      for (int k = 0; k < K_; ++k) {
+        const int n = j * K_ + k;
+        J_j.noalias() += logw_(k) * gain_[n];
+        r_ = logw_(k) * (g_[n] - gbar_);
+        J_j.noalias() += m_[n] * r_.transpose();
+      }
+    }
+  }
+  // product over frames: Σ̂ = (Σ_j Λ_j)⁻¹, μ̂ = Σ̂ Σ_j Λ_j μ_j
+  if (P_ == 1) {
+    result->mean = result->frame_mean[0];
+    result->covariance = result->frame_covariance[0];
+    if (jac) result->jacobian = result->frame_jacobian[0];
+  } else {
+    sum_precision_.setZero();
+    eta_.setZero();
+    for (int j = 0; j < P_; ++j) {
+      llt_frame_[j].compute(result->frame_covariance[j]);
+      if (llt_frame_[j].info() != Eigen::Success) return;  // degenerate mixture: result invalid
+      lambda_block_.setIdentity();
+      llt_frame_[j].solveInPlace(lambda_block_);
+      sum_precision_ += lambda_block_;
+      tmp_out_ = result->frame_mean[j];
+      llt_frame_[j].solveInPlace(tmp_out_);
+      eta_ += tmp_out_;
+    }
+    gauss::Symmetrize(sum_precision_);
+    llt_sum_.compute(sum_precision_);
+    if (llt_sum_.info() != Eigen::Success) return;
+    result->covariance.setIdentity();
+    llt_sum_.solveInPlace(result->covariance);
+    gauss::Symmetrize(result->covariance);
+    result->mean = eta_;
+    llt_sum_.solveInPlace(result->mean);
+    if (jac) {
+      // ∂μ̂/∂x_l = Σ̂ Σ_j Λ_j [J_j e_l − (∂Σ_j/∂x_l) v_j], v_j = Λ_j (μ_j − μ̂); column l of M_j is
+      // (∂Σ_j/∂x_l) v_j with ∂Σ_j = Σ_k [∂h_k (Σ̂_k + m_k m_kᵀ) + h_k (∂m_k m_kᵀ + m_k ∂m_kᵀ)]
+      //                          − (∂μ_j μ_jᵀ + μ_j ∂μ_jᵀ)
+      result->jacobian.setZero();
+      for (int j = 0; j < P_; ++j) {
+        const Eigen::VectorXd& mu_j = result->frame_mean[j];
+        const Eigen::MatrixXd& J_j = result->frame_jacobian[j];
+        v_ = mu_j - result->mean;
+        llt_frame_[j].solveInPlace(v_);
+        gbar_.setZero();
+        for (int k = 0; k < K_; ++k) {
+          gbar_.noalias() += result->responsibility(k, j) * g_[j * K_ + k];
+        }
+        M_.setZero();
+        for (int k = 0; k < K_; ++k) {
+          const int n = j * K_ + k;
+          const double h = result->responsibility(k, j);
+          const double mv = m_[n].dot(v_);
+          tmp_out_.noalias() = cond_cov_[n] * v_;
+          tmp_out_ += mv * m_[n];
+          r_ = h * (g_[n] - gbar_);
+          M_.noalias() += tmp_out_ * r_.transpose();
+          M_.noalias() += (h * mv) * gain_[n];
+          r_.noalias() = gain_[n].transpose() * v_;
+          M_.noalias() += (h * m_[n]) * r_.transpose();
+        }
+        M_.noalias() -= mu_j.dot(v_) * J_j;
+        r_.noalias() = J_j.transpose() * v_;
+        M_.noalias() -= mu_j * r_.transpose();
+        tmp_oi_ = J_j - M_;
+        llt_frame_[j].solveInPlace(tmp_oi_);  // Λ_j (J_j − M_j)
+        result->jacobian += tmp_oi_;
+      }
+      llt_sum_.solveInPlace(result->jacobian);  // Σ̂ ·
+    }
+  }
+  // renormalised quaternion in the hemisphere of the previous one; chain rule on the Jacobian
+  const int qo = options_.quaternion_offset;
+  if (options_.normalize_quaternion && qo >= 0 && qo + 4 <= dout_) {
+    Eigen::Vector4d q = result->mean.segment<4>(qo);
+    const double norm = q.norm();
+    if (norm > 0.0) {
+      q /= norm;
+      double sign = 1.0;
+      if (have_previous_ ? q.dot(previous_q_) < 0.0 : q(0) < 0.0) sign = -1.0;
+      q *= sign;
+      if (jac) {
+        // d(q/|q|) = (I − q̂ q̂ᵀ) dq / |q|
+        const Eigen::Matrix4d N = (Eigen::Matrix4d::Identity() - q * q.transpose()) * (sign / norm);
+        tmp_oi_.topRows<4>() = N * result->jacobian.middleRows<4>(qo);
+        result->jacobian.middleRows<4>(qo) = tmp_oi_.topRows<4>();
+      }
+      result->mean.segment<4>(qo) = q;
+      previous_q_ = q;
+      have_previous_ = true;
+    }
+  }
+  result->valid = true;
+}
+
+}  // namespace teleassist::hsmm

@@ -1,0 +1,563 @@
+#include "teleassist/hsmm/learn.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include "teleassist/gauss/gaussian.hpp"
+#include "teleassist/hsmm/task_frame.hpp"
+
+namespace teleassist::hsmm {
+namespace {
+
+constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+/// A state whose total responsibility is below this keeps its previous Gaussian (it explains no
+/// data; re-estimating it would divide by ~0).
+constexpr double kMinStateWeight = 1e-8;
+
+[[noreturn]] void Bad(const std::string& what) {
+  throw std::invalid_argument("LearnTpHsmm(): " + what);
+}
+
+std::string DemoName(const Demonstration& d, size_t index) {
+  return d.source.empty() ? "demonstration " + std::to_string(index + 1) : d.source;
+}
+
+void ValidateInputs(const std::vector<Demonstration>& demos, const LearnOptions& o) {
+  if (o.num_states < 1) Bad("num_states is " + std::to_string(o.num_states) + ", expected >= 1");
+  if (!(o.reg_absolute > 0.0) || !std::isfinite(o.reg_absolute)) {
+    Bad("reg_absolute must be > 0 (it keeps covariances positive definite)");
+  }
+  if (!(o.reg_relative >= 0.0) || !std::isfinite(o.reg_relative)) {
+    Bad("reg_relative must be >= 0");
+  }
+  if (o.max_iterations < 0) Bad("max_iterations must be >= 0");
+  if (!(o.tolerance >= 0.0)) Bad("tolerance must be >= 0");
+  if (!(o.duration_std_floor > 0.0)) Bad("duration_std_floor must be > 0");
+  if (o.s_max < 0) Bad("s_max must be >= 0 (0 derives it from the data)");
+  if (!(o.s_max_sigmas >= 0.0)) Bad("s_max_sigmas must be >= 0");
+  if (o.phase_input && !(o.phase_steepness >= 0.0)) Bad("phase_steepness must be >= 0");
+  if (demos.empty()) Bad("no demonstrations");
+  for (size_t d = 0; d < demos.size(); ++d) {
+    const Demonstration& demo = demos[d];
+    const std::string name = DemoName(demo, d);
+    if (demo.pose.cols() != kPoseDim) {
+      Bad(name + ": pose is " + std::to_string(demo.pose.rows()) + "x" +
+          std::to_string(demo.pose.cols()) + ", expected Nx7 (x y z qw qx qy qz)");
+    }
+    if (demo.size() < std::max(2, o.num_states)) {
+      Bad(name + ": " + std::to_string(demo.size()) + " samples, expected at least " +
+          std::to_string(std::max(2, o.num_states)) + " (K = " + std::to_string(o.num_states) +
+          ")");
+    }
+    if (!demo.pose.allFinite()) Bad(name + ": pose has a non-finite value");
+    if (demo.t.size() != demo.size()) {
+      Bad(name + ": " + std::to_string(demo.t.size()) + " times for " +
+          std::to_string(demo.size()) + " samples");
+    }
+    for (int n = 1; n < demo.size(); ++n) {
+      if (!(demo.t(n) > demo.t(n - 1))) {
+        Bad(name + ": time is not strictly increasing at sample " + std::to_string(n + 1));
+      }
+    }
+    if (demo.frames.empty()) Bad(name + ": no task frames");
+    if (demo.frames.size() != demos.front().frames.size()) {
+      Bad(name + ": " + std::to_string(demo.frames.size()) + " task frames, expected " +
+          std::to_string(demos.front().frames.size()) + " as in " + DemoName(demos.front(), 0));
+    }
+    for (int n = 0; n < demo.size(); ++n) {
+      if (demo.pose.row(n).tail<4>().norm() == 0.0) {
+        Bad(name + ": zero quaternion at sample " + std::to_string(n + 1));
+      }
+    }
+  }
+}
+
+/// Uniform double in [0, 1) from the raw 32-bit output (portable, unlike std distributions).
+double Uniform(std::mt19937& rng) {
+  const std::uint64_t a = rng() >> 5, b = rng() >> 6;
+  return (static_cast<double>(a) * 67108864.0 + static_cast<double>(b)) / 9007199254740992.0;
+}
+
+struct ForwardBackward {
+  Eigen::MatrixXd gamma;   // K × T
+  Eigen::MatrixXd xi_sum;  // K × K, Σ_t ξ_t(i, j)
+  double log_likelihood = 0.0;
+};
+
+/// Rescaled Baum–Welch E-step of one sequence.
+void RunForwardBackward(const Eigen::MatrixXd& log_b, const Eigen::VectorXd& initial,
+                        const Eigen::MatrixXd& A, ForwardBackward* out) {
+  const int K = static_cast<int>(log_b.rows()), T = static_cast<int>(log_b.cols());
+  Eigen::MatrixXd alpha(K, T), b(K, T);
+  Eigen::VectorXd c(T), pred(K);
+  out->log_likelihood = 0.0;
+  for (int t = 0; t < T; ++t) {
+    if (t == 0) {
+      pred = initial;
+    } else {
+      pred.noalias() = A.transpose() * alpha.col(t - 1);
+    }
+    // rescale by the largest log-emission of a reachable state, so nothing underflows to zero
+    double m = kNegInf;
+    for (int i = 0; i < K; ++i) {
+      if (pred(i) > 0.0) m = std::max(m, log_b(i, t));
+    }
+    // unreachable states get 0 (their emission may exceed the scale and would overflow)
+    for (int i = 0; i < K; ++i) b(i, t) = pred(i) > 0.0 ? std::exp(log_b(i, t) - m) : 0.0;
+    alpha.col(t) = pred.cwiseProduct(b.col(t));
+    c(t) = alpha.col(t).sum();
+    if (!(c(t) > 0.0)) {
+      throw std::runtime_error(
+          "LearnTpHsmm(): the data have zero likelihood under the model at "
+          "sample " +
+          std::to_string(t + 1));
+    }
+    alpha.col(t) /= c(t);
+    out->log_likelihood += m + std::log(c(t));
+  }
+  Eigen::MatrixXd beta(K, T);
+  beta.col(T - 1).setOnes();
+  out->xi_sum.setZero(K, K);
+  Eigen::VectorXd w(K);
+  for (int t = T - 2; t >= 0; --t) {
+    w = b.col(t + 1).cwiseProduct(beta.col(t + 1)) / c(t + 1);
+    beta.col(t).noalias() = A * w;
+    // ξ_t(i, j) = α_t(i) a_ij b_j(t+1) β_{t+1}(j) / c_{t+1}
+    out->xi_sum.noalias() += (alpha.col(t) * w.transpose()).cwiseProduct(A);
+  }
+  out->gamma = alpha.cwiseProduct(beta);
+  for (int t = 0; t < T; ++t) out->gamma.col(t) /= out->gamma.col(t).sum();
+}
+
+/// Per-frame Gaussian fit of the weighted data plus the regularisation. `scratch` (D × N) is reused
+/// across calls so EM does not allocate the data-sized temporaries every M-step.
+void FitGaussian(const Eigen::MatrixXd& X, const Eigen::Ref<const Eigen::VectorXd>& w,
+                 const Eigen::VectorXd& reg_diag, Eigen::MatrixXd* scratch, Eigen::VectorXd* mu,
+                 Eigen::MatrixXd* sigma) {
+  const double total = w.sum();
+  *mu = X * w / total;
+  // Y = (X − μ) diag(√w), Σ = Y Yᵀ / Σw
+  scratch->resize(X.rows(), X.cols());
+  scratch->noalias() = X.colwise() - *mu;
+  scratch->array().rowwise() *= w.transpose().array().sqrt();
+  sigma->resize(X.rows(), X.rows());
+  sigma->noalias() = *scratch * scratch->transpose();
+  *sigma /= total;
+  sigma->diagonal() += reg_diag;
+  gauss::Symmetrize(*sigma);
+}
+
+}  // namespace
+
+double LogisticPhase(double tau, double steepness) {
+  tau = std::clamp(tau, 0.0, 1.0);
+  if (steepness < 1e-9) return tau;
+  auto sigmoid = [](double z) { return 1.0 / (1.0 + std::exp(-z)); };
+  const double lo = sigmoid(-0.5 * steepness), hi = sigmoid(0.5 * steepness);
+  return (sigmoid(steepness * (tau - 0.5)) - lo) / (hi - lo);
+}
+
+Eigen::MatrixXd GlobalObservations(const Demonstration& demo, const LearnOptions& options,
+                                   const Eigen::Vector4d& reference) {
+  const int N = demo.size();
+  const int din = options.phase_input ? 1 : kPoseDim;
+  Eigen::MatrixXd pose = demo.pose.transpose();  // 7 × N
+  MakeQuaternionsContinuous(pose, 3, reference);
+  Eigen::MatrixXd xi(din + kPoseDim, N);
+  if (options.phase_input) {
+    for (int n = 0; n < N; ++n) {
+      xi(0, n) = LogisticPhase(static_cast<double>(n) / (N - 1), options.phase_steepness);
+    }
+  } else {
+    xi.topRows(kPoseDim) = pose;
+  }
+  xi.bottomRows(kPoseDim) = pose;
+  return xi;
+}
+
+std::vector<std::vector<Eigen::MatrixXd>> BuildLocalData(const std::vector<Demonstration>& demos,
+                                                         const LearnOptions& options) {
+  const int din = options.phase_input ? 1 : kPoseDim;
+  const int P = static_cast<int>(demos.front().frames.size());
+  std::vector<std::vector<Eigen::MatrixXd>> local(demos.size());
+  Eigen::Vector4d global_ref = Eigen::Vector4d::Zero();
+  std::vector<Eigen::Vector4d> local_ref(P, Eigen::Vector4d::Zero());
+  for (size_t d = 0; d < demos.size(); ++d) {
+    const Eigen::MatrixXd xi = GlobalObservations(demos[d], options, global_ref);
+    if (d == 0) global_ref = xi.block<4, 1>(din + 3, 0);
+    local[d].resize(P);
+    for (int j = 0; j < P; ++j) {
+      // Eq. (1): ξ^(j) = A_j⁻¹ (ξ − b_j)
+      const TaskFrame frame = MakeTaskFrame(demos[d].frames[j], din);
+      local[d][j] = ToLocal(frame, xi);
+      MakeQuaternionsContinuous(local[d][j], din + 3, local_ref[j]);
+      if (d == 0) local_ref[j] = local[d][j].block<4, 1>(din + 3, 0);
+    }
+  }
+  return local;
+}
+
+Eigen::VectorXi KMeans(const Eigen::Ref<const Eigen::MatrixXd>& data, int num_clusters,
+                       unsigned seed, int max_iterations, Eigen::MatrixXd* centers_out) {
+  const int N = static_cast<int>(data.cols()), K = num_clusters;
+  if (K < 1 || K > N) {
+    throw std::invalid_argument("KMeans(): " + std::to_string(K) + " clusters for " +
+                                std::to_string(N) + " points, expected 1..N");
+  }
+  std::mt19937 rng(seed);
+  Eigen::MatrixXd centers(data.rows(), K);
+  // k-means++: the first centre uniformly, the next ones with probability ∝ squared distance
+  Eigen::VectorXd d2(N);
+  int first = std::min(N - 1, static_cast<int>(Uniform(rng) * N));
+  centers.col(0) = data.col(first);
+  d2 = (data.colwise() - centers.col(0)).colwise().squaredNorm().transpose();
+  for (int k = 1; k < K; ++k) {
+    const double total = d2.sum();
+    int pick = N - 1;
+    if (total > 0.0) {
+      const double u = Uniform(rng) * total;
+      double acc = 0.0;
+      for (int n = 0; n < N; ++n) {
+        acc += d2(n);
+        if (acc > u) {
+          pick = n;
+          break;
+        }
+      }
+    } else {
+      pick = std::min(N - 1, static_cast<int>(Uniform(rng) * N));
+    }
+    centers.col(k) = data.col(pick);
+    d2 = d2.cwiseMin((data.colwise() - centers.col(k)).colwise().squaredNorm().transpose());
+  }
+  // Lloyd iterations
+  Eigen::VectorXi labels = Eigen::VectorXi::Constant(N, -1);
+  Eigen::VectorXd best(N);
+  for (int it = 0; it < std::max(1, max_iterations); ++it) {
+    bool changed = false;
+    for (int n = 0; n < N; ++n) {
+      int arg = 0;
+      double bd = std::numeric_limits<double>::infinity();
+      for (int k = 0; k < K; ++k) {
+        const double dist = (data.col(n) - centers.col(k)).squaredNorm();
+        if (dist < bd) {
+          bd = dist;
+          arg = k;
+        }
+      }
+      best(n) = bd;
+      if (labels(n) != arg) {
+        labels(n) = arg;
+        changed = true;
+      }
+    }
+    Eigen::MatrixXd sums = Eigen::MatrixXd::Zero(data.rows(), K);
+    Eigen::VectorXi counts = Eigen::VectorXi::Zero(K);
+    for (int n = 0; n < N; ++n) {
+      sums.col(labels(n)) += data.col(n);
+      ++counts(labels(n));
+    }
+    for (int k = 0; k < K; ++k) {
+      if (counts(k) > 0) {
+        centers.col(k) = sums.col(k) / counts(k);
+      } else {
+        // empty cluster: re-seed with the point farthest from its centre
+        Eigen::Index far = 0;
+        best.maxCoeff(&far);
+        centers.col(k) = data.col(far);
+        best(far) = 0.0;
+        labels(far) = k;
+        changed = true;
+      }
+    }
+    if (!changed) break;
+  }
+  if (centers_out) *centers_out = centers;
+  return labels;
+}
+
+Eigen::VectorXi Viterbi(const Eigen::Ref<const Eigen::MatrixXd>& log_emission,
+                        const Eigen::Ref<const Eigen::VectorXd>& initial,
+                        const Eigen::Ref<const Eigen::MatrixXd>& transition) {
+  const int K = static_cast<int>(log_emission.rows()), T = static_cast<int>(log_emission.cols());
+  auto safe_log = [](double x) { return x > 0.0 ? std::log(x) : kNegInf; };
+  Eigen::MatrixXd log_a(K, K);
+  for (int r = 0; r < K; ++r)
+    for (int c = 0; c < K; ++c) log_a(r, c) = safe_log(transition(r, c));
+  Eigen::MatrixXd delta(K, T);
+  Eigen::MatrixXi back(K, T);
+  for (int i = 0; i < K; ++i) delta(i, 0) = safe_log(initial(i)) + log_emission(i, 0);
+  for (int t = 1; t < T; ++t) {
+    for (int i = 0; i < K; ++i) {
+      double bv = kNegInf;
+      int arg = 0;
+      for (int j = 0; j < K; ++j) {
+        const double v = delta(j, t - 1) + log_a(j, i);
+        if (v > bv) {
+          bv = v;
+          arg = j;
+        }
+      }
+      delta(i, t) = bv + log_emission(i, t);
+      back(i, t) = arg;
+    }
+  }
+  Eigen::VectorXi path(T);
+  Eigen::Index last = 0;
+  delta.col(T - 1).maxCoeff(&last);
+  path(T - 1) = static_cast<int>(last);
+  for (int t = T - 1; t > 0; --t) path(t - 1) = back(path(t), t);
+  return path;
+}
+
+Eigen::MatrixXd TpLogEmission(const TpHsmm& model, const std::vector<Eigen::MatrixXd>& local) {
+  const int K = model.num_states, P = model.num_frames;
+  const int T = static_cast<int>(local.front().cols());
+  Eigen::MatrixXd log_b = Eigen::MatrixXd::Zero(K, T);
+  const double c = gauss::LogNormalizer(model.dim);
+  for (int i = 0; i < K; ++i) {
+    for (int j = 0; j < P; ++j) {
+      // b_i(ξ) = Π_j N(ξ^(j) | μ_i^(j), Σ_i^(j)), through the Cholesky factor
+      const gauss::Gaussian g(model.mu[j][i], model.sigma[j][i]);
+      Eigen::MatrixXd R = local[j].colwise() - model.mu[j][i];
+      g.llt().matrixL().solveInPlace(R);
+      log_b.row(i).array() += c - 0.5 * g.log_det() - 0.5 * R.colwise().squaredNorm().array();
+    }
+  }
+  return log_b;
+}
+
+TpHsmm LearnTpHsmm(const std::vector<Demonstration>& demos, const LearnOptions& options,
+                   LearnReport* report) {
+  ValidateInputs(demos, options);
+  LearnReport local_report;
+  LearnReport& rep = report ? *report : local_report;
+  rep = LearnReport();
+
+  const int K = options.num_states;
+  const int P = static_cast<int>(demos.front().frames.size());
+  const int din = options.phase_input ? 1 : kPoseDim;
+  const int D = din + kPoseDim;
+  const int M = static_cast<int>(demos.size());
+
+  TpHsmm model;
+  model.num_states = K;
+  model.num_frames = P;
+  model.dim = D;
+  model.input_dim = din;
+  const std::vector<std::string> pose_names = {"x", "y", "z", "qw", "qx", "qy", "qz"};
+  if (options.phase_input) {
+    model.variable_names.push_back("s");
+  } else {
+    model.variable_names = pose_names;
+  }
+  for (const std::string& n : pose_names) model.variable_names.push_back("o" + n);
+
+  // task-parameterized data, concatenated per frame (D × N_total)
+  const std::vector<std::vector<Eigen::MatrixXd>> local = BuildLocalData(demos, options);
+  std::vector<int> offset(M + 1, 0);
+  for (int d = 0; d < M; ++d) offset[d + 1] = offset[d] + demos[d].size();
+  const int Ntot = offset[M];
+  std::vector<Eigen::MatrixXd> X(P, Eigen::MatrixXd(D, Ntot));
+  Eigen::VectorXd tau(Ntot);
+  for (int d = 0; d < M; ++d) {
+    const int N = demos[d].size();
+    for (int j = 0; j < P; ++j) X[j].middleCols(offset[d], N) = local[d][j];
+    for (int n = 0; n < N; ++n) tau(offset[d] + n) = static_cast<double>(n) / (N - 1);
+  }
+  // regularisation: λ I + factor · diag(data variance of the frame)
+  std::vector<Eigen::VectorXd> reg(P);
+  for (int j = 0; j < P; ++j) {
+    const Eigen::VectorXd mean = X[j].rowwise().mean();
+    const Eigen::VectorXd var = (X[j].colwise() - mean).rowwise().squaredNorm() / Ntot;
+    reg[j] = Eigen::VectorXd::Constant(D, options.reg_absolute) + options.reg_relative * var;
+  }
+
+  // initial hard assignment of every sample to a state
+  Eigen::VectorXi labels(Ntot);
+  if (options.init == InitMethod::kKBins) {
+    for (int d = 0; d < M; ++d) {
+      const int N = demos[d].size();
+      for (int n = 0; n < N; ++n) labels(offset[d] + n) = std::min(K - 1, n * K / N);
+    }
+  } else {
+    // k-means on the stacked frames, each feature standardised, clusters ordered by mean time
+    Eigen::MatrixXd F(P * D, Ntot);
+    for (int j = 0; j < P; ++j) F.middleRows(j * D, D) = X[j];
+    const Eigen::VectorXd mean = F.rowwise().mean();
+    F.colwise() -= mean;
+    for (int r = 0; r < F.rows(); ++r) {
+      const double sd = std::sqrt(F.row(r).squaredNorm() / Ntot);
+      if (sd > 0.0) F.row(r) /= sd;
+    }
+    const Eigen::VectorXi raw = KMeans(F, K, options.seed, options.kmeans_iterations);
+    std::vector<double> mean_tau(K, 0.0);
+    std::vector<int> count(K, 0);
+    for (int n = 0; n < Ntot; ++n) {
+      mean_tau[raw(n)] += tau(n);
+      ++count[raw(n)];
+    }
+    for (int k = 0; k < K; ++k) mean_tau[k] = count[k] ? mean_tau[k] / count[k] : 2.0;
+    std::vector<int> order(K);
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return mean_tau[a] < mean_tau[b]; });
+    std::vector<int> rank(K);
+    for (int k = 0; k < K; ++k) rank[order[k]] = k;
+    for (int n = 0; n < Ntot; ++n) labels(n) = rank[raw(n)];
+  }
+  Eigen::MatrixXd scratch(D, Ntot);
+  model.mu.assign(P, std::vector<Eigen::VectorXd>(K));
+  model.sigma.assign(P, std::vector<Eigen::MatrixXd>(K));
+  for (int i = 0; i < K; ++i) {
+    Eigen::VectorXd w = (labels.array() == i).cast<double>().matrix();
+    if (w.sum() == 0.0) w.setOnes();  // an empty bin or cluster starts from all the data
+    for (int j = 0; j < P; ++j)
+      FitGaussian(X[j], w, reg[j], &scratch, &model.mu[j][i], &model.sigma[j][i]);
+  }
+  // left-right HMM: π = [1, 0, ...], a_ii = 1 − K/N, a_i,i+1 = K/N (N = samples per demo)
+  const double n_mean = static_cast<double>(Ntot) / M;
+  const double step = std::min(1.0, K / n_mean);
+  Eigen::VectorXd initial = Eigen::VectorXd::Zero(K);
+  initial(0) = 1.0;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(K, K);
+  for (int i = 0; i < K - 1; ++i) {
+    A(i, i) = 1.0 - step;
+    A(i, i + 1) = step;
+  }
+  A(K - 1, K - 1) = 1.0;
+
+  // EM (Baum–Welch, rescaled)
+  ForwardBackward fb;
+  Eigen::MatrixXd gamma(K, Ntot);
+  Eigen::MatrixXd xi_sum(K, K);
+  Eigen::VectorXd gamma_first(K);
+  auto e_step = [&]() {
+    double ll = 0.0;
+    xi_sum.setZero();
+    gamma_first.setZero();
+    for (int d = 0; d < M; ++d) {
+      const Eigen::MatrixXd log_b = TpLogEmission(model, local[d]);
+      RunForwardBackward(log_b, initial, A, &fb);
+      ll += fb.log_likelihood;
+      gamma.middleCols(offset[d], demos[d].size()) = fb.gamma;
+      xi_sum += fb.xi_sum;
+      gamma_first += fb.gamma.col(0);
+    }
+    return ll;
+  };
+  double ll = 0.0, ll_prev = 0.0;
+  int iteration = 0;
+  for (; iteration <= options.max_iterations; ++iteration) {
+    ll = e_step();
+    rep.log_likelihood.push_back(ll);
+    if (options.progress) options.progress(iteration + 1, ll);
+    if (iteration > 0 && ll - ll_prev < options.tolerance * std::abs(ll_prev)) {
+      rep.converged = true;
+      break;
+    }
+    if (iteration == options.max_iterations) break;
+    // M-step
+    initial = gamma_first / M;
+    for (int i = 0; i < K; ++i) {
+      double out = 0.0;
+      for (int d = 0; d < M; ++d) {
+        out += gamma.block(i, offset[d], 1, demos[d].size() - 1).sum();
+      }
+      if (out > kMinStateWeight) A.row(i) = xi_sum.row(i) / xi_sum.row(i).sum();
+    }
+    for (int i = 0; i < K; ++i) {
+      const Eigen::VectorXd w = gamma.row(i).transpose();
+      if (w.sum() < kMinStateWeight) continue;
+      for (int j = 0; j < P; ++j) {
+        FitGaussian(X[j], w, reg[j], &scratch, &model.mu[j][i], &model.sigma[j][i]);
+      }
+    }
+    ll_prev = ll;
+  }
+  rep.iterations = static_cast<int>(rep.log_likelihood.size()) - 1;
+
+  // mixing weights: normalised state occupancy
+  model.initial = initial;
+  model.mixing = gamma.rowwise().sum();
+  model.mixing /= model.mixing.sum();
+
+  // durations from every demonstration's Viterbi path, counted per demonstration
+  std::vector<std::vector<int>> runs(K);
+  rep.viterbi.clear();
+  for (int d = 0; d < M; ++d) {
+    const Eigen::VectorXi path = Viterbi(TpLogEmission(model, local[d]), initial, A);
+    rep.viterbi.push_back(path);
+    int length = 1;
+    for (int n = 1; n <= path.size(); ++n) {
+      if (n < path.size() && path(n) == path(n - 1)) {
+        ++length;
+      } else {
+        runs[path(n - 1)].push_back(length);
+        length = 1;
+      }
+    }
+  }
+  model.duration_mean.resize(K);
+  model.duration_std.resize(K);
+  for (int i = 0; i < K; ++i) {
+    if (runs[i].empty()) {
+      rep.states_without_segments.push_back(i);
+      model.duration_mean(i) = n_mean / K;
+      model.duration_std(i) = std::max(options.duration_std_floor, n_mean / (4.0 * K));
+      continue;
+    }
+    const double n = static_cast<double>(runs[i].size());
+    const double mean = std::accumulate(runs[i].begin(), runs[i].end(), 0.0) / n;
+    double var = 0.0;
+    for (int r : runs[i]) var += (r - mean) * (r - mean);
+    var /= n;
+    model.duration_mean(i) = mean;
+    model.duration_std(i) = std::max(options.duration_std_floor, std::sqrt(var));
+  }
+  if (options.s_max > 0) {
+    model.s_max = options.s_max;
+  } else {
+    const double longest =
+        (model.duration_mean.array() + options.s_max_sigmas * model.duration_std.array())
+            .maxCoeff();
+    model.s_max = std::max(1, static_cast<int>(std::ceil(longest)));
+  }
+  // HSMM transitions: the HMM's without the diagonal, rows renormalised (no successor: zero row)
+  model.transition = A;
+  model.transition.diagonal().setZero();
+  for (int i = 0; i < K; ++i) {
+    const double s = model.transition.row(i).sum();
+    if (s > 0.0) {
+      model.transition.row(i) /= s;
+    } else {
+      model.transition.row(i).setZero();
+    }
+  }
+  // sample period: median step over all demonstrations
+  std::vector<double> steps;
+  for (const Demonstration& demo : demos) {
+    for (int n = 1; n < demo.size(); ++n) steps.push_back(demo.t(n) - demo.t(n - 1));
+  }
+  std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+  model.dt = steps[steps.size() / 2];
+
+  model.training.data_files = options.data_files;
+  model.training.seed = options.seed;
+  model.training.init = options.init == InitMethod::kKBins ? "kbins" : "kmeans";
+  model.training.iterations = rep.iterations;
+  model.training.log_likelihood = ll;
+  model.training.reg_absolute = options.reg_absolute;
+  model.training.reg_relative = options.reg_relative;
+  model.training.phase_input = options.phase_input;
+  return model;
+}
+
+}  // namespace teleassist::hsmm

@@ -1,0 +1,8 @@
+<!-- Broken on purpose (tests/integration): well-formed XML that MuJoCo rejects (unknown attribute). -->
+<mujoco model="bad_attribute">
+  <compiler angle="radian"/>
+  <worldbody>
+    <geom name="floor" type="plane" size="1 1 0.1" colour="red"/>
+    <body name="valve" pos="0.6 -0.9 0.2"/>
+  </worldbody>
+</mujoco>

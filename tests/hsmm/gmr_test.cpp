@@ -1,0 +1,202 @@
+#include "teleassist/hsmm/gmr.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "random_model.hpp"
+#include "teleassist/gauss/gaussian.hpp"
+#include "teleassist/hsmm/adapt.hpp"
+#include "testing.hpp"
+
+namespace teleassist::hsmm {
+namespace {
+
+constexpr double kTol = 1e-10;  // a handful of Cholesky solves on 7-D blocks of scale 0.05
+// central differences with step h: truncation h²|f'''|/6 ≈ 2e-9 for |f'''| ≲ 1e2 (responsibilities
+// change over ~0.1), rounding ε|f|/h ≈ 2e-11; 1e-6 leaves a wide margin over both
+constexpr double kFdStep = 1e-5;
+constexpr double kFdTol = 1e-6;
+
+Eigen::MatrixXd FiniteDifferenceJacobian(Gmr& gmr, const Eigen::VectorXd& x, GmrResult* scratch) {
+  const int din = static_cast<int>(x.size());
+  Eigen::MatrixXd J(scratch->mean.size(), din);
+  for (int l = 0; l < din; ++l) {
+    Eigen::VectorXd xp = x, xm = x;
+    xp(l) += kFdStep;
+    xm(l) -= kFdStep;
+    gmr.ResetContinuity();
+    gmr.Predict(xp, scratch);
+    const Eigen::VectorXd fp = scratch->mean;
+    gmr.ResetContinuity();
+    gmr.Predict(xm, scratch);
+    J.col(l) = (fp - scratch->mean) / (2 * kFdStep);
+  }
+  return J;
+}
+
+TEST(GmrTest, OneStateEqualsConditioning) {
+  std::mt19937 rng(51);
+  const TpHsmm m = test::RandomModel(1, 1, 7, rng);
+  AdaptedModel adapted(m);
+  GmrOptions options;
+  options.normalize_quaternion = false;
+  options.align_input_quaternion = false;
+  Gmr gmr(m, options);
+  gmr.Update(adapted);
+  GmrResult r = gmr.MakeResult();
+  const Eigen::VectorXd x = m.mu[0][0].head(7) + 0.05 * Eigen::VectorXd::Ones(7);
+  gmr.Predict(x, &r);
+  ASSERT_TRUE(r.valid);
+  const gauss::Gaussian c = gauss::Condition(gauss::Gaussian(m.mu[0][0], m.sigma[0][0]), 7, x);
+  EXPECT_TRUE(testing::CompareMatrices(r.mean, c.mean(), kTol));
+  EXPECT_TRUE(testing::CompareMatrices(r.covariance, c.covariance(), kTol));
+  // the Jacobian of a single linear-Gaussian conditional is Σ_OI Σ_II⁻¹
+  const Eigen::MatrixXd& S = m.sigma[0][0];
+  const Eigen::MatrixXd gain =
+      S.topLeftCorner(7, 7).llt().solve(S.topRightCorner(7, 7)).transpose();
+  EXPECT_TRUE(testing::CompareMatrices(r.jacobian, gain, kTol));
+}
+
+TEST(GmrTest, OneStateTwoFramesIsProductOfConditionals) {
+  std::mt19937 rng(52);
+  const TpHsmm m = test::RandomModel(1, 2, 7, rng);
+  AdaptedModel adapted(m);
+  adapted.Adapt(std::vector<core::Pose>{test::RandomPose(rng), test::RandomPose(rng)});
+  GmrOptions options;
+  options.normalize_quaternion = false;
+  Gmr gmr(m, options);
+  gmr.Update(adapted);
+  GmrResult r = gmr.MakeResult();
+  const Eigen::VectorXd x = adapted.frame_mean(0, 0).head(7);
+  gmr.Predict(x, &r);
+  std::vector<gauss::Gaussian> conditionals;
+  for (int j = 0; j < 2; ++j) {
+    conditionals.push_back(gauss::Condition(
+        gauss::Gaussian(adapted.frame_mean(j, 0), adapted.frame_covariance(j, 0)), 7, x));
+  }
+  const gauss::Gaussian p = gauss::Product(conditionals);
+  EXPECT_TRUE(testing::CompareMatrices(r.mean, p.mean(), kTol));
+  EXPECT_TRUE(testing::CompareMatrices(r.covariance, p.covariance(), kTol));
+}
+
+TEST(GmrTest, ResponsibilitiesAreEquationSeven) {
+  std::mt19937 rng(53);
+  TpHsmm m = test::RandomModel(3, 1, 7, rng);
+  m.mixing = Eigen::Vector3d(0.5, 0.3, 0.2);
+  AdaptedModel adapted(m);
+  Gmr gmr(m);
+  gmr.Update(adapted);
+  GmrResult r = gmr.MakeResult();
+  const Eigen::VectorXd x = m.mu[0][1].head(7);
+  gmr.Predict(x, &r);
+  Eigen::Vector3d h;
+  for (int k = 0; k < 3; ++k) {
+    h(k) =
+        m.mixing(k) *
+        std::exp(gauss::Marginal(gauss::Gaussian(m.mu[0][k], m.sigma[0][k]), 0, 7).LogDensity(x));
+  }
+  h /= h.sum();
+  EXPECT_TRUE(testing::CompareMatrices(r.responsibility.col(0), h, 1e-12));
+  EXPECT_NEAR(r.mean.segment<4>(3).norm(), 1.0, 1e-15);
+}
+
+class GmrJacobianTest : public ::testing::TestWithParam<int> {};  // number of frames
+
+TEST_P(GmrJacobianTest, PoseInputMatchesFiniteDifferences) {
+  const int P = GetParam();
+  std::mt19937 rng(60 + P);
+  const TpHsmm m = test::RandomModel(7, P, 7, rng, 0.15, 0.05);
+  AdaptedModel adapted(m);
+  std::vector<core::Pose> frames;
+  for (int j = 0; j < P; ++j) frames.push_back(test::RandomPose(rng));
+  adapted.Adapt(frames);
+  for (bool normalize : {false, true}) {
+    GmrOptions options;
+    options.normalize_quaternion = normalize;
+    Gmr gmr(m, options);
+    gmr.Update(adapted);
+    GmrResult r = gmr.MakeResult(), scratch = gmr.MakeResult();
+    for (int trial = 0; trial < 3; ++trial) {
+      Eigen::VectorXd x = adapted.frame_mean(0, trial).head(7);
+      x.head(3) += 0.05 * Eigen::Vector3d::Ones();
+      gmr.ResetContinuity();
+      gmr.Predict(x, &r);
+      ASSERT_TRUE(r.valid);
+      // the mixture must be mixed, or the test would not exercise the h_k terms
+      EXPECT_LT(r.responsibility.col(0).maxCoeff(), 0.999);
+      const Eigen::MatrixXd fd = FiniteDifferenceJacobian(gmr, x, &scratch);
+      EXPECT_TRUE(testing::CompareMatrices(r.jacobian, fd, kFdTol * std::max(1.0, fd.norm())))
+          << "P = " << P << ", normalize = " << normalize;
+      // per-frame Jacobian of ALGORITHMS.md against differences of the frame mean
+      for (int j = 0; j < P; ++j) {
+        Eigen::MatrixXd fdj(7, 7);
+        for (int l = 0; l < 7; ++l) {
+          Eigen::VectorXd xp = x, xm = x;
+          xp(l) += kFdStep;
+          xm(l) -= kFdStep;
+          gmr.Predict(xp, &scratch);
+          const Eigen::VectorXd fp = scratch.frame_mean[j];
+          gmr.Predict(xm, &scratch);
+          fdj.col(l) = (fp - scratch.frame_mean[j]) / (2 * kFdStep);
+        }
+        EXPECT_TRUE(
+            testing::CompareMatrices(r.frame_jacobian[j], fdj, kFdTol * std::max(1.0, fdj.norm())));
+      }
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Frames, GmrJacobianTest, ::testing::Values(1, 2));
+
+TEST(GmrTest, PhaseJacobianMatchesFiniteDifferences) {
+  std::mt19937 rng(70);
+  TpHsmm m = test::RandomModel(5, 2, 1, rng, 0.3, 0.05);
+  for (int j = 0; j < 2; ++j) {
+    for (int i = 0; i < 5; ++i) {
+      m.mu[j][i](0) = (i + 0.5) / 5.0;  // states spread along the phase
+      m.sigma[j][i].row(0) *= 0.2;
+      m.sigma[j][i].col(0) *= 0.2;
+    }
+  }
+  AdaptedModel adapted(m);
+  adapted.Adapt(std::vector<core::Pose>{test::RandomPose(rng), test::RandomPose(rng)});
+  Gmr gmr(m);
+  gmr.Update(adapted);
+  GmrResult r = gmr.MakeResult(), scratch = gmr.MakeResult();
+  for (double s : {0.05, 0.33, 0.5, 0.81}) {
+    gmr.ResetContinuity();
+    gmr.PredictPhase(s, &r);
+    ASSERT_TRUE(r.valid);
+    ASSERT_EQ(r.jacobian.cols(), 1);
+    gmr.ResetContinuity();
+    gmr.PredictPhase(s + kFdStep, &scratch);
+    const Eigen::VectorXd fp = scratch.mean;
+    gmr.ResetContinuity();
+    gmr.PredictPhase(s - kFdStep, &scratch);
+    const Eigen::VectorXd fd = (fp - scratch.mean) / (2 * kFdStep);
+    EXPECT_TRUE(testing::CompareMatrices(r.jacobian, fd, kFdTol * std::max(1.0, fd.norm())))
+        << "s = " << s;
+  }
+}
+
+TEST(GmrTest, QuaternionContinuityAndInputHemisphere) {
+  std::mt19937 rng(71);
+  const TpHsmm m = test::RandomModel(3, 1, 7, rng);
+  AdaptedModel adapted(m);
+  Gmr gmr(m);
+  gmr.Update(adapted);
+  GmrResult a = gmr.MakeResult(), b = gmr.MakeResult();
+  Eigen::VectorXd x = m.mu[0][0].head(7);
+  gmr.Predict(x, &a);
+  x.tail<4>() = -x.tail<4>();  // the same rotation
+  gmr.Predict(x, &b);
+  EXPECT_TRUE(testing::CompareMatrices(a.mean, b.mean, 1e-12));
+  // a NaN input leaves the result flagged invalid
+  x(0) = std::nan("");
+  gmr.Predict(x, &b);
+  EXPECT_FALSE(b.valid);
+}
+
+}  // namespace
+}  // namespace teleassist::hsmm
