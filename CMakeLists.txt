@@ -55,7 +55,7 @@ add_subdirectory(src/apps)
 
 if(TELEASSIST_BUILD_TESTS)
   add_subdirectory(tests/testing)
-  foreach(module IN LISTS TELEASSIST_MODULES ITEMS apps integration)
+  foreach(module IN LISTS TELEASSIST_MODULES ITEMS control_sim integration apps)
     if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/tests/${module}/CMakeLists.txt")
       add_subdirectory(tests/${module})
     endif()

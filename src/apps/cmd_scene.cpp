@@ -1,5 +1,7 @@
 // `teleassist scene compose|check`: builds the workcell MJCF from the stage and the arm URDF, and
 // checks a stage (or a composed file) by compiling it with MuJoCo and listing what it contains.
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -70,7 +72,7 @@ void PrintModel(const mjModel* m, const mjData* d, const std::string& label) {
   for (int b = 0; b < m->nbody; ++b) {
     std::printf("  %-28s parent %-24s mass %s kg%s\n", Name(m, mjOBJ_BODY, b).c_str(),
                 Name(m, mjOBJ_BODY, m->body_parentid[b]).c_str(),
-                core::FormatNumber(m->body_mass[b]).c_str(),
+                fmt::format("{:.6g}", m->body_mass[b]).c_str(),
                 m->body_mocapid[b] >= 0 ? " (mocap)" : "");
   }
   std::printf("joints (%d):\n", m->njnt);

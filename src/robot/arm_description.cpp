@@ -119,7 +119,7 @@ void PreValidate(const tinyxml2::XMLDocument& doc, const std::string& file) {
 urdf::ModelInterfaceSharedPtr ParseChecked(const std::string& xml, const std::string& file) {
   tinyxml2::XMLDocument doc;
   if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
-    throw core::FileFormatError(file, "line " + std::to_string(doc.ErrorLineNum()),
+    throw core::FileFormatError(file, std::to_string(doc.ErrorLineNum()),
                                 std::string("malformed XML: ") + doc.ErrorName());
   }
   PreValidate(doc, file);

@@ -34,7 +34,10 @@ std::string Num(double v) { return core::FormatNumber(v); }
 
 std::string Vec(const Eigen::Ref<const Eigen::VectorXd>& v) {
   std::string out;
-  for (Eigen::Index i = 0; i < v.size(); ++i) out += (i == 0 ? "" : " ") + Num(v(i));
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (i > 0) out += ' ';
+    out += Num(v(i));
+  }
   return out;
 }
 
@@ -82,7 +85,7 @@ Eigen::VectorXd ParseNumbers(const XMLElement* e, const char* attribute, int exp
     values.push_back(v);
   }
   if (static_cast<int>(values.size()) != expected) {
-    throw core::FileFormatError(file, std::string("line ") + std::to_string(e->GetLineNum()),
+    throw core::FileFormatError(file, std::to_string(e->GetLineNum()),
                                 std::string("<") + e->Name() + "> " + attribute + "=\"" + text +
                                     "\": expected " + std::to_string(expected) + " numbers");
   }
@@ -93,7 +96,7 @@ Eigen::VectorXd ParseNumbers(const XMLElement* e, const char* attribute, int exp
 Eigen::Isometry3d ReadPose(const XMLElement* body, const std::string& file) {
   for (const char* other : {"euler", "axisangle", "xyaxes", "zaxis"}) {
     if (body->Attribute(other) != nullptr) {
-      throw core::FileFormatError(file, "line " + std::to_string(body->GetLineNum()),
+      throw core::FileFormatError(file, std::to_string(body->GetLineNum()),
                                   std::string("body ") + Quote(body->Attribute("name")) +
                                       ": give its orientation as quat (not " + other +
                                       ") so that the composer can move it");
@@ -151,14 +154,14 @@ void CheckStage(XMLElement* mujoco, const std::filesystem::path& stage_path) {
     if (const char* angle = c->Attribute("angle")) {
       if (std::string(angle) != "radian") {
         throw core::FileFormatError(
-            file, "line " + std::to_string(c->GetLineNum()),
+            file, std::to_string(c->GetLineNum()),
             "<compiler angle=\"" + std::string(angle) + "\">: the stage must use angle=\"radian\"");
       }
       radian = true;
     }
     if (const char* inertia = c->Attribute("inertiafromgeom");
         inertia != nullptr && std::string(inertia) == "true") {
-      throw core::FileFormatError(file, "line " + std::to_string(c->GetLineNum()),
+      throw core::FileFormatError(file, std::to_string(c->GetLineNum()),
                                   "<compiler inertiafromgeom=\"true\"> would replace the URDF "
                                   "inertials: use \"auto\" (the default)");
     }
@@ -177,7 +180,7 @@ void CheckStage(XMLElement* mujoco, const std::filesystem::path& stage_path) {
   ForEachElement(mujoco, [&](XMLElement* e) {
     const std::string tag = e->Name();
     if (tag == "include") {
-      throw core::FileFormatError(file, "line " + std::to_string(e->GetLineNum()),
+      throw core::FileFormatError(file, std::to_string(e->GetLineNum()),
                                   "<include> is not supported: the composed model must load from "
                                   "any folder, so inline the included file");
     }
@@ -404,7 +407,7 @@ const XMLElement* LoadToolBody(XMLDocument& tool_doc, const std::filesystem::pat
   const std::string file = path.string();
   const std::string text = core::ReadFile(path);
   if (tool_doc.Parse(text.c_str(), text.size()) != tinyxml2::XML_SUCCESS) {
-    throw core::FileFormatError(file, "line " + std::to_string(tool_doc.ErrorLineNum()),
+    throw core::FileFormatError(file, std::to_string(tool_doc.ErrorLineNum()),
                                 std::string("malformed XML: ") + tool_doc.ErrorName());
   }
   const XMLElement* mujoco = tool_doc.FirstChildElement("mujoco");
@@ -467,7 +470,7 @@ std::string ComposeWorkcell(const ComposeOptions& options) {
   const std::string stage_text = core::ReadFile(options.stage);
   XMLDocument doc;
   if (doc.Parse(stage_text.c_str(), stage_text.size()) != tinyxml2::XML_SUCCESS) {
-    throw core::FileFormatError(stage_file, "line " + std::to_string(doc.ErrorLineNum()),
+    throw core::FileFormatError(stage_file, std::to_string(doc.ErrorLineNum()),
                                 std::string("malformed XML: ") + doc.ErrorName());
   }
   XMLElement* mujoco = doc.FirstChildElement("mujoco");

@@ -1,3 +1,3 @@
 teleassist_add_benchmark(sim_bench
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/sim_bench.cpp
-  LIBS teleassist::sim)
+  LIBS teleassist::sim teleassist::robot)

@@ -1,6 +1,6 @@
-// Steps per second of the two-arm scene: bare mj_step against both arms held by gravity
-// compensation through sim::Arm (Read + WriteTorques + sim::Step). Uses
-// scenes/workcell_composed.xml when it exists, otherwise an inline two-arm Baxter-like scene.
+// Steps per second of the composed workcell (robot::ComposeWorkcell on the project's files): bare
+// mj_step against both arms held by gravity compensation through sim::Arm (sim::Step1, Arm::Read,
+// WriteTorques, sim::Step2: the controller sees the current state, no extra mj_forward).
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -8,6 +8,7 @@
 #include <string>
 
 #include "teleassist/core/arm_state.hpp"
+#include "teleassist/robot/workcell.hpp"
 #include "teleassist/sim/arm.hpp"
 #include "teleassist/sim/model.hpp"
 #include "teleassist/sim/simulation.hpp"
@@ -15,73 +16,15 @@
 namespace teleassist::sim {
 namespace {
 
-// one Baxter-like arm (BAXTER.md joint origins and link masses, diagonal inertias) under `prefix`
-std::string ArmXml(const std::string& prefix, const std::string& mount_pos,
-                   const std::string& mount_quat) {
-  struct Link {
-    const char* joint;
-    const char* pos;
-    const char* quat;
-    double mass;
-    double lo, hi, effort;
-  };
-  const Link links[] = {
-      {"s0", "0.055695 0 0.011038", "1 0 0 0", 5.70044, -1.70168, 1.70168, 50},
-      {"s1", "0.069 0 0.27035", "0.707107 -0.707107 0 0", 3.22698, -2.147, 1.047, 100},
-      {"e0", "0.102 0 0", "0.5 0.5 0.5 0.5", 4.31272, -3.05418, 3.05418, 50},
-      {"e1", "0.069 0 0.26242", "0.5 -0.5 -0.5 -0.5", 2.07206, -0.05, 2.618, 50},
-      {"w0", "0.10359 0 0", "0.5 0.5 0.5 0.5", 2.24665, -3.059, 3.059, 15},
-      {"w1", "0.01 0 0.2707", "0.5 -0.5 -0.5 -0.5", 1.60979, -1.5708, 2.094, 15},
-      {"w2", "0.115975 0 0", "0.5 0.5 0.5 0.5", 0.35093, -3.059, 3.059, 15},
-  };
-  std::string body = "<body name=\"" + prefix + "arm_mount\" pos=\"" + mount_pos + "\" quat=\"" +
-                     mount_quat + "\">\n";
-  std::string close = "</body>\n";
-  std::string actuators;
-  for (const Link& link : links) {
-    const std::string name = prefix + link.joint;
-    body += "<body name=\"" + name + "_link\" pos=\"" + link.pos + "\" quat=\"" + link.quat +
-            "\"><joint name=\"" + name + "\" axis=\"0 0 1\" limited=\"true\" range=\"" +
-            std::to_string(link.lo) + " " + std::to_string(link.hi) +
-            "\" damping=\"0.7\" armature=\"0.01\"/><geom type=\"cylinder\" size=\"0.05 0.08\" "
-            "mass=\"" +
-            std::to_string(link.mass) + "\"/>\n";
-    close += "</body>\n";
-    actuators += "<motor name=\"" + name + "\" joint=\"" + name +
-                 "\" ctrllimited=\"true\" ctrlrange=\"" + std::to_string(-link.effort) + " " +
-                 std::to_string(link.effort) + "\"/>\n";
-  }
-  body += "<site name=\"" + prefix + "ee\" pos=\"0 0 0.11355\"/>\n";
-  return body + close + "<!--actuators " + actuators + "-->";
-}
-
-std::string TwoArmScene() {
-  std::string master = ArmXml("master_", "0.024645 0.219645 1.118588", "0.923879 0 0 0.382684");
-  std::string remote = ArmXml("remote_", "0.024645 -0.219645 1.118588", "0.923879 0 0 -0.382684");
-  auto split = [](std::string* xml) {
-    const std::size_t at = xml->find("<!--actuators ");
-    std::string actuators = xml->substr(at + 14, xml->size() - at - 14 - 3);
-    xml->resize(at);
-    return actuators;
-  };
-  const std::string master_actuators = split(&master);
-  const std::string remote_actuators = split(&remote);
-  return "<mujoco model=\"two_arms\"><compiler angle=\"radian\"/><option timestep=\"0.001\"/>"
-         "<default><geom contype=\"0\" conaffinity=\"0\"/></default><worldbody>" +
-         master + remote + "</worldbody><actuator>" + master_actuators + remote_actuators +
-         "</actuator></mujoco>";
-}
-
 struct Scene {
   Model model;
   std::string label;
 };
 
 Scene LoadScene() {
-  const std::filesystem::path composed =
-      std::filesystem::path(TELEASSIST_SOURCE_DIR) / "scenes" / "workcell_composed.xml";
-  if (std::filesystem::exists(composed)) return {Model::FromFile(composed), composed.string()};
-  return {Model::FromString(TwoArmScene(), "two_arms_inline.xml"), "inline two 7-DoF arms"};
+  const robot::ComposeOptions options = robot::ComposeOptions::Defaults(TELEASSIST_SOURCE_DIR);
+  return {Model::FromString(robot::ComposeWorkcell(options), "workcell_composed.xml"),
+          "composed workcell"};
 }
 
 // reset to a start pose away from the limits (BAXTER.md), both arms, with ctrl set to the
@@ -102,22 +45,22 @@ void StartPose(const mjModel* m, mjData* d, const Arm& master, const Arm& remote
   }
 }
 
-// gravity compensation of both arms from the quantities of the last step (one step of lag,
-// as a controller running at the simulation rate has)
+// gravity compensation of both arms from the current state's quantities
 inline void HoldAndStep(const mjModel* m, mjData* d, const Arm& master, const Arm& remote,
                         core::ArmState* a, core::ArmState* b) {
+  Step1(m, d);
   master.Read(m, d, a);
   remote.Read(m, d, b);
   master.WriteTorques(d, a->bias);
   remote.WriteTorques(d, b->bias);
-  Step(m, d, 1);
+  Step2(m, d);
 }
 
 void BM_BareStep(benchmark::State& state) {
   Scene scene = LoadScene();
   const mjModel* m = scene.model.get();
   Data data(scene.model);
-  const Arm master(m, "master_", "master_ee"), remote(m, "remote_", "remote_ee");
+  const Arm master(m, "master_", "master_ee"), remote(m, "remote_", "remote_tool_tip");
   StartPose(m, data.get(), master, remote);
   for (auto _ : state) {
     mj_step(m, data.get());
@@ -131,7 +74,7 @@ void BM_GravityCompensatedStep(benchmark::State& state) {
   Scene scene = LoadScene();
   const mjModel* m = scene.model.get();
   Data data(scene.model);
-  const Arm master(m, "master_", "master_ee"), remote(m, "remote_", "remote_ee");
+  const Arm master(m, "master_", "master_ee"), remote(m, "remote_", "remote_tool_tip");
   core::ArmState a, b;
   a.Resize(7);
   b.Resize(7);
@@ -144,24 +87,6 @@ void BM_GravityCompensatedStep(benchmark::State& state) {
   state.SetLabel(scene.label);
 }
 
-// the same with sim::Forward before reading (exact current-state quantities, twice the dynamics)
-void BM_GravityCompensatedStepWithForward(benchmark::State& state) {
-  Scene scene = LoadScene();
-  const mjModel* m = scene.model.get();
-  Data data(scene.model);
-  const Arm master(m, "master_", "master_ee"), remote(m, "remote_", "remote_ee");
-  core::ArmState a, b;
-  a.Resize(7);
-  b.Resize(7);
-  StartPose(m, data.get(), master, remote);
-  for (auto _ : state) {
-    Forward(m, data.get());
-    HoldAndStep(m, data.get(), master, remote, &a, &b);
-    if (data.get()->time > 2.0) StartPose(m, data.get(), master, remote);
-  }
-  state.SetItemsProcessed(state.iterations());
-}
-
 // both loops in one run, interleaved in blocks of 2 s from the start pose: their step rates and
 // the time ratio as counters
 void BM_HeldOverBareRatio(benchmark::State& state) {
@@ -169,7 +94,7 @@ void BM_HeldOverBareRatio(benchmark::State& state) {
   Scene scene = LoadScene();
   const mjModel* m = scene.model.get();
   Data bare(scene.model), held(scene.model);
-  const Arm master(m, "master_", "master_ee"), remote(m, "remote_", "remote_ee");
+  const Arm master(m, "master_", "master_ee"), remote(m, "remote_", "remote_tool_tip");
   core::ArmState a, b;
   a.Resize(7);
   b.Resize(7);
@@ -193,7 +118,6 @@ void BM_HeldOverBareRatio(benchmark::State& state) {
 
 BENCHMARK(BM_BareStep);
 BENCHMARK(BM_GravityCompensatedStep);
-BENCHMARK(BM_GravityCompensatedStepWithForward);
 BENCHMARK(BM_HeldOverBareRatio)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -12,6 +12,7 @@
 namespace teleassist {
 namespace {
 
+using ::testing::ContainsRegex;
 using ::testing::HasSubstr;
 
 struct ProgramRun {
@@ -77,7 +78,7 @@ TEST(SceneCli, ErrorsGiveTheMessageAndTheExitCode) {
   const std::filesystem::path dir = testing::MakeTempDir("scene_cli_errors");
   const ProgramRun malformed = Teleassist(dir, "scene check '" + Data("malformed_stage.xml") + "'");
   EXPECT_EQ(malformed.code, 65);
-  EXPECT_THAT(malformed.err, HasSubstr("error: " + Data("malformed_stage.xml") + ":line "));
+  EXPECT_THAT(malformed.err, ContainsRegex("error: .*malformed_stage.xml:[0-9]+: "));
   EXPECT_THAT(malformed.err, HasSubstr("malformed XML"));
 
   const ProgramRun mujoco_error =

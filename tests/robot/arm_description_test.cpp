@@ -12,6 +12,7 @@
 namespace teleassist::robot {
 namespace {
 
+using ::testing::ContainsRegex;
 using ::testing::HasSubstr;
 
 /// Round-off of a product of 8 rigid transforms (each exact to ~1e-16).
@@ -176,7 +177,7 @@ TEST(UrdfErrors, EachBrokenFileNamesTheFileThePlaceAndTheProblem) {
               HasSubstr("non_pd_inertia.urdf:link 'link2': inertia is not positive definite"));
   EXPECT_THAT(LoadError(Data("zero_mass.urdf")),
               HasSubstr("zero_mass.urdf:link 'link1': mass 0 is not positive"));
-  EXPECT_THAT(LoadError(Data("malformed.urdf")), HasSubstr("malformed.urdf:line "));
+  EXPECT_THAT(LoadError(Data("malformed.urdf")), ContainsRegex("malformed.urdf:[0-9]+: "));
   EXPECT_THAT(LoadError(Data("malformed.urdf")), HasSubstr("malformed XML: XML_ERROR_"));
 }
 

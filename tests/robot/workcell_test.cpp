@@ -20,6 +20,7 @@
 namespace teleassist::robot {
 namespace {
 
+using ::testing::ContainsRegex;
 using ::testing::HasSubstr;
 using tinyxml2::XMLDocument;
 using tinyxml2::XMLElement;
@@ -180,7 +181,9 @@ TEST(ComposeBaxter, InertialsSitesToolAndWeld) {
   // collision geoms collide, visual ones do not; no geom adds mass to a URDF link
   for (XMLElement* g : mjcf.All("geom")) {
     const std::string name = g->Attribute("name") != nullptr ? g->Attribute("name") : "";
-    if (name.find("_visual") != std::string::npos) EXPECT_STREQ(g->Attribute("contype"), "0");
+    if (name.find("_visual") != std::string::npos) {
+      EXPECT_STREQ(g->Attribute("contype"), "0");
+    }
     if (name.find("_collision") != std::string::npos) {
       EXPECT_STREQ(g->Attribute("contype"), "1");
       EXPECT_STREQ(g->Attribute("mass"), "0");
@@ -271,7 +274,7 @@ TEST(ComposeErrors, BadStagesAndInputsNameTheFile) {
               HasSubstr("degree_stage.xml:<compiler>: the stage must declare <compiler "
                         "angle=\"radian\">"));
   options.stage = Data("malformed_stage.xml");
-  EXPECT_THAT(ComposeError(options), HasSubstr("malformed_stage.xml:line "));
+  EXPECT_THAT(ComposeError(options), ContainsRegex("malformed_stage.xml:[0-9]+: "));
   EXPECT_THAT(ComposeError(options), HasSubstr("malformed XML"));
   options.stage = Data("empty_stage.xml");
   EXPECT_THAT(ComposeError(options),
@@ -320,7 +323,7 @@ TEST(ComposeStage, AssetFilesBecomeAbsoluteAndIncludesAreRefused) {
       <worldbody/></mujoco>)";
   }
   options.stage = dir / "include.xml";
-  EXPECT_THAT(ComposeError(options), HasSubstr("include.xml:line 1: <include> is not supported"));
+  EXPECT_THAT(ComposeError(options), HasSubstr("include.xml:1: <include> is not supported"));
 }
 
 TEST(ComposeStage, OutputIsDeterministic) {

@@ -1,0 +1,157 @@
+// Every Step() (and the LQT's re-plan) runs without touching the heap. This executable replaces
+// malloc & co. by forwarders to glibc's implementations that count calls while a flag is set, so
+// that Eigen's allocations (std::malloc), operator new and std containers are all caught.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstddef>
+#include <random>
+
+#include "synthetic_arm.hpp"
+#include "teleassist/control/double_integrator_lqr.hpp"
+#include "teleassist/control/finite_horizon_lqt.hpp"
+#include "teleassist/control/impedance_drive.hpp"
+#include "teleassist/control/operational_space_tracker.hpp"
+#include "teleassist/control/pose_regulator.hpp"
+
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* ptr, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+}
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+void Count() {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+}
+}  // namespace
+
+extern "C" {
+void* malloc(std::size_t size) noexcept {
+  Count();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) noexcept {
+  Count();
+  return __libc_calloc(count, size);
+}
+void* realloc(void* ptr, std::size_t size) noexcept {
+  Count();
+  return __libc_realloc(ptr, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
+  Count();
+  return __libc_memalign(alignment, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) noexcept {
+  Count();
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
+  Count();
+  *out = __libc_memalign(alignment, size);
+  return *out != nullptr ? 0 : ENOMEM;
+}
+}
+
+namespace teleassist::control {
+namespace {
+
+// Counts heap allocations made by f().
+template <typename F>
+long CountAllocations(F&& f) {
+  g_allocations = 0;
+  g_counting = true;
+  f();
+  g_counting = false;
+  return g_allocations.load();
+}
+
+TEST(NoAllocTest, TheCounterSeesEigenAndNew) {
+  // the test would pass vacuously if the counter missed allocations
+  EXPECT_GE(CountAllocations([] {
+              Eigen::MatrixXd X(50, 50);
+              X.setZero();
+            }),
+            1);
+  EXPECT_GE(CountAllocations([] {
+              int* volatile p = new int(3);
+              delete p;
+            }),
+            1);
+}
+
+TEST(NoAllocTest, OperationalSpaceTrackerStep) {
+  std::mt19937 rng(101);
+  const core::ArmState arm = synthetic::RandomArm(rng);
+  OperationalSpaceTracker tracker;
+  TrackerOutput out;
+  OperationalSpaceOptions options;
+  options.kp.setConstant(10.0);
+  options.kd.setConstant(2.0);
+  tracker.Reset(synthetic::WideLimits(7, 3.0), arm.q + Eigen::VectorXd::Constant(7, 0.1), options,
+                &out);
+  TrackerInput in;
+  in.arm = &arm;
+  in.a_d = synthetic::RandomMatrix(6, 1, rng);
+  in.X_ref = arm.X_WE;
+  Status status = Status::kOk;
+  EXPECT_EQ(CountAllocations([&] {
+              for (int i = 0; i < 10; ++i) status = tracker.Step(in, &out);
+            }),
+            0);
+  EXPECT_TRUE(IsUsable(status));
+}
+
+TEST(NoAllocTest, ImpedanceDriveStep) {
+  std::mt19937 rng(103);
+  const core::ArmState arm = synthetic::RandomArm(rng);
+  ImpedanceDrive drive;
+  ImpedanceOutput out;
+  drive.Reset(synthetic::WideLimits(), {}, &out);
+  ImpedanceInput in;
+  in.arm = &arm;
+  in.X_hand.p = arm.X_WE.p + Eigen::Vector3d(0.1, 0.0, 0.0);
+  Status status = Status::kOk;
+  EXPECT_EQ(CountAllocations([&] { status = drive.Step(in, &out); }), 0);
+  EXPECT_EQ(status, Status::kOk);
+}
+
+TEST(NoAllocTest, PoseRegulatorAndDoubleIntegratorLqr) {
+  PoseRegulator reg(0.01, 1e-3);
+  PoseRegulatorInput in;
+  in.Sigma = 1e-3 * Eigen::Matrix<double, 7, 7>::Identity();
+  in.X_WE.p = Eigen::Vector3d(0.1, 0.0, 0.0);
+  PoseRegulatorOutput out;
+  Status status = Status::kOk;
+  EXPECT_EQ(CountAllocations([&] { status = reg.Step(in, &out); }), 0);
+  EXPECT_EQ(status, Status::kOk);
+  DoubleIntegratorLqr lqr(6, 0.001, 1.0);
+  const Eigen::MatrixXd W = 100.0 * Eigen::MatrixXd::Identity(6, 6);
+  EXPECT_EQ(CountAllocations([&] { status = lqr.Update(W); }), 0);
+  EXPECT_EQ(status, Status::kOk);
+}
+
+TEST(NoAllocTest, FiniteHorizonLqtReplan) {
+  const int n = 6, T = 50;
+  FiniteHorizonLqt lqt(T, n, 0.01, 1e-2);
+  const Eigen::VectorXd mu = Eigen::VectorXd::Constant(n, 0.2);
+  const Eigen::MatrixXd Sigma = 1e-3 * Eigen::MatrixXd::Identity(n, n);
+  const Eigen::VectorXd x = Eigen::VectorXd::Zero(2 * n);
+  Eigen::VectorXd u(n);
+  EXPECT_EQ(CountAllocations([&] {
+              for (int t = 0; t < T; ++t) lqt.SetReference(t, mu, Sigma);
+              lqt.Solve();
+              lqt.Control(0, x, u);
+            }),
+            0);
+  EXPECT_GT(u.norm(), 0.0);
+}
+
+}  // namespace
+}  // namespace teleassist::control
