@@ -32,7 +32,7 @@
   <asset>
     <texture name="floor_tex" type="2d" builtin="checker" rgb1="0.32 0.34 0.36" rgb2="0.26 0.28 0.3"
              width="512" height="512"/>
-    <material name="floor_mat" texture="floor_tex" texrepeat="6 6" reflectance="0.05"/>
+    <material name="floor_mat" texture="floor_tex" texrepeat="6 6" reflectance="0"/>
     <material name="table_mat" rgba="0.55 0.42 0.3 1"/>
     <material name="steel" rgba="0.6 0.62 0.66 1"/>
     <material name="valve_mat" rgba="0.15 0.35 0.75 1"/>
