@@ -44,7 +44,7 @@ void RunHold(const HoldArgs& args) {
   }
   const experiments::HoldTrialResult r = experiments::RunHoldTrial(options);
   std::printf(
-      "hold trial: %ld steps, %.3f s simulated in %.3f s (%.0fx real time)\n"
+      "hold trial: %ld steps, %.3f s simulated in %.3f s (%.1fx real time)\n"
       "  master hand drift %.3g mm, remote tool-tip drift %.3g mm\n"
       "  peak torque %.0f%% of its limit, %ld saturated steps, %ld MuJoCo warnings\n"
       "  outputs in %s%s\n",
