@@ -11,6 +11,7 @@
 #include <string>
 
 #include "teleassist/gauss/gaussian.hpp"
+#include "teleassist/gauss/logsumexp.hpp"
 #include "teleassist/hsmm/task_frame.hpp"
 
 namespace teleassist::hsmm {
@@ -91,9 +92,13 @@ struct ForwardBackward {
   double log_likelihood = 0.0;
 };
 
-/// Rescaled Baum–Welch E-step of one sequence.
-void RunForwardBackward(const Eigen::MatrixXd& log_b, const Eigen::VectorXd& initial,
-                        const Eigen::MatrixXd& A, ForwardBackward* out) {
+/// Baum–Welch E-step of one sequence with per-step rescaling by the largest log-emission of a
+/// reachable state (fast: K exponentials per sample). Returns false, leaving `out` unspecified,
+/// when a scaled normaliser falls below kMinScaledNormaliser: the belief then sits in states that
+/// explain the sample far worse than a barely reachable one, and only the log-domain pass is exact.
+bool RunForwardBackwardScaled(const Eigen::MatrixXd& log_b, const Eigen::VectorXd& initial,
+                              const Eigen::MatrixXd& A, ForwardBackward* out) {
+  constexpr double kMinScaledNormaliser = 1e-250;  // far above the denormal range (1e-308)
   const int K = static_cast<int>(log_b.rows()), T = static_cast<int>(log_b.cols());
   Eigen::MatrixXd alpha(K, T), b(K, T);
   Eigen::VectorXd c(T), pred(K);
@@ -104,21 +109,16 @@ void RunForwardBackward(const Eigen::MatrixXd& log_b, const Eigen::VectorXd& ini
     } else {
       pred.noalias() = A.transpose() * alpha.col(t - 1);
     }
-    // rescale by the largest log-emission of a reachable state, so nothing underflows to zero
     double m = kNegInf;
     for (int i = 0; i < K; ++i) {
       if (pred(i) > 0.0) m = std::max(m, log_b(i, t));
     }
+    if (!std::isfinite(m)) return false;
     // unreachable states get 0 (their emission may exceed the scale and would overflow)
     for (int i = 0; i < K; ++i) b(i, t) = pred(i) > 0.0 ? std::exp(log_b(i, t) - m) : 0.0;
     alpha.col(t) = pred.cwiseProduct(b.col(t));
     c(t) = alpha.col(t).sum();
-    if (!(c(t) > 0.0)) {
-      throw std::runtime_error(
-          "LearnTpHsmm(): the data have zero likelihood under the model at "
-          "sample " +
-          std::to_string(t + 1));
-    }
+    if (!(c(t) > kMinScaledNormaliser)) return false;
     alpha.col(t) /= c(t);
     out->log_likelihood += m + std::log(c(t));
   }
@@ -133,6 +133,54 @@ void RunForwardBackward(const Eigen::MatrixXd& log_b, const Eigen::VectorXd& ini
     out->xi_sum.noalias() += (alpha.col(t) * w.transpose()).cwiseProduct(A);
   }
   out->gamma = alpha.cwiseProduct(beta);
+  for (int t = 0; t < T; ++t) out->gamma.col(t) /= out->gamma.col(t).sum();
+  return out->gamma.allFinite() && out->xi_sum.allFinite();
+}
+
+/// Baum–Welch E-step of one sequence, in the log domain (K² exponentials per sample). Needed on
+/// real 14-D data: when the state the belief is in explains a sample ~700 nats worse than a state
+/// the belief barely reaches, every rescaled term underflows at once (seen with k-means, K = 7,
+/// valve).
+void RunForwardBackwardLog(const Eigen::MatrixXd& log_b, const Eigen::VectorXd& initial,
+                           const Eigen::MatrixXd& A, ForwardBackward* out) {
+  const int K = static_cast<int>(log_b.rows()), T = static_cast<int>(log_b.cols());
+  const auto safe_log = [](double x) { return x > 0.0 ? std::log(x) : kNegInf; };
+  const Eigen::MatrixXd log_A = A.unaryExpr(safe_log);
+  Eigen::MatrixXd log_alpha(K, T), log_beta(K, T);
+  Eigen::VectorXd terms(K);
+  // forward: log α_t(j) = log b_j(t) + logsumexp_i (log α_{t−1}(i) + log a_ij)
+  for (int j = 0; j < K; ++j) log_alpha(j, 0) = safe_log(initial(j)) + log_b(j, 0);
+  for (int t = 1; t < T; ++t) {
+    for (int j = 0; j < K; ++j) {
+      terms = log_alpha.col(t - 1) + log_A.col(j);
+      log_alpha(j, t) = gauss::LogSumExp(terms) + log_b(j, t);
+    }
+  }
+  out->log_likelihood = gauss::LogSumExp(log_alpha.col(T - 1));
+  if (!std::isfinite(out->log_likelihood)) {
+    int t = 0;
+    while (t < T && std::isfinite(gauss::LogSumExp(log_alpha.col(t)))) ++t;
+    throw std::runtime_error(
+        "LearnTpHsmm(): the data have zero likelihood under the model at sample " +
+        std::to_string(t + 1));
+  }
+  // backward: log β_t(i) = logsumexp_j (log a_ij + log b_j(t+1) + log β_{t+1}(j))
+  log_beta.col(T - 1).setZero();
+  out->xi_sum.setZero(K, K);
+  for (int t = T - 2; t >= 0; --t) {
+    const Eigen::VectorXd next = log_b.col(t + 1) + log_beta.col(t + 1);
+    for (int i = 0; i < K; ++i) {
+      terms = log_A.row(i).transpose() + next;
+      log_beta(i, t) = gauss::LogSumExp(terms);
+      // ξ_t(i, j) = α_t(i) a_ij b_j(t+1) β_{t+1}(j) / P(ξ)
+      for (int j = 0; j < K; ++j) {
+        const double log_xi = log_alpha(i, t) + terms(j) - out->log_likelihood;
+        if (log_xi > kNegInf) out->xi_sum(i, j) += std::exp(log_xi);
+      }
+    }
+  }
+  out->gamma = (log_alpha + log_beta).array() - out->log_likelihood;
+  out->gamma = out->gamma.array().exp();
   for (int t = 0; t < T; ++t) out->gamma.col(t) /= out->gamma.col(t).sum();
 }
 
@@ -445,7 +493,9 @@ TpHsmm LearnTpHsmm(const std::vector<Demonstration>& demos, const LearnOptions& 
     gamma_first.setZero();
     for (int d = 0; d < M; ++d) {
       const Eigen::MatrixXd log_b = TpLogEmission(model, local[d]);
-      RunForwardBackward(log_b, initial, A, &fb);
+      if (!RunForwardBackwardScaled(log_b, initial, A, &fb)) {
+        RunForwardBackwardLog(log_b, initial, A, &fb);
+      }
       ll += fb.log_likelihood;
       gamma.middleCols(offset[d], demos[d].size()) = fb.gamma;
       xi_sum += fb.xi_sum;

@@ -123,3 +123,25 @@ TEST(ValveTest, LearnsAndPlansToEachDemonstrationsEnd) {
 
 }  // namespace
 }  // namespace teleassist::hsmm
+
+namespace teleassist::hsmm {
+namespace {
+
+// k-means initialisation on the valve data (the paper's choice) puts the first samples in a state
+// whose emission is ~700 nats below a barely reachable one: a per-step rescaled E-step underflows
+// there, so the learner must fall back to the log domain and still converge.
+TEST(ValveTest, KMeansInitialisationConvergesToo) {
+  TELEASSIST_REQUIRE_VALVE_DATA();
+  LearnOptions options;
+  options.num_states = 7;
+  options.init = InitMethod::kKMeans;
+  LearnReport report;
+  const TpHsmm model = LearnTpHsmm(LoadValveDemos(), options, &report);
+  ASSERT_GE(report.log_likelihood.size(), 2u);
+  for (double ll : report.log_likelihood) ASSERT_TRUE(std::isfinite(ll));
+  EXPECT_GT(report.log_likelihood.back(), report.log_likelihood.front());
+  EXPECT_EQ(model.ParameterCount(), 1736);
+}
+
+}  // namespace
+}  // namespace teleassist::hsmm
