@@ -25,7 +25,9 @@ struct LearnArgs {
   std::vector<std::string> demos;
   std::string frames;
   int states = 0;
-  std::string init = "kmeans";
+  // k-bins by default: on the valve data k-means (the paper's choice) leaves a state that no
+  // demonstration visits and ends with a lower log-likelihood (docs/FORMATS.md, learning)
+  std::string init = "kbins";
   unsigned seed = 0;
   int max_iter = 100;
   double tol = 1e-6;
@@ -157,7 +159,8 @@ const CommandRegistrar kLearn("learn", [](CLI::App& program) {
   cmd->add_option("--states", args->states, "Number of states K")
       ->required()
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--init", args->init, "Initialisation: kmeans or kbins")
+  cmd->add_option("--init", args->init,
+                  "Initialisation: kbins (time-based, default) or kmeans (seeded k-means++)")
       ->check(CLI::IsMember({"kmeans", "kbins"}))
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "Seed of k-means++")->capture_default_str();

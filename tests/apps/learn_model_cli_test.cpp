@@ -83,7 +83,7 @@ class CliTest : public ::testing::Test {
     dir_ = new fs::path(teleassist::testing::MakeTempDir("cli"));
     learn_ = new RunResult(
         RunCli({"learn", "--demos", ReachDir().string(), "--states", std::to_string(kReachStates),
-                "--seed", "3", "--out", (*dir_ / "model.json").string()}));
+                "--init", "kmeans", "--seed", "3", "--out", (*dir_ / "model.json").string()}));
   }
   static void TearDownTestSuite() {
     delete learn_;
@@ -136,8 +136,8 @@ TEST_F(CliTest, InspectPrintsTheSummary) {
 TEST_F(CliTest, LearnIsDeterministic) {
   ASSERT_EQ(learn_->code, 0) << learn_->err;
   const fs::path again = *dir_ / "again.json";
-  const RunResult r = RunCli({"learn", "--demos", ReachDir().string(), "--states", "3", "--seed",
-                              "3", "--quiet", "--out", again.string()});
+  const RunResult r = RunCli({"learn", "--demos", ReachDir().string(), "--states", "3", "--init",
+                              "kmeans", "--seed", "3", "--quiet", "--out", again.string()});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err, "");  // --quiet
   EXPECT_EQ(core::ReadFile(again), core::ReadFile(ModelPath()));
