@@ -26,8 +26,8 @@ AtomicFile::AtomicFile(std::filesystem::path target, bool binary)
   if (binary) mode |= std::ios::binary;
   out_.open(temporary_, mode);
   if (!out_) {
-    throw IoError(target_.string(), std::string("cannot create output file (") +
-                                        std::strerror(errno) + ")");
+    throw IoError(target_.string(),
+                  std::string("cannot create output file (") + std::strerror(errno) + ")");
   }
 }
 
@@ -52,7 +52,8 @@ void AtomicFile::Commit() {
   std::filesystem::rename(temporary_, target_, ec);
   if (ec) {
     std::filesystem::remove(temporary_, ec);
-    throw IoError(target_.string(), "cannot rename the finished output into place: " + ec.message());
+    throw IoError(target_.string(),
+                  "cannot rename the finished output into place: " + ec.message());
   }
   committed_ = true;
 }
@@ -70,7 +71,8 @@ std::string ReadFile(const std::filesystem::path& path) {
     throw MissingInputError(path.string(), "is a folder, expected a file");
   }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw MissingInputError(path.string(), std::string("cannot open: ") + std::strerror(errno));
+  if (!in)
+    throw MissingInputError(path.string(), std::string("cannot open: ") + std::strerror(errno));
   std::ostringstream buffer;
   buffer << in.rdbuf();
   return buffer.str();

@@ -110,7 +110,8 @@ int ConfigNode::AsInt() const {
   int value = 0;
   const char* end = s.data() + s.size();
   std::from_chars_result r = std::from_chars(s.data(), end, value);
-  if (s.empty() || r.ec != std::errc() || r.ptr != end) Fail("expected an integer, got '" + s + "'");
+  if (s.empty() || r.ec != std::errc() || r.ptr != end)
+    Fail("expected an integer, got '" + s + "'");
   return value;
 }
 
@@ -134,7 +135,8 @@ Eigen::VectorXd ConfigNode::AsVector(int size) const {
     Fail("expected " + std::to_string(size) + " numbers, got " + std::to_string(elements.size()));
   }
   Eigen::VectorXd v(static_cast<Eigen::Index>(elements.size()));
-  for (size_t i = 0; i < elements.size(); ++i) v(static_cast<Eigen::Index>(i)) = elements[i].AsDouble();
+  for (size_t i = 0; i < elements.size(); ++i)
+    v(static_cast<Eigen::Index>(i)) = elements[i].AsDouble();
   return v;
 }
 
@@ -157,7 +159,8 @@ std::string ConfigNode::GetString(const std::string& key, const std::string& fal
 Eigen::VectorXd ConfigNode::GetVector(const std::string& key, int size) const {
   return Child(key).AsVector(size);
 }
-Eigen::VectorXd ConfigNode::GetVector(const std::string& key, const Eigen::VectorXd& fallback) const {
+Eigen::VectorXd ConfigNode::GetVector(const std::string& key,
+                                      const Eigen::VectorXd& fallback) const {
   return Has(key) ? Child(key).AsVector(static_cast<int>(fallback.size())) : fallback;
 }
 

@@ -44,7 +44,9 @@ TEST(ConfigTest, ReadsTypedValuesAndDefaults) {
 
 TEST(ConfigTest, UnknownKeyNamesLineColumnAndAlternatives) {
   const ConfigNode root = ConfigNode::Parse("delay_s: 1\ndealy_s: 2\n", "sweep.yaml");
-  EXPECT_EQ(MessageOf([&] { root.ExpectKeys({"delay_s", "jitter_s"}); }),
+  EXPECT_EQ(MessageOf([&] {
+              root.ExpectKeys({"delay_s", "jitter_s"});
+            }),
             "sweep.yaml:2:1: unknown key 'dealy_s' (expected one of: delay_s, jitter_s)");
   const ConfigNode nested = ConfigNode::Parse(kText, "trial.yaml").Child("workcell");
   EXPECT_EQ(MessageOf([&] { nested.ExpectKeys({"valve_angle"}); }),

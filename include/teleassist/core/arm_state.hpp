@@ -19,17 +19,17 @@ struct ArmLimits {
 
 /// One arm's state at one instant. All quantities in the world frame W unless named otherwise.
 struct ArmState {
-  double time = 0.0;      ///< simulation time (s)
-  Eigen::VectorXd q;      ///< joint positions (rad), n
-  Eigen::VectorXd qd;     ///< joint velocities (rad/s), n
-  Pose X_WE;              ///< end-effector (tool site) pose in W
+  double time = 0.0;   ///< simulation time (s)
+  Eigen::VectorXd q;   ///< joint positions (rad), n
+  Eigen::VectorXd qd;  ///< joint velocities (rad/s), n
+  Pose X_WE;           ///< end-effector (tool site) pose in W
   /// End-effector twist in W: rows 0..2 linear velocity (m/s), rows 3..5 angular velocity (rad/s).
   Eigen::Matrix<double, 6, 1> V_WE = Eigen::Matrix<double, 6, 1>::Zero();
-  Eigen::MatrixXd J;      ///< 6×n site Jacobian: rows 0..2 translational, rows 3..5 rotational
+  Eigen::MatrixXd J;  ///< 6×n site Jacobian: rows 0..2 translational, rows 3..5 rotational
   /// J̇·q̇ (6): the velocity-product acceleration of the site, so that a = J q̈ + J̇q̇.
   Eigen::Matrix<double, 6, 1> Jdot_qd = Eigen::Matrix<double, 6, 1>::Zero();
-  Eigen::MatrixXd M;      ///< n×n joint-space mass matrix (including armature)
-  Eigen::VectorXd bias;   ///< n bias forces: gravity + Coriolis + centrifugal (MuJoCo qfrc_bias)
+  Eigen::MatrixXd M;     ///< n×n joint-space mass matrix (including armature)
+  Eigen::VectorXd bias;  ///< n bias forces: gravity + Coriolis + centrifugal (MuJoCo qfrc_bias)
 
   /// Sizes every member for an n-joint arm (zeros), so that Step() code never allocates.
   void Resize(int n) {

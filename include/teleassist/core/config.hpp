@@ -21,7 +21,8 @@ namespace teleassist::core {
 
 class ConfigNode {
  public:
-  /// @throws MissingInputError when the file cannot be read; ConfigError (file:line:col) on bad YAML.
+  /// @throws MissingInputError when the file cannot be read; ConfigError (file:line:col) on bad
+  /// YAML.
   static ConfigNode LoadFile(const std::filesystem::path& path);
   /// Same from text; `file` is used in messages.
   static ConfigNode Parse(const std::string& text, const std::string& file);

@@ -19,27 +19,27 @@ struct TrainingInfo {
   double log_likelihood = 0.0;          ///< final total log-likelihood of the training data
   double reg_absolute = 0.0;            ///< λ of the absolute covariance regularisation λI
   double reg_relative = 0.0;            ///< factor of the per-dimension data variance added
-  bool phase_input = false;             ///< the input is a phase variable s ∈ [0, 1] (virtual fixtures)
+  bool phase_input = false;  ///< the input is a phase variable s ∈ [0, 1] (virtual fixtures)
 };
 
 /// Parameters θ_h of a TP-HSMM with K states, P frames and D dimensions.
 ///
 /// Layout of an observation ξ (D = D_in + D_out): the first `input_dim` entries are the input part
-/// (the operator's global pose, 7 = x y z qw qx qy qz, or a phase variable), the remaining entries the
-/// output part (the same pose as seen from a task frame, Eq. 1).
+/// (the operator's global pose, 7 = x y z qw qx qy qz, or a phase variable), the remaining entries
+/// the output part (the same pose as seen from a task frame, Eq. 1).
 struct TpHsmm {
-  int num_states = 0;  ///< K
-  int num_frames = 0;  ///< P
-  int dim = 0;         ///< D
-  int input_dim = 0;   ///< D_in, the leading entries that GMR conditions on
+  int num_states = 0;                       ///< K
+  int num_frames = 0;                       ///< P
+  int dim = 0;                              ///< D
+  int input_dim = 0;                        ///< D_in, the leading entries that GMR conditions on
   std::vector<std::string> variable_names;  ///< D names, e.g. x, y, z, qw, ..., ox, oy, ...
 
   /// mu[j][i]: mean of state i in frame j (D), sigma[j][i]: its covariance (D×D, symmetric PD).
   std::vector<std::vector<Eigen::VectorXd>> mu;
   std::vector<std::vector<Eigen::MatrixXd>> sigma;
 
-  Eigen::VectorXd initial;     ///< Π_i, initial state distribution (K, sums to 1)
-  Eigen::VectorXd mixing;      ///< π_i, mixture weights used by GMR (Eq. 7) (K, sums to 1)
+  Eigen::VectorXd initial;  ///< Π_i, initial state distribution (K, sums to 1)
+  Eigen::VectorXd mixing;   ///< π_i, mixture weights used by GMR (Eq. 7) (K, sums to 1)
   /// a_ij of the HSMM (K×K): zero diagonal (self-transitions live in the duration model); every row
   /// sums to 1, except that a final state with no successor has an all-zero row.
   Eigen::MatrixXd transition;
