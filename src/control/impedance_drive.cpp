@@ -4,6 +4,7 @@
 #include <string>
 
 #include "checks.hpp"
+#include "teleassist/control/saturation.hpp"
 
 namespace teleassist::control {
 namespace {
@@ -64,17 +65,7 @@ Status ImpedanceDrive::Step(const ImpedanceInput& input, ImpedanceOutput* output
   // τ = Jᵀ F − d_q q̇ + bias
   output->tau = arm->bias - options_.joint_damping * arm->qd;
   output->tau.noalias() += arm->J.transpose() * output->F;
-  int saturated = 0;
-  for (int i = 0; i < n_; ++i) {
-    const double limit = tau_max_(i);
-    if (output->tau(i) > limit) {
-      output->tau(i) = limit;
-      ++saturated;
-    } else if (output->tau(i) < -limit) {
-      output->tau(i) = -limit;
-      ++saturated;
-    }
-  }
+  const int saturated = ClampTorques(tau_max_, output->tau);
   output->saturated_joints = saturated;
   if (saturated > 0) ++saturated_ticks_;
   output->saturated_ticks = saturated_ticks_;

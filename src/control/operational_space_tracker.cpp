@@ -5,6 +5,7 @@
 #include <string>
 
 #include "checks.hpp"
+#include "teleassist/control/saturation.hpp"
 
 namespace teleassist::control {
 namespace {
@@ -156,17 +157,7 @@ Status OperationalSpaceTracker::Step(const TrackerInput& input, TrackerOutput* o
     return Status::kNotFinite;
   }
   // torque limits, counted
-  int saturated = 0;
-  for (int i = 0; i < n_; ++i) {
-    const double limit = limits_.tau_max(i);
-    if (output->tau(i) > limit) {
-      output->tau(i) = limit;
-      ++saturated;
-    } else if (output->tau(i) < -limit) {
-      output->tau(i) = -limit;
-      ++saturated;
-    }
-  }
+  const int saturated = ClampTorques(limits_.tau_max, output->tau);
   output->saturated_joints = saturated;
   if (saturated > 0) ++saturated_ticks_;
   output->saturated_ticks = saturated_ticks_;

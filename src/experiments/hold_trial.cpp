@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "teleassist/control/saturation.hpp"
 #include "teleassist/core/atomic_file.hpp"
 #include "teleassist/core/csv.hpp"
 #include "teleassist/core/error.hpp"
@@ -42,18 +43,14 @@ void CheckStartPose(const std::string& name, const Eigen::VectorXd& q0, const si
   }
 }
 
-// gravity compensation: the arm's share of qfrc_bias, clamped to the torque limits
+// gravity compensation: the arm's share of qfrc_bias, clamped to the torque limits;
 // returns true when a torque had to be clamped
 bool HoldTorques(const mjData* d, const sim::Arm& arm, Eigen::VectorXd* tau, double* max_fraction) {
-  bool saturated = false;
   for (int i = 0; i < arm.dof(); ++i) {
-    const double limit = arm.limits().tau_max(i);
-    const double wanted = d->qfrc_bias[arm.dof_ids()[i]];
-    *max_fraction = std::max(*max_fraction, std::abs(wanted) / limit);
-    if (std::abs(wanted) > limit) saturated = true;
-    (*tau)(i) = std::clamp(wanted, -limit, limit);
+    (*tau)(i) = d->qfrc_bias[arm.dof_ids()[i]];
+    *max_fraction = std::max(*max_fraction, std::abs((*tau)(i)) / arm.limits().tau_max(i));
   }
-  return saturated;
+  return control::ClampTorques(arm.limits().tau_max, *tau) > 0;
 }
 
 }  // namespace
