@@ -194,17 +194,22 @@ void CheckStage(XMLElement* mujoco, const std::filesystem::path& stage_path) {
   });
 }
 
+// moves a stage body to the given position and/or orientation, keeping what is not given
+void PlaceBody(XMLElement* worldbody, const char* name,
+               const std::optional<Eigen::Vector3d>& position,
+               const std::optional<Eigen::Vector4d>& orientation, const std::string& file) {
+  if (!position && !orientation) return;
+  XMLElement* body = RequireBody(worldbody, name, file, "the workcell options place it");
+  const Eigen::Isometry3d X = ReadPose(body, file);
+  const Eigen::Vector3d p = position.value_or(X.translation());
+  const Eigen::Quaterniond q =
+      orientation ? ToQuaternion(*orientation) : Eigen::Quaterniond(X.linear());
+  SetPose(body, p, q);
+}
+
 void ApplyWorkcellOptions(XMLElement* worldbody, const WorkcellOptions& options,
                           const std::string& file) {
-  if (options.valve_position || options.valve_orientation) {
-    XMLElement* base = RequireBody(worldbody, "valve_base", file, "the workcell options place it");
-    const Eigen::Isometry3d X = ReadPose(base, file);
-    const Eigen::Vector3d p = options.valve_position.value_or(X.translation());
-    const Eigen::Quaterniond q = options.valve_orientation
-                                     ? ToQuaternion(*options.valve_orientation)
-                                     : Eigen::Quaterniond(X.linear());
-    SetPose(base, p, q);
-  }
+  PlaceBody(worldbody, "valve_base", options.valve_position, options.valve_orientation, file);
   if (options.valve_angle) {
     XMLElement* hinge = FindNamed(worldbody, "joint", "valve_hinge");
     if (hinge == nullptr) {
@@ -225,15 +230,7 @@ void ApplyWorkcellOptions(XMLElement* worldbody, const WorkcellOptions& options,
     SetPose(valve, X_new);
     hinge->SetAttribute("ref", Num(*options.valve_angle).c_str());
   }
-  if (options.target_position || options.target_orientation) {
-    XMLElement* target = RequireBody(worldbody, "target", file, "the workcell options place it");
-    const Eigen::Isometry3d X = ReadPose(target, file);
-    const Eigen::Vector3d p = options.target_position.value_or(X.translation());
-    const Eigen::Quaterniond q = options.target_orientation
-                                     ? ToQuaternion(*options.target_orientation)
-                                     : Eigen::Quaterniond(X.linear());
-    SetPose(target, p, q);
-  }
+  PlaceBody(worldbody, "target", options.target_position, options.target_orientation, file);
 }
 
 // ---------------------------------------------------------------------------------------------
