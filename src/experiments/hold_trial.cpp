@@ -53,6 +53,11 @@ bool HoldTorques(const mjData* d, const sim::Arm& arm, Eigen::VectorXd* tau, dou
   return control::ClampTorques(arm.limits().tau_max, *tau) > 0;
 }
 
+// hand position in the world (site_xpos: current after sim::Forward or sim::Step1)
+Eigen::Vector3d SitePosition(const mjData* d, const sim::Arm& arm) {
+  return Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * arm.site_id());
+}
+
 }  // namespace
 
 HoldTrialOptions HoldTrialOptions::Defaults(const std::filesystem::path& source_dir) {
@@ -92,8 +97,8 @@ HoldTrialResult RunHoldTrial(const HoldTrialOptions& options) {
   master.SetPositions(m, d, options.master_q0);
   remote.SetPositions(m, d, options.remote_q0);
   sim::Forward(m, d);
-  const Eigen::Vector3d master_start = sim::SitePose(d, master.site_id()).p;
-  const Eigen::Vector3d remote_start = sim::SitePose(d, remote.site_id()).p;
+  const Eigen::Vector3d master_start = SitePosition(d, master);
+  const Eigen::Vector3d remote_start = SitePosition(d, remote);
 
   const double dt = m->opt.timestep;
   const long steps = std::lround(options.duration_s / dt);
@@ -114,8 +119,8 @@ HoldTrialResult RunHoldTrial(const HoldTrialOptions& options) {
     row(0) = d->time;
     for (int i = 0; i < 7; ++i) row(1 + i) = d->qpos[master.qpos_ids()[i]];
     for (int i = 0; i < 7; ++i) row(8 + i) = d->qpos[remote.qpos_ids()[i]];
-    row.segment<3>(15) = sim::SitePose(d, master.site_id()).p;
-    row.segment<3>(18) = sim::SitePose(d, remote.site_id()).p;
+    row.segment<3>(15) = SitePosition(d, master);
+    row.segment<3>(18) = SitePosition(d, remote);
     core::WriteCsvRow(state_file.stream(), row);
   };
 
@@ -145,10 +150,10 @@ HoldTrialResult RunHoldTrial(const HoldTrialOptions& options) {
       renderer->Render(d, &frame);
       video->AddFrame(frame);
     }
-    result.master_drift_m = std::max(result.master_drift_m,
-                                     (sim::SitePose(d, master.site_id()).p - master_start).norm());
-    result.remote_drift_m = std::max(result.remote_drift_m,
-                                     (sim::SitePose(d, remote.site_id()).p - remote_start).norm());
+    result.master_drift_m =
+        std::max(result.master_drift_m, (SitePosition(d, master) - master_start).norm());
+    result.remote_drift_m =
+        std::max(result.remote_drift_m, (SitePosition(d, remote) - remote_start).norm());
     if (k == steps) break;
     bool saturated = HoldTorques(d, master, &tau_master, &result.max_torque_fraction);
     saturated = HoldTorques(d, remote, &tau_remote, &result.max_torque_fraction) || saturated;
