@@ -51,6 +51,13 @@ foreach(module IN LISTS TELEASSIST_MODULES)
     add_subdirectory(src/${module})
   endif()
 endforeach()
+# every module library that exists, for the program and the command-line tests that link them all
+set(TELEASSIST_MODULE_TARGETS)
+foreach(module IN LISTS TELEASSIST_MODULES)
+  if(TARGET teleassist_${module})
+    list(APPEND TELEASSIST_MODULE_TARGETS teleassist::${module})
+  endif()
+endforeach()
 add_subdirectory(src/apps)
 
 if(TELEASSIST_BUILD_TESTS)
