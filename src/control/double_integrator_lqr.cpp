@@ -64,15 +64,15 @@ void DoubleIntegratorLqr::Reset(int dim, double dt, double r) {
   eig_ = Eigen::SelfAdjointEigenSolver<MatrixN>(dim);
 }
 
-Status DoubleIntegratorLqr::Update(const Eigen::Ref<const Eigen::MatrixXd>& W) {
-  if (dim_ == 0) return Status::kNotReset;
+core::Status DoubleIntegratorLqr::Update(const Eigen::Ref<const Eigen::MatrixXd>& W) {
+  if (dim_ == 0) return core::Status::kNotReset;
   if (W.rows() != dim_ || W.cols() != dim_) {
     K_.setZero();
-    return Status::kSizeMismatch;
+    return core::Status::kSizeMismatch;
   }
   if (!W.allFinite()) {
     K_.setZero();
-    return Status::kNotFinite;
+    return core::Status::kNotFinite;
   }
   // decouple: W = U diag(w) Uᵀ (the double integrator is the same on every axis)
   W_ = W;
@@ -81,7 +81,7 @@ Status DoubleIntegratorLqr::Update(const Eigen::Ref<const Eigen::MatrixXd>& W) {
   const double scale = w.cwiseAbs().maxCoeff();
   if (eig_.info() != Eigen::Success || w.minCoeff() < -1e-12 * scale) {
     K_.setZero();
-    return Status::kNotPositiveDefinite;
+    return core::Status::kNotPositiveDefinite;
   }
   for (int i = 0; i < dim_; ++i) {
     const Eigen::Vector2d k = ScalarGain(std::max(w(i), 0.0) / r_, dt_);
@@ -94,7 +94,7 @@ Status DoubleIntegratorLqr::Update(const Eigen::Ref<const Eigen::MatrixXd>& W) {
   K_.leftCols(dim_).noalias() = tmp_ * U.transpose();
   tmp_.noalias() = U * kv_.asDiagonal();
   K_.rightCols(dim_).noalias() = tmp_ * U.transpose();
-  return Status::kOk;
+  return core::Status::kOk;
 }
 
 }  // namespace teleassist::control

@@ -44,19 +44,19 @@ void ImpedanceDrive::Reset(const core::ArmLimits& limits, const ImpedanceOptions
   }
 }
 
-Status ImpedanceDrive::Step(const ImpedanceInput& input, ImpedanceOutput* output) {
-  if (n_ == 0) return Status::kNotReset;
+core::Status ImpedanceDrive::Step(const ImpedanceInput& input, ImpedanceOutput* output) {
+  if (n_ == 0) return core::Status::kNotReset;
   const core::ArmState* arm = input.arm;
   if (arm == nullptr || output->tau.size() != n_ || arm->qd.size() != n_ || arm->J.rows() != 6 ||
       arm->J.cols() != n_ || arm->bias.size() != n_) {
     if (output->tau.size() == n_) ZeroOutput(output);
-    return Status::kSizeMismatch;
+    return core::Status::kSizeMismatch;
   }
   if (!arm->qd.allFinite() || !arm->J.allFinite() || !arm->bias.allFinite() ||
       !arm->V_WE.allFinite() || !arm->X_WE.p.allFinite() || !arm->X_WE.q.allFinite() ||
       !input.X_hand.p.allFinite() || !input.X_hand.q.allFinite() || !input.V_hand.allFinite()) {
     ZeroOutput(output);
-    return Status::kNotFinite;
+    return core::Status::kNotFinite;
   }
   // F = K ⊙ PoseError(X_hand, X) + D ⊙ (V_hand − V)
   output->error = PoseError(input.X_hand, arm->X_WE);
@@ -69,7 +69,7 @@ Status ImpedanceDrive::Step(const ImpedanceInput& input, ImpedanceOutput* output
   output->saturated_joints = saturated;
   if (saturated > 0) ++saturated_ticks_;
   output->saturated_ticks = saturated_ticks_;
-  return saturated > 0 ? Status::kSaturated : Status::kOk;
+  return saturated > 0 ? core::Status::kSaturated : core::Status::kOk;
 }
 
 }  // namespace teleassist::control

@@ -83,24 +83,24 @@ void OperationalSpaceTracker::Reset(const core::ArmLimits& limits,
   }
 }
 
-Status OperationalSpaceTracker::Step(const TrackerInput& input, TrackerOutput* output) {
-  if (n_ == 0) return Status::kNotReset;
+core::Status OperationalSpaceTracker::Step(const TrackerInput& input, TrackerOutput* output) {
+  if (n_ == 0) return core::Status::kNotReset;
   if (input.arm == nullptr || output->tau.size() != n_ || !StateSizesMatch(*input.arm, n_)) {
     if (output->tau.size() == n_) ZeroOutput(output);
-    return Status::kSizeMismatch;
+    return core::Status::kSizeMismatch;
   }
   const core::ArmState& arm = *input.arm;
   if (!StateFinite(arm) || !input.a_d.allFinite() || !input.V_ref.allFinite() ||
       !input.X_ref.p.allFinite() || !input.X_ref.q.allFinite()) {
     ZeroOutput(output);
-    return Status::kNotFinite;
+    return core::Status::kNotFinite;
   }
 
   // M = L D Lᵀ; M⁻¹ Jᵀ (n×6)
   ldlt_.compute(arm.M);
   if (ldlt_.info() != Eigen::Success || !(ldlt_.vectorD().minCoeff() > 0.0)) {
     ZeroOutput(output);
-    return Status::kNotPositiveDefinite;
+    return core::Status::kNotPositiveDefinite;
   }
   MinvJt_ = ldlt_.solve(arm.J.transpose());
 
@@ -154,14 +154,14 @@ Status OperationalSpaceTracker::Step(const TrackerInput& input, TrackerOutput* o
 
   if (!output->tau.allFinite()) {
     ZeroOutput(output);
-    return Status::kNotFinite;
+    return core::Status::kNotFinite;
   }
   // torque limits, counted
   const int saturated = ClampTorques(limits_.tau_max, output->tau);
   output->saturated_joints = saturated;
   if (saturated > 0) ++saturated_ticks_;
   output->saturated_ticks = saturated_ticks_;
-  return saturated > 0 ? Status::kSaturated : Status::kOk;
+  return saturated > 0 ? core::Status::kSaturated : core::Status::kOk;
 }
 
 }  // namespace teleassist::control

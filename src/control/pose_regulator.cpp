@@ -13,15 +13,15 @@ void PoseRegulator::Reset(double dt, double r) {
   reset_ = true;
 }
 
-Status PoseRegulator::Step(const PoseRegulatorInput& input, PoseRegulatorOutput* output) {
-  if (!reset_) return Status::kNotReset;
+core::Status PoseRegulator::Step(const PoseRegulatorInput& input, PoseRegulatorOutput* output) {
+  if (!reset_) return core::Status::kNotReset;
   output->a_d.setZero();
   if (!input.mu.allFinite() || !input.Sigma.allFinite() || !input.X_WE.p.allFinite() ||
       !input.X_WE.q.allFinite() || !input.V_WE.allFinite()) {
-    return Status::kNotFinite;
+    return core::Status::kNotFinite;
   }
   const double norm = input.mu.tail<4>().norm();
-  if (!(norm > 0.0)) return Status::kNotFinite;
+  if (!(norm > 0.0)) return core::Status::kNotFinite;
   core::Pose target;
   target.p = input.mu.head<3>();
   target.q = input.mu.tail<4>() / norm;
@@ -34,19 +34,19 @@ Status PoseRegulator::Step(const PoseRegulatorInput& input, PoseRegulatorOutput*
   const Matrix6d Sigma6_sym = 0.5 * (Sigma6 + Sigma6.transpose());
   // W = Σ_6⁻¹ by Cholesky
   llt_.compute(Sigma6_sym);
-  if (llt_.info() != Eigen::Success) return Status::kNotPositiveDefinite;
+  if (llt_.info() != Eigen::Success) return core::Status::kNotPositiveDefinite;
   output->W.setIdentity();
   llt_.solveInPlace(output->W);
   const Matrix6d W = output->W;
   output->W = 0.5 * (W + W.transpose());
-  const Status status = lqr_.Update(output->W);
-  if (status != Status::kOk) return status;
+  const core::Status status = lqr_.Update(output->W);
+  if (status != core::Status::kOk) return status;
   output->K = lqr_.gain();
   // e = [p − p̂; Log(q ⊗ q̂*)], a_d = −K_p e − K_v V (Sec. II-E, infinite horizon)
   output->error = -PoseError(target, input.X_WE);
   output->a_d.noalias() = -output->K.leftCols<6>() * output->error;
   output->a_d.noalias() -= output->K.rightCols<6>() * input.V_WE;
-  return Status::kOk;
+  return core::Status::kOk;
 }
 
 }  // namespace teleassist::control

@@ -41,7 +41,7 @@ TEST(DoubleIntegratorLqrTest, DecoupledGainMatchesGeneralSolver) {
   for (int trial = 0; trial < 5; ++trial) {
     // a full (coupled position/rotation) precision, as a pose Gaussian's tangent precision is
     const Eigen::MatrixXd W = 100.0 * synthetic::RandomSpd(n, rng, 0.05);
-    ASSERT_EQ(lqr.Update(W), Status::kOk);
+    ASSERT_EQ(lqr.Update(W), core::Status::kOk);
     Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(2 * n, 2 * n);
     Q.topLeftCorner(n, n) = W;
     const DareResult dare = SolveDare(sys.A, sys.B, Q, r * Eigen::MatrixXd::Identity(n, n));
@@ -51,21 +51,21 @@ TEST(DoubleIntegratorLqrTest, DecoupledGainMatchesGeneralSolver) {
 
 TEST(DoubleIntegratorLqrTest, StatusOnBadWeights) {
   DoubleIntegratorLqr lqr(2, 0.01, 1.0);
-  EXPECT_EQ(lqr.Update(Eigen::Matrix3d::Identity()), Status::kSizeMismatch);
+  EXPECT_EQ(lqr.Update(Eigen::Matrix3d::Identity()), core::Status::kSizeMismatch);
   EXPECT_EQ(lqr.Update(Eigen::Matrix2d(Eigen::Vector2d(1.0, -1.0).asDiagonal())),
-            Status::kNotPositiveDefinite);
+            core::Status::kNotPositiveDefinite);
   EXPECT_TRUE(lqr.gain().isZero(0.0));
   Eigen::Matrix2d W = Eigen::Matrix2d::Identity();
   W(0, 1) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(lqr.Update(W), Status::kNotFinite);
+  EXPECT_EQ(lqr.Update(W), core::Status::kNotFinite);
   // a zero-weight direction gets zero gain, the other its scalar gain
-  ASSERT_EQ(lqr.Update(Eigen::Matrix2d(Eigen::Vector2d(0.0, 4.0).asDiagonal())), Status::kOk);
+  ASSERT_EQ(lqr.Update(Eigen::Matrix2d(Eigen::Vector2d(0.0, 4.0).asDiagonal())), core::Status::kOk);
   const Eigen::Vector2d k = DoubleIntegratorLqr::ScalarGain(4.0, 0.01);
   EXPECT_NEAR(lqr.gain()(0, 0), 0.0, 1e-12);
   EXPECT_NEAR(lqr.gain()(1, 1), k(0), 1e-12);
   EXPECT_NEAR(lqr.gain()(1, 3), k(1), 1e-12);
   DoubleIntegratorLqr not_reset;
-  EXPECT_EQ(not_reset.Update(W), Status::kNotReset);
+  EXPECT_EQ(not_reset.Update(W), core::Status::kNotReset);
 }
 
 }  // namespace

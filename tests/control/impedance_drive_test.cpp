@@ -29,7 +29,7 @@ TEST(ImpedanceDriveTest, AtRestTheTorqueIsTheSpringThroughTheJacobianPlusBias) {
   const Eigen::Vector3d dp(0.02, -0.01, 0.03), dr(0.05, 0.02, -0.04);
   in.X_hand.p = arm.X_WE.p + dp;
   in.X_hand.q = core::QuatMultiply(core::QuatExp(dr), arm.X_WE.q);
-  ASSERT_EQ(drive.Step(in, &out), Status::kOk);
+  ASSERT_EQ(drive.Step(in, &out), core::Status::kOk);
   Vector6d dx;
   dx << dp, dr;
   const Eigen::VectorXd expected =
@@ -50,7 +50,7 @@ TEST(ImpedanceDriveTest, DampsRelativeVelocityAndJointVelocity) {
   in.arm = &arm;
   in.X_hand = arm.X_WE;
   in.V_hand = synthetic::RandomMatrix(6, 1, rng);
-  ASSERT_EQ(drive.Step(in, &out), Status::kOk);
+  ASSERT_EQ(drive.Step(in, &out), core::Status::kOk);
   const Eigen::VectorXd expected =
       arm.J.transpose() * options.damping.cwiseProduct(in.V_hand - arm.V_WE) -
       options.joint_damping * arm.qd + arm.bias;
@@ -67,7 +67,7 @@ TEST(ImpedanceDriveTest, TorqueLimitsAreRespectedAndCounted) {
   in.arm = &arm;
   in.X_hand = arm.X_WE;
   in.X_hand.p.x() += 0.5;
-  EXPECT_EQ(drive.Step(in, &out), Status::kSaturated);
+  EXPECT_EQ(drive.Step(in, &out), core::Status::kSaturated);
   EXPECT_GT(out.saturated_joints, 0);
   EXPECT_EQ(out.saturated_ticks, 1);
   EXPECT_LE(out.tau.cwiseAbs().maxCoeff(), 2.0);
@@ -81,7 +81,7 @@ TEST(ImpedanceDriveTest, TorqueLimitsAreRespectedAndCounted) {
   }
   in.arm = nullptr;
   drive.Reset(synthetic::WideLimits(), {}, &out);
-  EXPECT_EQ(drive.Step(in, &out), Status::kSizeMismatch);
+  EXPECT_EQ(drive.Step(in, &out), core::Status::kSizeMismatch);
 }
 
 }  // namespace

@@ -100,12 +100,12 @@ TEST(NoAllocTest, OperationalSpaceTrackerStep) {
   in.arm = &arm;
   in.a_d = synthetic::RandomMatrix(6, 1, rng);
   in.X_ref = arm.X_WE;
-  Status status = Status::kOk;
+  core::Status status = core::Status::kOk;
   EXPECT_EQ(CountAllocations([&] {
               for (int i = 0; i < 10; ++i) status = tracker.Step(in, &out);
             }),
             0);
-  EXPECT_TRUE(IsUsable(status));
+  EXPECT_TRUE(core::IsUsable(status));
 }
 
 TEST(NoAllocTest, ImpedanceDriveStep) {
@@ -117,9 +117,9 @@ TEST(NoAllocTest, ImpedanceDriveStep) {
   ImpedanceInput in;
   in.arm = &arm;
   in.X_hand.p = arm.X_WE.p + Eigen::Vector3d(0.1, 0.0, 0.0);
-  Status status = Status::kOk;
+  core::Status status = core::Status::kOk;
   EXPECT_EQ(CountAllocations([&] { status = drive.Step(in, &out); }), 0);
-  EXPECT_EQ(status, Status::kOk);
+  EXPECT_EQ(status, core::Status::kOk);
 }
 
 TEST(NoAllocTest, PoseRegulatorAndDoubleIntegratorLqr) {
@@ -128,13 +128,13 @@ TEST(NoAllocTest, PoseRegulatorAndDoubleIntegratorLqr) {
   in.Sigma = 1e-3 * Eigen::Matrix<double, 7, 7>::Identity();
   in.X_WE.p = Eigen::Vector3d(0.1, 0.0, 0.0);
   PoseRegulatorOutput out;
-  Status status = Status::kOk;
+  core::Status status = core::Status::kOk;
   EXPECT_EQ(CountAllocations([&] { status = reg.Step(in, &out); }), 0);
-  EXPECT_EQ(status, Status::kOk);
+  EXPECT_EQ(status, core::Status::kOk);
   DoubleIntegratorLqr lqr(6, 0.001, 1.0);
   const Eigen::MatrixXd W = 100.0 * Eigen::MatrixXd::Identity(6, 6);
   EXPECT_EQ(CountAllocations([&] { status = lqr.Update(W); }), 0);
-  EXPECT_EQ(status, Status::kOk);
+  EXPECT_EQ(status, core::Status::kOk);
 }
 
 TEST(NoAllocTest, FiniteHorizonLqtReplan) {

@@ -38,7 +38,7 @@ TEST(OperationalSpaceTrackerTest, ProducesTheDesiredTaskAcceleration) {
     TrackerInput in;
     in.arm = &arm;
     in.a_d = synthetic::RandomMatrix(6, 1, rng);
-    ASSERT_EQ(tracker.Step(in, &out), Status::kOk);
+    ASSERT_EQ(tracker.Step(in, &out), core::Status::kOk);
     EXPECT_TRUE(testing::CompareMatrices(TaskAcceleration(arm, out.tau), in.a_d, kResidualTol));
     EXPECT_EQ(out.saturated_joints, 0);
     EXPECT_GT(out.min_task_eigenvalue, tracker.options().sigma_min);  // far from singular
@@ -59,7 +59,7 @@ TEST(OperationalSpaceTrackerTest, ReferenceFeedbackAddsToTheCommand) {
   in.X_ref = arm.X_WE;
   in.X_ref.p += Eigen::Vector3d(0.01, 0.0, -0.02);
   in.V_ref = synthetic::RandomMatrix(6, 1, rng);
-  ASSERT_EQ(tracker.Step(in, &out), Status::kOk);
+  ASSERT_EQ(tracker.Step(in, &out), core::Status::kOk);
   const Vector6d expected = 100.0 * PoseError(in.X_ref, arm.X_WE) + 20.0 * (in.V_ref - arm.V_WE);
   EXPECT_TRUE(testing::CompareMatrices(out.a_cmd, expected, 1e-12));
   EXPECT_TRUE(testing::CompareMatrices(TaskAcceleration(arm, out.tau), expected, 1e-8));
@@ -82,8 +82,8 @@ TEST(OperationalSpaceTrackerTest, NullSpaceTermsCauseNoTaskAcceleration) {
   TrackerInput in;
   in.arm = &arm;
   in.a_d = synthetic::RandomMatrix(6, 1, rng);
-  ASSERT_EQ(with.Step(in, &out_with), Status::kOk);
-  ASSERT_EQ(without.Step(in, &out_without), Status::kOk);
+  ASSERT_EQ(with.Step(in, &out_with), core::Status::kOk);
+  ASSERT_EQ(without.Step(in, &out_without), core::Status::kOk);
   const Eigen::VectorXd dtau = out_with.tau - out_without.tau;
   ASSERT_GT(dtau.norm(), 1.0);  // the posture and limit terms are really there
   const Vector6d task_acc = arm.J * arm.M.ldlt().solve(dtau);
@@ -102,14 +102,14 @@ TEST(OperationalSpaceTrackerTest, SaturationIsClampedAndCounted) {
   TrackerInput in;
   in.arm = &arm;
   in.a_d = 5.0 * synthetic::RandomMatrix(6, 1, rng);
-  ASSERT_EQ(tracker.Step(in, &out), Status::kOk);
+  ASSERT_EQ(tracker.Step(in, &out), core::Status::kOk);
   const Eigen::VectorXd unclamped = out.tau;
   const int expected = static_cast<int>((unclamped.array().abs() > limit).count());
   ASSERT_GT(expected, 0);
   ASSERT_LT(expected, 7);
   tracker.Reset(synthetic::WideLimits(7, limit), arm.q, NoPosture(), &out);
   for (int tick = 1; tick <= 3; ++tick) {
-    EXPECT_EQ(tracker.Step(in, &out), Status::kSaturated);
+    EXPECT_EQ(tracker.Step(in, &out), core::Status::kSaturated);
     EXPECT_EQ(out.saturated_joints, expected);
     EXPECT_EQ(out.saturated_ticks, tick);
   }
@@ -131,7 +131,7 @@ TEST(OperationalSpaceTrackerTest, SingularJacobianStaysBounded) {
   TrackerInput in;
   in.arm = &arm;
   in.a_d << 0.1, 0.2, -0.1, 0.3, 0.0, 1.0;  // asks for the impossible direction too
-  ASSERT_EQ(tracker.Step(in, &out), Status::kOk);
+  ASSERT_EQ(tracker.Step(in, &out), core::Status::kOk);
   EXPECT_LT(out.min_task_eigenvalue, 1e-12);
   EXPECT_TRUE(out.tau.allFinite());
   // Λ is bounded by 1/(2λ) in the damped direction
@@ -147,20 +147,20 @@ TEST(OperationalSpaceTrackerTest, BadInputsGiveAStatusAndBadResetThrows) {
   TrackerOutput out;
   TrackerInput in;
   in.arm = &arm;
-  EXPECT_EQ(tracker.Step(in, &out), Status::kNotReset);
+  EXPECT_EQ(tracker.Step(in, &out), core::Status::kNotReset);
   tracker.Reset(synthetic::WideLimits(), arm.q, {}, &out);
   in.arm = nullptr;
-  EXPECT_EQ(tracker.Step(in, &out), Status::kSizeMismatch);
+  EXPECT_EQ(tracker.Step(in, &out), core::Status::kSizeMismatch);
   core::ArmState small = synthetic::RandomArm(rng, 6);
   in.arm = &small;
-  EXPECT_EQ(tracker.Step(in, &out), Status::kSizeMismatch);
+  EXPECT_EQ(tracker.Step(in, &out), core::Status::kSizeMismatch);
   EXPECT_TRUE(out.tau.isZero(0.0));
   in.arm = &arm;
   arm.M(0, 0) = -5.0;
-  EXPECT_EQ(tracker.Step(in, &out), Status::kNotPositiveDefinite);
+  EXPECT_EQ(tracker.Step(in, &out), core::Status::kNotPositiveDefinite);
   arm.M(0, 0) = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(tracker.Step(in, &out), Status::kNotFinite);
-  EXPECT_EQ(StatusName(Status::kNotFinite), "not finite");
+  EXPECT_EQ(tracker.Step(in, &out), core::Status::kNotFinite);
+  EXPECT_EQ(core::StatusName(core::Status::kNotFinite), "not finite");
 
   core::ArmLimits limits = synthetic::WideLimits();
   limits.tau_max(3) = 0.0;

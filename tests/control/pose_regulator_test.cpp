@@ -37,7 +37,7 @@ TEST(PoseRegulatorTest, GainsFollowThePrecisionAndActAgainstTheError) {
   in.X_WE.p += dp;
   in.X_WE.q = core::QuatMultiply(core::QuatExp(dr), q);
   PoseRegulatorOutput out;
-  ASSERT_EQ(reg.Step(in, &out), Status::kOk);
+  ASSERT_EQ(reg.Step(in, &out), core::Status::kOk);
   Vector6d w;
   w << Eigen::Vector3d::Constant(1.0 / (s_p * s_p)), Eigen::Vector3d::Constant(1.0 / (s_r * s_r));
   EXPECT_TRUE(testing::CompareMatrices(out.W, Matrix6d(w.asDiagonal()), 1e-9 * w.maxCoeff()));
@@ -52,22 +52,22 @@ TEST(PoseRegulatorTest, GainsFollowThePrecisionAndActAgainstTheError) {
   in.X_WE.p -= dp;
   in.X_WE.q = q;
   in.V_WE << 0.1, 0.0, 0.0, 0.0, 0.0, 0.0;
-  ASSERT_EQ(reg.Step(in, &out), Status::kOk);
+  ASSERT_EQ(reg.Step(in, &out), core::Status::kOk);
   EXPECT_NEAR(out.a_d(0), -kp(1) * 0.1, kTol * 1e3);
 }
 
 TEST(PoseRegulatorTest, BadInputsGiveAStatusAndZeroOutput) {
   PoseRegulator not_reset;
   PoseRegulatorOutput out;
-  EXPECT_EQ(not_reset.Step(PoseRegulatorInput{}, &out), Status::kNotReset);
+  EXPECT_EQ(not_reset.Step(PoseRegulatorInput{}, &out), core::Status::kNotReset);
   PoseRegulator reg(0.01, 1e-3);
   PoseRegulatorInput in = IsotropicInput(core::Quat4(1, 0, 0, 0), 0.01, 0.1);
   in.Sigma(0, 0) = -1.0;
   in.X_WE.p.x() += 0.1;
-  EXPECT_EQ(reg.Step(in, &out), Status::kNotPositiveDefinite);
+  EXPECT_EQ(reg.Step(in, &out), core::Status::kNotPositiveDefinite);
   EXPECT_TRUE(out.a_d.isZero(0.0));
   in.Sigma(0, 0) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(reg.Step(in, &out), Status::kNotFinite);
+  EXPECT_EQ(reg.Step(in, &out), core::Status::kNotFinite);
   EXPECT_THROW(PoseRegulator(0.0, 1.0), std::invalid_argument);
 }
 

@@ -19,7 +19,7 @@
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 
-#include "teleassist/control/status.hpp"
+#include "teleassist/core/status.hpp"
 
 namespace teleassist::control {
 
@@ -40,7 +40,7 @@ class DoubleIntegratorLqr {
   /// Gains for the position weight W (n×n, symmetric positive semi-definite). No allocation.
   /// @return kOk; kSizeMismatch; kNotFinite; kNotPositiveDefinite when W has an eigenvalue below
   ///   −1e-12·‖W‖ (the gain is then zeroed).
-  Status Update(const Eigen::Ref<const Eigen::MatrixXd>& W);
+  core::Status Update(const Eigen::Ref<const Eigen::MatrixXd>& W);
 
   /// K = [K_p, K_v] (n×2n): u = −K_p e − K_v ė for position error e and velocity ė.
   const Eigen::MatrixXd& gain() const { return K_; }

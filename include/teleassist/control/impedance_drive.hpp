@@ -11,8 +11,8 @@
 #include <Eigen/Core>
 
 #include "teleassist/control/pose_space.hpp"
-#include "teleassist/control/status.hpp"
 #include "teleassist/core/arm_state.hpp"
+#include "teleassist/core/status.hpp"
 
 namespace teleassist::control {
 
@@ -47,7 +47,7 @@ class ImpedanceDrive {
              ImpedanceOutput* output = nullptr);
   /// One tick. No allocation, no throw. Returns kOk, kSaturated, or an error status with tau
   /// zeroed.
-  Status Step(const ImpedanceInput& input, ImpedanceOutput* output);
+  core::Status Step(const ImpedanceInput& input, ImpedanceOutput* output);
 
   int dof() const { return n_; }
   const ImpedanceOptions& options() const { return options_; }

@@ -33,8 +33,8 @@
 #include <Eigen/Eigenvalues>
 
 #include "teleassist/control/pose_space.hpp"
-#include "teleassist/control/status.hpp"
 #include "teleassist/core/arm_state.hpp"
+#include "teleassist/core/status.hpp"
 
 namespace teleassist::control {
 
@@ -79,7 +79,7 @@ class OperationalSpaceTracker {
   /// One tick. No allocation, no throw. Returns kOk, kSaturated, or an error status with
   /// output->tau zeroed (kNotReset leaves it untouched). @pre output->tau has size n (Reset sizes
   /// it).
-  Status Step(const TrackerInput& input, TrackerOutput* output);
+  core::Status Step(const TrackerInput& input, TrackerOutput* output);
 
   int dof() const { return n_; }
   const OperationalSpaceOptions& options() const { return options_; }

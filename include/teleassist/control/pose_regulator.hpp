@@ -14,7 +14,7 @@
 
 #include "teleassist/control/double_integrator_lqr.hpp"
 #include "teleassist/control/pose_space.hpp"
-#include "teleassist/control/status.hpp"
+#include "teleassist/core/status.hpp"
 
 namespace teleassist::control {
 
@@ -43,7 +43,7 @@ class PoseRegulator {
   /// @throws std::invalid_argument on dt or r not positive and finite.
   void Reset(double dt, double r);
   /// One tick. No allocation, no throw. On a status other than kOk the output a_d is zero.
-  Status Step(const PoseRegulatorInput& input, PoseRegulatorOutput* output);
+  core::Status Step(const PoseRegulatorInput& input, PoseRegulatorOutput* output);
 
  private:
   bool reset_ = false;

@@ -1,20 +1,23 @@
 #pragma once
 /// @file
-/// The status a control stage's Step() returns: an expected event during a tick, counted by the
-/// runner, never an exception (per-tick contract, docs/ARCHITECTURE.md).
+/// The status every runtime stage's Step() returns (control, hsmm online pieces, delay line,
+/// operators, assistance policies): an expected event during a tick, counted by the runner, never
+/// an exception (per-tick contract, docs/ARCHITECTURE.md).
 
 #include <string_view>
 
-namespace teleassist::control {
+namespace teleassist::core {
 
-/// Outcome of one Step() of a control stage.
+/// Outcome of one Step() of a runtime stage.
 enum class Status {
-  kOk = 0,               ///< output valid, no torque limit reached
+  kOk = 0,               ///< output valid, no limit reached
   kSaturated,            ///< output valid but at least one joint torque was clamped to its limit
   kSizeMismatch,         ///< the input's sizes differ from those given to Reset(); output zeroed
   kNotPositiveDefinite,  ///< a mass or weight matrix was not positive definite; output zeroed
   kNotFinite,            ///< the input or the result contained NaN/Inf; output zeroed
   kNotReset,             ///< Step() before Reset(); output untouched
+  kNoSupport,            ///< the input lies outside what the model explains; output is a fallback
+  kStale,                ///< the input is older than the stage accepts; output is a fallback
 };
 
 /// Short lowercase name of a status, for logs and metrics ("ok", "saturated", ...).
@@ -25,4 +28,4 @@ inline bool IsUsable(Status status) {
   return status == Status::kOk || status == Status::kSaturated;
 }
 
-}  // namespace teleassist::control
+}  // namespace teleassist::core

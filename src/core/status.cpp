@@ -1,6 +1,6 @@
-#include "teleassist/control/status.hpp"
+#include "teleassist/core/status.hpp"
 
-namespace teleassist::control {
+namespace teleassist::core {
 
 std::string_view StatusName(Status status) {
   switch (status) {
@@ -16,8 +16,12 @@ std::string_view StatusName(Status status) {
       return "not finite";
     case Status::kNotReset:
       return "not reset";
+    case Status::kNoSupport:
+      return "no support";
+    case Status::kStale:
+      return "stale";
   }
   return "unknown";
 }
 
-}  // namespace teleassist::control
+}  // namespace teleassist::core
