@@ -1,0 +1,3 @@
+teleassist_add_module(teleop
+  SOURCES clutch_map.cpp packets.cpp task.cpp
+  PUBLIC teleassist::core)
