@@ -1,0 +1,6 @@
+# Module operators: whoever drives the master arm (a scripted model of a person, a replayed
+# recording). Plain geometry on the teleop vocabulary and the delay line's Received packet: tested
+# without a simulator. (`operator` is a C++ keyword.)
+teleassist_add_module(operators
+  SOURCES min_jerk.cpp
+  PUBLIC teleassist::core)

@@ -1,0 +1,3 @@
+teleassist_add_test(operators_test
+  SOURCES min_jerk_test.cpp
+  LIBS teleassist::operators)
