@@ -1,3 +1,3 @@
 teleassist_add_test(operators_test
-  SOURCES min_jerk_test.cpp
+  SOURCES min_jerk_test.cpp recorded_operator_test.cpp
   LIBS teleassist::operators)

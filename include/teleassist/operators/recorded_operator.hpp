@@ -1,0 +1,86 @@
+#pragma once
+/// @file
+/// Replays a recording of timestamped hand poses: the demonstration format (docs/FORMATS.md:
+/// t,x,y,z,qw,qx,qy,qz, optional dx..dqz which are ignored), so the real Baxter recordings in
+/// ../shared/data/baxter_valve replay as they are, plus optional columns `gripper` (0 open, 1
+/// closed) and `mode` (int(teleop::Mode), a switch when it changes). The poses are remote
+/// end-effector poses in W; the runner drives the master arm through the inverse clutch map.
+///
+/// Between samples positions are interpolated linearly and orientations by slerp (shorter way);
+/// the twist is that of the interpolant (constant per segment). Before the first sample the command
+/// holds the first pose, after the last it holds the last and the operator is done. The gripper
+/// and mode columns are sample-and-hold (the value of the last sample at or before t).
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "teleassist/operators/mode_scheduler.hpp"
+#include "teleassist/operators/operator.hpp"
+
+namespace teleassist::core {
+class ConfigNode;
+}
+
+namespace teleassist::operators {
+
+/// A recording in memory (validated).
+struct Recording {
+  std::string source;            ///< file name, for messages
+  std::vector<double> t;         ///< strictly increasing (s)
+  std::vector<core::Pose> pose;  ///< unit quaternions, each in the hemisphere of the previous
+  std::vector<bool> gripper;     ///< empty when the file has no gripper column
+  std::vector<int> mode;         ///< empty when the file has no mode column
+};
+
+/// Largest accepted |‖q‖ − 1| of a recorded quaternion (the real recordings are unit to ~1e-9;
+/// anything further off is a broken file, not rounding). Accepted quaternions are normalised.
+inline constexpr double kRecordingQuatNormTolerance = 1e-2;
+
+/// Reads a recording. @throws core::MissingInputError; core::FileFormatError naming file:line on a
+/// missing column, a non-number, non-increasing times, a quaternion far from unit norm
+/// (|‖q‖ − 1| > 1e-2), a gripper value other than 0/1, an unknown mode, fewer than 2 samples.
+Recording ReadRecording(const std::filesystem::path& path);
+Recording ParseRecording(const std::string& text, const std::string& file);
+
+struct RecordedOptions {
+  std::filesystem::path file;  ///< the recording
+  /// Recording time played at trial time t: t_rec = t_first + time_scale·(t − start_s), where
+  /// t_first is the first sample's time. start_s > 0 holds the first pose for that long.
+  double start_s = 0.0;
+  double time_scale = 1.0;           ///< > 0; 0.5 plays at half speed
+  std::vector<ModeSwitch> schedule;  ///< time-based switches (after_phase is not allowed here)
+};
+
+/// Reads a `recorded:` operator config section {file, start_s, time_scale, schedule}; a relative
+/// `file` is resolved against the config file's folder. ConfigErrors as usual.
+RecordedOptions ParseRecordedOptions(const core::ConfigNode& node);
+
+class RecordedOperator final : public Operator {
+ public:
+  /// @throws std::invalid_argument on bad options or an empty recording.
+  void Reset(const Recording& recording, const RecordedOptions& options);
+  core::Status Step(const OperatorInput& input, OperatorOutput* output) override;
+  const char* PhaseName(int index) const override;  ///< 0 "hold", 1 "replay", 2 "done"
+  int NumPhases() const override { return 3; }
+
+  /// The interpolated pose at recording time t_rec (for tests and for metrics against the path);
+  /// the first pose before the first sample, the last after the last.
+  core::Pose PoseAt(double t_rec) const;
+  /// Same, with the interpolant's twist per unit recording time (×time_scale for trial time).
+  void EvaluateAt(double t_rec, core::Pose* X, teleop::Vector6d* V) const;
+  double duration_s() const;  ///< trial time at which the replay ends
+  const Recording& recording() const { return recording_; }
+
+ private:
+  /// Index i of the last sample with t[i] <= t_rec (0 before the first sample).
+  int SampleAtOrBefore(double t_rec) const;
+
+  Recording recording_;
+  RecordedOptions options_;
+  ModeScheduler scheduler_;
+  int last_mode_ = -1;  // the recording's mode last requested (-1: none yet)
+  bool reset_ = false;
+};
+
+}  // namespace teleassist::operators
