@@ -110,7 +110,8 @@ void Arm::CheckModel(const mjModel* m, const char* caller) const {
   }
 }
 
-void Arm::Read(const mjModel* m, const mjData* d, core::ArmState* state) const {
+void Arm::Read(const mjModel* m, const mjData* d, core::ArmState* state,
+               BiasTerms bias_terms) const {
   CheckModel(m, "Read");
   const int n = dof();
   if (state->dof() != n || state->J.cols() != n || state->M.rows() != n ||
@@ -121,11 +122,14 @@ void Arm::Read(const mjModel* m, const mjData* d, core::ArmState* state) const {
   }
   state->time = d->time;
 
-  // joint positions, velocities and bias forces
+  // joint positions, velocities and bias forces: M q̈ = τ + qfrc_passive − qfrc_bias (+ constraint
+  // forces), so the complete bias is qfrc_bias − qfrc_passive
+  const bool passive = bias_terms == BiasTerms::kComplete;
   for (int i = 0; i < n; ++i) {
+    const int dof = dof_ids_[i];
     state->q(i) = d->qpos[qpos_ids_[i]];
-    state->qd(i) = d->qvel[dof_ids_[i]];
-    state->bias(i) = d->qfrc_bias[dof_ids_[i]];
+    state->qd(i) = d->qvel[dof];
+    state->bias(i) = passive ? d->qfrc_bias[dof] - d->qfrc_passive[dof] : d->qfrc_bias[dof];
   }
 
   // site pose

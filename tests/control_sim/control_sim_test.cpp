@@ -99,8 +99,9 @@ class ControlSimTest : public teleassist::testing::MujocoTest {
     long saturated_ticks = 0;       // ticks with a clamped joint, both arms
   };
 
-  // Runs the move and the hold with both arms controlled. `exact_model`: the controllers' bias
-  // includes MuJoCo's passive joint damping (else that damping is an unmodelled disturbance).
+  // Runs the move and the hold with both arms controlled. `exact_model`: the controllers see the
+  // complete state sim::Arm::Read reports by default (bias = qfrc_bias − qfrc_passive); else they
+  // see qfrc_bias alone and the passive joint damping is an unmodelled disturbance.
   TrialResult RunTrial(bool exact_model) {
     // remote: 20 cm forward and up, orientation held
     const core::Pose X0 = remote_state_.X_WE;
@@ -131,12 +132,10 @@ class ControlSimTest : public teleassist::testing::MujocoTest {
     for (int tick = 0; tick <= total_ticks; ++tick) {
       // first half of the step: J, M and bias forces of the current state
       sim::Step1(m_, d_);
-      remote_->Read(m_, d_, &remote_state_);
-      master_->Read(m_, d_, &master_state_);
-      if (exact_model) {
-        SubtractPassive(*remote_, &remote_state_);
-        SubtractPassive(*master_, &master_state_);
-      }
+      const sim::Arm::BiasTerms terms =
+          exact_model ? sim::Arm::BiasTerms::kComplete : sim::Arm::BiasTerms::kRneOnly;
+      remote_->Read(m_, d_, &remote_state_, terms);
+      master_->Read(m_, d_, &master_state_, terms);
       const double t = d_->time;
       // metrics on the state just read
       const Eigen::Vector3d p_ref = X0.p + move * MinJerk(t, kMoveTime);
@@ -199,12 +198,6 @@ class ControlSimTest : public teleassist::testing::MujocoTest {
     return result;
   }
 
-  // Folds MuJoCo's passive forces (the URDF's joint damping 0.7 N·m·s/rad) into the bias, so
-  // that M q̈ + bias = τ holds with the actuator torque τ alone.
-  void SubtractPassive(const sim::Arm& arm, core::ArmState* state) const {
-    for (int i = 0; i < arm.dof(); ++i) state->bias(i) -= d_->qfrc_passive[arm.dof_ids()[i]];
-  }
-
   std::unique_ptr<sim::Model> model_;
   std::unique_ptr<sim::Data> data_;
   const mjModel* m_ = nullptr;
@@ -227,7 +220,8 @@ TEST_F(ControlSimTest, RemoteTracksMinimumJerkPathWithTheExactModel) {
 }
 
 TEST_F(ControlSimTest, UnmodelledJointDampingCostsMillimetres) {
-  // the controllers see qfrc_bias only: the URDF's 0.7 N·m·s/rad joint damping, large against the
+  // the controllers see qfrc_bias only (BiasTerms::kRneOnly, what Read reported before the passive
+  // forces were folded in): the URDF's 0.7 N·m·s/rad joint damping, large against the
   // wrist inertias (0.011..0.037 kg·m²), acts as a disturbance the LQT feedback has to reject
   const TrialResult r = RunTrial(/*exact_model=*/false);
   EXPECT_LT(r.rms, kDampedRmsBound);

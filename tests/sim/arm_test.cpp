@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "sim_fixture.hpp"
 #include "teleassist/core/error.hpp"
@@ -151,6 +152,42 @@ TEST_F(ArmTest, MassMatrixAndBiasMatchMujoco) {
     column(i) += m->dof_armature[i];
     EXPECT_TRUE(CompareMatrices(state.M.col(i), column, kExactTolerance)) << "column " << i;
   }
+}
+
+TEST_F(ArmTest, BiasIncludesPassiveForcesAfterStep1) {
+  // the same arm with joint damping and a joint spring on two of its joints
+  std::string xml = kArm;
+  const std::string j1 = R"(<joint name="t_j1" type="hinge")";
+  const std::string j2 = R"(<joint name="t_j2" type="hinge")";
+  xml.replace(xml.find(j1), j1.size(), j1 + R"( damping="0.7")");
+  xml.replace(xml.find(j2), j2.size(), j2 + R"( damping="0.4" stiffness="3" springref="0.2")");
+  const Model model = Model::FromString(xml, "arm3_damped.xml");
+  Data data(model);
+  const mjModel* m = model.get();
+  mjData* d = data.get();
+  const Arm arm(m, "t_", "t_ee", kJoints);
+  core::ArmState state, rne;
+  state.Resize(3);
+  rne.Resize(3);
+  arm.SetPositions(m, d, q_);
+  arm.SetVelocities(m, d, Eigen::Vector3d::Zero());
+  Forward(m, d);
+  // a velocity set after the last Forward: Step1 alone must bring the passive forces up to date
+  arm.SetVelocities(m, d, qd_);
+  Step1(m, d);
+  arm.Read(m, d, &state);
+  arm.Read(m, d, &rne, Arm::BiasTerms::kRneOnly);
+  // passive force by hand: −damping·q̇ − stiffness·(q − springref)
+  const Eigen::Vector3d passive(-0.7 * qd_(0), -0.4 * qd_(1) - 3.0 * (q_(1) - 0.2), 0.0);
+  EXPECT_EQ(rne.bias, Eigen::Map<const Eigen::Vector3d>(d->qfrc_bias));
+  EXPECT_TRUE(CompareMatrices(state.bias, rne.bias - passive, kExactTolerance));
+  // and the bias closes the equation of motion with the actuators alone: M q̈ + bias = τ
+  const Eigen::Vector3d tau(1.5, -2.0, 0.7);
+  arm.WriteTorques(d, tau);
+  Step2(m, d);
+  const Eigen::Vector3d qacc = Eigen::Map<const Eigen::Vector3d>(d->qacc);
+  EXPECT_TRUE(CompareMatrices(state.M * qacc + state.bias, tau, kExactTolerance));
+  EXPECT_GT((rne.M * qacc + rne.bias - tau).norm(), 0.5);  // without the passive forces it is off
 }
 
 TEST_F(ArmTest, JdotQdMatchesFiniteDifferenceOfTheJacobian) {

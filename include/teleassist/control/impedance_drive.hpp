@@ -3,10 +3,11 @@
 /// Master-arm drive: how a person moves a gravity-compensated arm by the hand. A Cartesian
 /// spring–damper pulls the master's hand frame toward the operator's hand pose,
 ///   F = K ⊙ PoseError(X_hand, X_WE) + D ⊙ (V_hand − V_WE)         (6: [N; N·m])
-///   τ = Jᵀ F − d_q q̇ + bias                                        (bias: gravity + Coriolis)
+///   τ = Jᵀ F − d_q q̇ + bias              (bias: gravity + Coriolis − passive, core::ArmState)
 /// clamped to ±tau_max, so the measured master pose carries the arm's real inertia, lag and limits.
-/// The joint damping d_q stands for the operator's grip and the arm's friction; it also damps the
-/// redundant (null-space) motion that the 6-D spring leaves free.
+/// The bias cancels the arm's own passive damping, so d_q is the whole joint damping the master
+/// shows: it stands for the operator's grip and the arm's friction, and it damps the redundant
+/// (null-space) motion that the 6-D spring leaves free.
 
 #include <Eigen/Core>
 

@@ -22,11 +22,12 @@
 /// pushes away; it is part of τ_0, so it never disturbs the task (the task has priority).
 /// Torques are clamped to ±ArmLimits::tau_max joint by joint; clamped joints are counted.
 ///
-/// Model: `bias` is taken as every non-actuated generalized force, M q̈ + bias = τ. MuJoCo's
-/// qfrc_bias (gravity, Coriolis) leaves out the passive joint damping (qfrc_passive); fold it in
-/// (bias − qfrc_passive) for exact tracking: in tests/control_sim the remote arm's RMS error on a
-/// 20 cm minimum-jerk path is 17 µm with it and 2.1 mm without it (Baxter's 0.7 N·m·s/rad damping
-/// against wrist inertias of 0.01–0.04 kg·m²).
+/// Model: `bias` is taken as every non-actuated generalized force, M q̈ + bias = τ, which is what
+/// sim::Arm::Read reports by default (qfrc_bias − qfrc_passive: gravity, Coriolis and the passive
+/// joint damping and springs). With MuJoCo's qfrc_bias alone (Arm::BiasTerms::kRneOnly) the
+/// damping is unmodelled: in tests/control_sim the remote arm's RMS error on a 20 cm minimum-jerk
+/// path is 17 µm with the complete bias and 2.1 mm without the passive part (Baxter's
+/// 0.7 N·m·s/rad damping against wrist inertias of 0.01–0.04 kg·m²).
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>

@@ -28,8 +28,11 @@ struct ArmState {
   Eigen::MatrixXd J;  ///< 6×n site Jacobian: rows 0..2 translational, rows 3..5 rotational
   /// J̇·q̇ (6): the velocity-product acceleration of the site, so that a = J q̈ + J̇q̇.
   Eigen::Matrix<double, 6, 1> Jdot_qd = Eigen::Matrix<double, 6, 1>::Zero();
-  Eigen::MatrixXd M;     ///< n×n joint-space mass matrix (including armature)
-  Eigen::VectorXd bias;  ///< n bias forces: gravity + Coriolis + centrifugal (MuJoCo qfrc_bias)
+  Eigen::MatrixXd M;  ///< n×n joint-space mass matrix (including armature)
+  /// n non-actuated generalized forces, so that M q̈ + bias = τ (actuator torques) away from
+  /// contacts and limits: gravity + Coriolis + centrifugal minus the passive forces (joint damping,
+  /// springs); from MuJoCo, qfrc_bias − qfrc_passive (sim::Arm::Read by default).
+  Eigen::VectorXd bias;
 
   /// Sizes every member for an n-joint arm (zeros), so that Step() code never allocates.
   void Resize(int n) {

@@ -20,6 +20,12 @@ namespace teleassist::sim {
 /// Construct one Arm per thread; it holds indices only, no pointer to the model.
 class Arm {
  public:
+  /// What Read() puts into core::ArmState::bias.
+  enum class BiasTerms {
+    kComplete,  ///< qfrc_bias − qfrc_passive: every non-actuated force (the controllers' model)
+    kRneOnly,   ///< qfrc_bias alone (gravity, Coriolis, centrifugal): passive forces left out
+  };
+
   /// The Baxter arm's joints, in chain order: s0 s1 e0 e1 w0 w1 w2.
   static const std::vector<std::string>& BaxterJoints();
 
@@ -46,7 +52,14 @@ class Arm {
   const std::vector<int>& actuator_ids() const { return actuator_ids_; }
 
   /// Fills `state` from d: q, qd, X_WE, V_WE, J (mj_jacSite restricted to the arm's dofs),
-  /// M (arm block of mj_fullM, armature included), bias (qfrc_bias), Jdot_qd, time.
+  /// M (arm block of mj_fullM, armature included), bias, Jdot_qd, time.
+  ///
+  /// bias is every generalized force on the arm's dofs that is not the actuators' (BiasTerms):
+  /// by default qfrc_bias − qfrc_passive (gravity, Coriolis and centrifugal forces minus joint
+  /// damping, springs and fluid forces), so that M q̈ + bias = τ holds with the actuator torque τ
+  /// alone (contacts and limits aside). Both are current after sim::Step1 (mj_step1 runs
+  /// mj_fwdVelocity, which computes mj_passive and then qfrc_bias in MuJoCo 2.2.2) and after
+  /// sim::Forward; tests/sim checks this against −damping·q̇ on a freshly set velocity.
   ///
   /// J̇q̇ (MuJoCo 2.2 has no mj_jacDot): the site's acceleration at q̈ = 0, from the velocity-product
   /// terms MuJoCo already holds after mj_forward: the spatial acceleration of the site's body is
@@ -59,7 +72,8 @@ class Arm {
   ///      mj_step they describe the state before the step); `state` was Resize()d to dof().
   /// @throws std::invalid_argument when `state` has the wrong size or m is not the model this
   ///         arm was built for (sizes differ).
-  void Read(const mjModel* m, const mjData* d, core::ArmState* state) const;
+  void Read(const mjModel* m, const mjData* d, core::ArmState* state,
+            BiasTerms bias_terms = BiasTerms::kComplete) const;
 
   /// Joint torques τ (n, N·m) into d->ctrl: ctrl = τ / (gear · gain), so that the actuator's
   /// generalized force is τ. MuJoCo clamps ctrl to ctrlrange when the actuator is ctrllimited.
