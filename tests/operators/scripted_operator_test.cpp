@@ -241,6 +241,8 @@ TEST(ScriptedOperatorTest, TremorHasTheConfiguredRmsInItsBand) {
       sum_v += out.V_cmd.head<3>().squaredNorm();
     }
     const double rms = std::sqrt(sum_x / n), rms_v = std::sqrt(sum_v / n);
+    std::printf("[ tremor   ] seed %d: RMS %.4f mm (configured 1.5), v/x %.1f rad/s\n",
+                static_cast<int>(seed), 1e3 * rms, rms_v / rms);
     EXPECT_NEAR(rms, 0.0015, 0.2 * 0.0015) << seed;
     // band-limited: velocity RMS / displacement RMS = 2π f_rms, f_rms = 9 Hz · √mean(0.85²,
     // 1, 1.15²)
@@ -283,6 +285,8 @@ TEST(ScriptedOperatorTest, EndPointScatterHasTheConfiguredSpread) {
   // 3 axes × 40 strokes: the std estimate has relative std 1/√(2·120) ≈ 6.5 %; allow 3 of them
   const double n = 3.0 * runs;
   const double bound = 3.0 / std::sqrt(2.0 * n);
+  std::printf("[ scatter  ] position std %.3f mm (4), rotation std %.4f rad (0.03)\n",
+              1e3 * std::sqrt(sq_p / n), std::sqrt(sq_r / n));
   EXPECT_NEAR(std::sqrt(sq_p / n), 0.004, bound * 0.004);
   EXPECT_NEAR(std::sqrt(sq_r / n), 0.03, bound * 0.03);
   // unbiased: each axis's mean within 3 standard errors
