@@ -1,7 +1,7 @@
 teleassist_add_test(control_test
   SOURCES dare_test.cpp double_integrator_lqr_test.cpp finite_horizon_lqt_test.cpp
           impedance_drive_test.cpp operational_space_tracker_test.cpp pose_regulator_test.cpp
-          pose_space_test.cpp saturation_test.cpp
+          pose_space_test.cpp receding_horizon_tracker_test.cpp saturation_test.cpp
   LIBS teleassist::control)
 
 # Allocation check of every Step(): replaces malloc in this executable by a counting forwarder to

@@ -15,6 +15,7 @@
 #include "teleassist/control/impedance_drive.hpp"
 #include "teleassist/control/operational_space_tracker.hpp"
 #include "teleassist/control/pose_regulator.hpp"
+#include "teleassist/control/receding_horizon_tracker.hpp"
 
 extern "C" {
 void* __libc_malloc(std::size_t size);
@@ -151,6 +152,41 @@ TEST(NoAllocTest, FiniteHorizonLqtReplan) {
             }),
             0);
   EXPECT_GT(u.norm(), 0.0);
+}
+
+TEST(NoAllocTest, RecedingHorizonTrackerPlansAndTicks) {
+  RecedingHorizonOptions options;  // 1 kHz, 0.3 s window, re-solve every 10 ticks
+  options.max_plan_steps = 32;
+  RecedingHorizonTracker tracker(options);
+  // a plan as the HSMM gives it (T × 7 means, 7×7 covariances), and a 6-D one, built beforehand
+  const int T = 20;
+  Eigen::MatrixXd means(T, 7), tangent(T, 6);
+  std::vector<Eigen::MatrixXd> covs(T, 1e-4 * Eigen::MatrixXd::Identity(7, 7));
+  std::vector<Eigen::MatrixXd> covs6(T, 1e-4 * Eigen::MatrixXd::Identity(6, 6));
+  for (int t = 0; t < T; ++t) {
+    means.row(t) << 0.5 + 0.01 * t, 0.1, 0.8, 1.0, 0.0, 0.0, 0.0;
+    tangent.row(t) << 0.5 + 0.01 * t, 0.1, 0.8, 0.0, 0.0, 0.01 * t;
+  }
+  RecedingHorizonInput in;
+  in.X_WE.p = Eigen::Vector3d(0.5, 0.1, 0.8);
+  RecedingHorizonOutput out;
+  core::Status plan = core::Status::kNotReset, tick = core::Status::kNotReset;
+  EXPECT_EQ(CountAllocations([&] {
+              plan = tracker.SetPlan(0.0, means, covs);
+              for (int k = 0; k < 50; ++k) {
+                in.time = k * 1e-3;
+                tick = tracker.Step(in, &out);
+              }
+              plan = tracker.SetPlan(0.05, tangent, covs6);
+              for (int k = 50; k < 100; ++k) {
+                in.time = k * 1e-3;
+                tick = tracker.Step(in, &out);
+              }
+            }),
+            0);
+  EXPECT_EQ(plan, core::Status::kOk);
+  EXPECT_EQ(tick, core::Status::kOk);
+  EXPECT_EQ(out.solves, 10);  // a solve on each plan and every 10 ticks
 }
 
 }  // namespace
