@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <iostream>
@@ -22,6 +23,7 @@
 #include "teleassist/control/impedance_drive.hpp"
 #include "teleassist/control/operational_space_tracker.hpp"
 #include "teleassist/control/pose_space.hpp"
+#include "teleassist/control/receding_horizon_tracker.hpp"
 #include "teleassist/robot/workcell.hpp"
 #include "teleassist/sim/arm.hpp"
 #include "teleassist/sim/model.hpp"
@@ -50,6 +52,12 @@ constexpr double kDampedRmsBound = 6e-3;      // 3x
 constexpr double kDampedSettleBound = 3e-4;   // 3.7x
 constexpr double kMasterLagBound = 3e-2;      // 3x
 constexpr double kMasterSettleBound = 1e-3;   // 5x; the brief's "millimetre"
+// receding-horizon tracker on a stepwise 0.1 s plan (each step holds the path's pose at the end
+// of its interval, so the plan leads the continuous path by up to 0.1 s): max deviation from the
+// continuous path 1.07e-2 m, final 5.5e-8 m and 4.1e-7 rad, max |τ|/τ_max 0.52, 250 solves
+constexpr double kStepwiseLagBound = 3e-2;             // 2.8x
+constexpr double kStepwiseSettleBound = 1e-6;          // 18x of a round-off-sized figure
+constexpr double kStepwiseSettleRotationBound = 1e-5;  // 25x
 
 // Minimum-jerk blend s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ on τ = t/T clamped to [0, 1].
 double MinJerk(double t, double T) {
@@ -230,6 +238,79 @@ TEST_F(ControlSimTest, UnmodelledJointDampingCostsMillimetres) {
   EXPECT_EQ(r.saturated_ticks, 0);
   EXPECT_LT(r.master_max_lag, kMasterLagBound);
   EXPECT_LT(r.master_final, kMasterSettleBound);
+}
+
+TEST_F(ControlSimTest, RecedingHorizonTrackerFollowsAStepwisePlanToTheGoal) {
+  // autonomous control as the engine runs it: a plan on the model grid (0.1 s steps, sample and
+  // hold) re-planned at 10 Hz from the current time, as the TP-HSMM would; the wrapper at 1 kHz
+  // gives a_d, the operational-space tracker the torques (complete bias from Read)
+  const core::Pose X0 = remote_state_.X_WE;
+  const Eigen::Vector3d move(0.1, 0.05, 0.12), axis = Eigen::Vector3d(0.2, 1.0, -0.3).normalized();
+  constexpr double kAngle = 0.3;  // rad
+  const auto reference = [&](double t) {
+    const double b = MinJerk(t, kMoveTime);
+    Eigen::Matrix<double, 7, 1> v;
+    v << X0.p + b * move,
+        core::QuatMultiply(core::FromEigen(Eigen::Quaterniond(Eigen::AngleAxisd(b * kAngle, axis))),
+                           X0.q);
+    return v;
+  };
+  const core::Pose goal = core::Pose::FromVector(reference(kMoveTime));
+  RecedingHorizonOptions options;  // 0.1 s model grid, 1 kHz, 0.3 s window, solve at 100 Hz
+  options.control_dt = m_->opt.timestep;
+  options.r = kR;
+  RecedingHorizonTracker planner(options);
+  constexpr int kPlanSteps = 30;  // 3 s of plan: past the move, the goal held
+  Eigen::MatrixXd means(kPlanSteps, 7);
+  Eigen::Matrix<double, 7, 7> Sigma = Eigen::Matrix<double, 7, 7>::Zero();
+  Sigma.diagonal() << Eigen::Vector3d::Constant(kSigmaPosition * kSigmaPosition),
+      Eigen::Vector4d::Constant(kSigmaRotation * kSigmaRotation);
+  const std::vector<Eigen::MatrixXd> covs(kPlanSteps, Sigma);
+  OperationalSpaceTracker tracker;
+  TrackerOutput tracker_out;
+  tracker.Reset(remote_->limits(), q_remote0_, {}, &tracker_out);
+  RecedingHorizonOutput plan_out;
+  const double dt = m_->opt.timestep;
+  const int ticks_per_plan = static_cast<int>(std::lround(options.model_dt / dt));
+  const int total_ticks = static_cast<int>(std::lround((kMoveTime + kHoldTime) / dt));
+  double max_torque_ratio = 0.0, max_error = 0.0;
+  for (int tick = 0; tick <= total_ticks; ++tick) {
+    sim::Step1(m_, d_);
+    remote_->Read(m_, d_, &remote_state_);
+    const double t = d_->time;
+    max_error = std::max(max_error, (remote_state_.X_WE.p - reference(t).head<3>()).norm());
+    if (tick == total_ticks) break;
+    if (tick % ticks_per_plan == 0) {
+      // step s holds the reference at the end of its interval [t + s Δt, t + (s+1) Δt)
+      for (int s = 0; s < kPlanSteps; ++s) {
+        means.row(s) = reference(t + (s + 1) * options.model_dt).transpose();
+      }
+      ASSERT_EQ(planner.SetPlan(t, means, covs), core::Status::kOk) << "t = " << t;
+    }
+    ASSERT_EQ(planner.Step({t, remote_state_.X_WE, remote_state_.V_WE}, &plan_out),
+              core::Status::kOk)
+        << "t = " << t;
+    TrackerInput in;
+    in.arm = &remote_state_;
+    in.a_d = plan_out.a_d;
+    EXPECT_TRUE(IsUsable(tracker.Step(in, &tracker_out))) << "t = " << t;
+    remote_->WriteTorques(d_, tracker_out.tau);
+    for (int i = 0; i < 7; ++i) {
+      max_torque_ratio =
+          std::max(max_torque_ratio, std::abs(tracker_out.tau(i)) / remote_->limits().tau_max(i));
+    }
+    sim::Step2(m_, d_);
+  }
+  const double final_error = (remote_state_.X_WE.p - goal.p).norm();
+  const double final_rotation = RotationError(goal.q, remote_state_.X_WE.q).norm();
+  std::cout << "receding horizon: max deviation from the continuous path " << max_error
+            << " m, final " << final_error << " m, " << final_rotation << " rad, max |tau|/tau_max "
+            << max_torque_ratio << ", solves " << plan_out.solves << "\n";
+  EXPECT_LT(max_error, kStepwiseLagBound);
+  EXPECT_LT(final_error, kStepwiseSettleBound);
+  EXPECT_LT(final_rotation, kStepwiseSettleRotationBound);
+  EXPECT_LE(max_torque_ratio, 1.0);
+  EXPECT_EQ(tracker_out.saturated_ticks, 0);
 }
 
 }  // namespace
