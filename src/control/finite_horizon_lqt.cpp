@@ -1,5 +1,6 @@
 #include "teleassist/control/finite_horizon_lqt.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -16,6 +17,43 @@ void Symmetrize(Eigen::MatrixXd& X) {
       const double m = 0.5 * (X(i, j) + X(j, i));
       X(i, j) = m;
       X(j, i) = m;
+    }
+  }
+}
+
+// S⁻¹ of a small symmetric positive definite S by its Cholesky factor: S = L Lᵀ, M = L⁻¹,
+// S⁻¹ = Mᵀ M. Plain loops on fixed N (the compiler unrolls them); S is positive definite by
+// construction (R = r·I with r > 0 plus BᵀPB with P positive semi-definite).
+template <int N>
+void SpdInverse(const Eigen::Matrix<double, N, N>& S, Eigen::Matrix<double, N, N>* S_inv) {
+  double L[N][N] = {}, M[N][N] = {};
+  for (int j = 0; j < N; ++j) {
+    double d = S(j, j);
+    for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k];
+    const double ljj = std::sqrt(d), inv = 1.0 / ljj;
+    L[j][j] = ljj;
+    for (int i = j + 1; i < N; ++i) {
+      double v = S(i, j);
+      for (int k = 0; k < j; ++k) v -= L[i][k] * L[j][k];
+      L[i][j] = v * inv;
+    }
+  }
+  // M = L⁻¹ (lower triangular), column by column
+  for (int j = 0; j < N; ++j) {
+    M[j][j] = 1.0 / L[j][j];
+    for (int i = j + 1; i < N; ++i) {
+      double v = 0.0;
+      for (int k = j; k < i; ++k) v -= L[i][k] * M[k][j];
+      M[i][j] = v / L[i][i];
+    }
+  }
+  // S⁻¹(i, j) = Σ_{k >= max(i, j)} M[k][i] M[k][j]
+  for (int j = 0; j < N; ++j) {
+    for (int i = j; i < N; ++i) {
+      double v = 0.0;
+      for (int k = i; k < N; ++k) v += M[k][i] * M[k][j];
+      (*S_inv)(i, j) = v;
+      (*S_inv)(j, i) = v;
     }
   }
 }
@@ -98,6 +136,79 @@ void FiniteHorizonLqt::SetReferencePrecision(int t, const Eigen::Ref<const Eigen
 }
 
 void FiniteHorizonLqt::Solve() {
+  switch (dim_) {
+    case 1:
+      return SolveFixed<1>();
+    case 2:
+      return SolveFixed<2>();
+    case 3:
+      return SolveFixed<3>();
+    case 6:
+      return SolveFixed<6>();
+    default:
+      return SolveDynamic();
+  }
+}
+
+// The recursion of the file comment on fixed-size n×n blocks (stack storage, unrolled products).
+// With P = [[X, Y], [Yᵀ, Z]] (X, Z symmetric) and a = h²/2:
+//   PB = P B = [aX + hY; aYᵀ + hZ],  S_t = R + aPB₁ + hPB₂
+//   G = BᵀPA = [G₁, G₂] = [PB₁ᵀ, hPB₁ᵀ + PB₂ᵀ],  K_t = S⁻¹G = [K₁, K₂]
+//   X' = X − G₁ᵀK₁ + Λ_t,  Y' = hX + Y − G₁ᵀK₂,  Z' = h²X + h(Y + Yᵀ) + Z − G₂ᵀK₂
+//   k_t = S⁻¹ Bᵀp,  p' = Aᵀp − Gᵀ k_t + Λ_t μ_t   (K_tᵀ Bᵀp = Gᵀ S⁻¹ Bᵀp)
+// A and B never appear as matrices: the double integrator is the same on every axis, so their
+// products are the scalar blends above; S⁻¹ is formed once (Cholesky) and the rest are small
+// dense products that vectorise, instead of triangular solves on 2n right-hand sides.
+template <int N>
+void FiniteHorizonLqt::SolveFixed() {
+  using MatN = Eigen::Matrix<double, N, N>;
+  using VecN = Eigen::Matrix<double, N, 1>;
+  using Gain = Eigen::Matrix<double, N, 2 * N>;
+  const int T = horizon_;
+  const double h = dt_, a = 0.5 * dt_ * dt_, hh = dt_ * dt_;
+  MatN X = Eigen::Map<const MatN>(Lambda_[T - 1].data());
+  MatN Y = MatN::Zero(), Z = MatN::Zero();
+  VecN p1 = X * Eigen::Map<const VecN>(mu_[T - 1].data()), p2 = VecN::Zero();
+  K_[T - 1].setZero();
+  k_[T - 1].setZero();
+  MatN G1, G2, PB2t, YYt, S, S_inv, X_next;
+  VecN b;
+  for (int t = T - 2; t >= 0; --t) {
+    // G₁ = PB₁ᵀ = aX + hYᵀ, PB₂ᵀ = aY + hZ, G₂ = hG₁ + PB₂ᵀ, and
+    // S = R + aG₁ + hPB₂ᵀ = R + a²X + ah(Y + Yᵀ) + h²Z, exactly symmetric in this form
+    YYt = Y + Y.transpose();
+    G1 = a * X + h * Y.transpose();
+    PB2t = a * Y + h * Z;
+    G2 = h * G1 + PB2t;
+    S = (a * a) * X + (a * h) * YYt + hh * Z;
+    S.diagonal().array() += r_;
+    SpdInverse<N>(S, &S_inv);
+    Eigen::Map<Gain> K(K_[t].data());
+    K.template leftCols<N>().noalias() = S_inv.lazyProduct(G1);
+    K.template rightCols<N>().noalias() = S_inv.lazyProduct(G2);
+    b = a * p1 + h * p2;
+    Eigen::Map<VecN> k(k_[t].data());
+    k.noalias() = S_inv * b;
+    // p' = Aᵀp − Gᵀ k + Λ μ
+    const Eigen::Map<const MatN> Lambda(Lambda_[t].data());
+    const VecN g1 = G1.transpose() * k;
+    const VecN g2 = G2.transpose() * k;
+    p2 += h * p1 - g2;
+    p1 -= g1;
+    p1.noalias() += Lambda * Eigen::Map<const VecN>(mu_[t].data());
+    // P' = AᵀPA − GᵀK + Q (Y' from the old X before X is overwritten)
+    X_next = X + Lambda;
+    X_next.noalias() -= G1.transpose().lazyProduct(K.template leftCols<N>());
+    Z += hh * X + h * YYt;
+    Z.noalias() -= G2.transpose().lazyProduct(K.template rightCols<N>());
+    Y += h * X;
+    Y.noalias() -= G1.transpose().lazyProduct(K.template rightCols<N>());
+    X = 0.5 * (X_next + X_next.transpose());
+    Z = (0.5 * (Z + Z.transpose())).eval();
+  }
+}
+
+void FiniteHorizonLqt::SolveDynamic() {
   const int n = dim_;
   const int T = horizon_;
   const double h = dt_, a = 0.5 * dt_ * dt_;

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "synthetic_arm.hpp"
 #include "teleassist/control/dare.hpp"
@@ -17,6 +19,7 @@
 #include "teleassist/control/operational_space_tracker.hpp"
 #include "teleassist/control/pose_regulator.hpp"
 #include "teleassist/control/pose_space.hpp"
+#include "teleassist/control/receding_horizon_tracker.hpp"
 
 #if TELEASSIST_CONTROL_BENCH_SIM
 #include <memory>
@@ -64,6 +67,137 @@ void BM_LqtSolve200(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_LqtSolve200)->Unit(benchmark::kMicrosecond);
+
+// The LQT backward pass as it was before the fixed-size kernel (dynamic n×n blocks, a dense
+// GᵀK product), kept here as the baseline of the same run: BM_LqtSolve200 / BM_LqtReferenceSolve200
+// is the speed-up; the last gain is compared with the production one (counter max_gain_diff).
+struct ReferenceLqt {
+  explicit ReferenceLqt(const FiniteHorizonLqt& lqt)
+      : n(lqt.dim()),
+        T(lqt.horizon()),
+        K(T, Eigen::MatrixXd::Zero(n, 2 * n)),
+        k(T, Eigen::VectorXd::Zero(n)) {
+    P.setZero(2 * n, 2 * n);
+    P_next.setZero(2 * n, 2 * n);
+    PB.setZero(2 * n, n);
+    S.setZero(n, n);
+    BtPA.setZero(n, 2 * n);
+    p.setZero(2 * n);
+    p_next.setZero(2 * n);
+    k_tmp.setZero(n);
+    llt = Eigen::LLT<Eigen::MatrixXd>(n);
+  }
+  static void Symmetrize(Eigen::MatrixXd& X) {
+    for (Eigen::Index i = 0; i < X.rows(); ++i) {
+      for (Eigen::Index j = i + 1; j < X.cols(); ++j) {
+        const double m = 0.5 * (X(i, j) + X(j, i));
+        X(i, j) = m;
+        X(j, i) = m;
+      }
+    }
+  }
+  void Solve(const FiniteHorizonLqt& lqt) {
+    const double h = lqt.dt(), a = 0.5 * h * h, r = lqt.r();
+    P.setZero();
+    P.topLeftCorner(n, n) = lqt.precision(T - 1);
+    p.setZero();
+    p.head(n).noalias() = lqt.precision(T - 1) * lqt.mean(T - 1);
+    for (int t = T - 2; t >= 0; --t) {
+      const Eigen::Ref<const Eigen::MatrixXd> P11 = P.topLeftCorner(n, n);
+      const Eigen::Ref<const Eigen::MatrixXd> P12 = P.topRightCorner(n, n);
+      const Eigen::Ref<const Eigen::MatrixXd> P21 = P.bottomLeftCorner(n, n);
+      const Eigen::Ref<const Eigen::MatrixXd> P22 = P.bottomRightCorner(n, n);
+      PB.topRows(n) = a * P11 + h * P12;
+      PB.bottomRows(n) = a * P21 + h * P22;
+      S = a * PB.topRows(n) + h * PB.bottomRows(n);
+      S.diagonal().array() += r;
+      Symmetrize(S);
+      llt.compute(S);
+      BtPA.leftCols(n) = PB.topRows(n).transpose();
+      BtPA.rightCols(n) = h * PB.topRows(n).transpose() + PB.bottomRows(n).transpose();
+      K[t] = BtPA;
+      llt.solveInPlace(K[t]);
+      k[t] = a * p.head(n) + h * p.tail(n);
+      llt.solveInPlace(k[t]);
+      Eigen::Ref<Eigen::MatrixXd> N11 = P_next.topLeftCorner(n, n);
+      Eigen::Ref<Eigen::MatrixXd> N12 = P_next.topRightCorner(n, n);
+      Eigen::Ref<Eigen::MatrixXd> N21 = P_next.bottomLeftCorner(n, n);
+      Eigen::Ref<Eigen::MatrixXd> N22 = P_next.bottomRightCorner(n, n);
+      N11 = P11;
+      N12 = h * P11 + P12;
+      N21 = h * P11 + P21;
+      N22 = (h * h) * P11 + h * (P12 + P21) + P22;
+      P_next.noalias() -= BtPA.transpose().lazyProduct(K[t]);
+      N11 += lqt.precision(t);
+      Symmetrize(P_next);
+      p_next.head(n) = p.head(n);
+      p_next.tail(n) = h * p.head(n) + p.tail(n);
+      k_tmp = a * p.head(n) + h * p.tail(n);
+      p_next.noalias() -= K[t].transpose() * k_tmp;
+      p_next.head(n).noalias() += lqt.precision(t) * lqt.mean(t);
+      std::swap(P, P_next);
+      std::swap(p, p_next);
+    }
+  }
+  int n, T;
+  std::vector<Eigen::MatrixXd> K;
+  std::vector<Eigen::VectorXd> k;
+  Eigen::MatrixXd P, P_next, PB, S, BtPA;
+  Eigen::VectorXd p, p_next, k_tmp;
+  Eigen::LLT<Eigen::MatrixXd> llt;
+};
+
+void BM_LqtReferenceSolve200(benchmark::State& state) {
+  std::mt19937 rng(2);  // the same problem as BM_LqtSolve200
+  const int T = 200;
+  FiniteHorizonLqt lqt(T, kDim, 0.01, 1e-2);
+  for (int t = 0; t < T; ++t) {
+    lqt.SetReference(t, synthetic::RandomMatrix(kDim, 1, rng),
+                     1e-3 * synthetic::RandomSpd(kDim, rng));
+  }
+  ReferenceLqt reference(lqt);
+  for (auto _ : state) {
+    reference.Solve(lqt);
+    benchmark::DoNotOptimize(reference.K[0].data());
+  }
+  lqt.Solve();
+  double diff = 0.0;
+  for (int t = 0; t < T; ++t) {
+    diff = std::max(diff, (lqt.gain(t) - reference.K[t]).norm() / reference.K[t].norm() +
+                              (lqt.feedforward(t) - reference.k[t]).norm() /
+                                  std::max(1.0, reference.k[t].norm()));
+  }
+  state.counters["max_rel_diff"] = diff;
+}
+BENCHMARK(BM_LqtReferenceSolve200)->Unit(benchmark::kMicrosecond);
+
+// The receding-horizon wrapper at 1 kHz (0.3 s window, a 30-step 7-D plan): one tick that only
+// applies the stored solution, and one tick that re-centres the chart and re-solves.
+void BM_RecedingHorizon(benchmark::State& state) {
+  const bool solve = state.range(0) != 0;
+  RecedingHorizonOptions options;
+  RecedingHorizonTracker tracker(options);
+  const int T = 30;
+  Eigen::MatrixXd means(T, 7);
+  std::vector<Eigen::MatrixXd> covs(T, 1e-6 * Eigen::MatrixXd::Identity(7, 7));
+  for (int t = 0; t < T; ++t) means.row(t) << 0.5 + 0.005 * t, 0.1, 0.8, 1.0, 0.0, 0.01 * t, 0.0;
+  tracker.SetPlan(0.0, means, covs);
+  RecedingHorizonInput in;
+  in.X_WE.p = Eigen::Vector3d(0.5, 0.1, 0.8);
+  RecedingHorizonOutput out;
+  tracker.Step(in, &out);  // the first solve, at tick 0
+  long k = 0;
+  for (auto _ : state) {
+    // without solves: ticks 1..9 after the solve at tick 0; with: a solve on every call
+    in.time = 1e-3 * static_cast<double>(solve ? 10 * k : k % 9 + 1);
+    ++k;
+    benchmark::DoNotOptimize(tracker.Step(in, &out));
+    benchmark::DoNotOptimize(out.a_d.data());
+  }
+  state.counters["solves_per_tick"] =
+      benchmark::Counter(static_cast<double>(out.solves) / static_cast<double>(k));
+}
+BENCHMARK(BM_RecedingHorizon)->Arg(0)->Arg(1);
 
 void BM_DareSolve(benchmark::State& state) {
   std::mt19937 rng(3);

@@ -80,6 +80,10 @@ class FiniteHorizonLqt {
   const Eigen::VectorXd& mean(int t) const { return mu_[t]; }
 
  private:
+  template <int N>
+  void SolveFixed();    // n = N on fixed-size blocks (n = 1, 2, 3, 6)
+  void SolveDynamic();  // any n
+
   int horizon_ = 0, dim_ = 0;
   double dt_ = 0.0, r_ = 0.0;
   DoubleIntegrator sys_;
