@@ -14,9 +14,10 @@ namespace teleassist::delay {
 
 template <class Packet>
 void DelayLine<Packet>::Reset(const ChannelOptions& options, std::uint64_t seed) {
-  static_assert(std::is_trivially_copyable_v<Packet>,
-                "DelayLine carries fixed-size, trivially copyable packets (copied without "
-                "allocation in Send and Step)");
+  // fixed-size packets (Eigen fixed-size members are fine, though not trivially copyable): they
+  // are copied in Send and Step, which must not allocate or throw
+  static_assert(std::is_copy_assignable_v<Packet> && std::is_default_constructible_v<Packet>,
+                "DelayLine carries fixed-size packets copied without allocation in Send and Step");
   schedule_.Reset(options, seed);
   const int capacity = schedule_.Capacity();
   flight_.assign(static_cast<std::size_t>(capacity), Slot{});

@@ -1,0 +1,130 @@
+#pragma once
+/// @file
+/// One teleoperation trial (`teleassist trial <trial.yaml>`): an operator drives the master arm, its
+/// hand pose crosses the uplink delay line, the remote side turns it into a reference that a
+/// linear-quadratic tracker follows with joint torques, and the remote arm's state and the task
+/// objects come back through the downlink to the operator. One runner owns the loop (trial.cpp);
+/// every stage keeps the Reset / Step(input, &output) -> core::Status contract.
+///
+/// Per physics tick (1 ms; the stages run at the control rate, the packets at the stream rate):
+///
+///   operator.Step(downlink view, own hand)       -> desired remote end-effector pose, gripper, mode
+///   clutch⁻¹ -> master hand target -> ImpedanceDrive -> master torques
+///   master end-effector -> clutch -> uplink.Send (at the stream rate)
+///   uplink.Step -> newest operator packet and its age
+///   remote reference (direct control: the packet's pose and twist) -> PoseRegulator (LQR on the
+///   double integrator) -> OperationalSpaceTracker -> remote torques
+///   grasp: gripper closed within grasp_tolerance of the handle -> weld at the current relative pose
+///   mj_step; remote end-effector + task objects -> downlink.Send (at the stream rate)
+///
+/// Outputs, one folder per trial, all written atomically (docs/FORMATS.md): trajectory.csv,
+/// events.csv, metrics.json, config.yaml (the resolved config), manifest.json, scene.xml and, on
+/// request, video.mp4 and frames/*.png.
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "teleassist/control/impedance_drive.hpp"
+#include "teleassist/control/operational_space_tracker.hpp"
+#include "teleassist/delay/delay_line.hpp"
+#include "teleassist/experiments/hold_trial.hpp"
+#include "teleassist/operators/recorded_operator.hpp"
+#include "teleassist/operators/scripted_operator.hpp"
+#include "teleassist/robot/workcell.hpp"
+#include "teleassist/teleop/clutch_map.hpp"
+#include "teleassist/teleop/task.hpp"
+
+namespace teleassist::core {
+class ConfigNode;
+}
+
+namespace teleassist::experiments {
+
+enum class OperatorKind { kScripted, kRecorded };
+
+/// Everything a trial is run from; ParseTrialConfig() fills it from YAML, the defaults are those of
+/// `teleassist trial --print-defaults`.
+struct TrialOptions {
+  std::string name = "trial";        ///< label in logs and the manifest
+  robot::ComposeOptions compose;     ///< stage, arm, tool; compose.workcell is the ACTUAL scene
+  teleop::TaskKind task = teleop::TaskKind::kValve;
+  double valve_angle_rad = 1.5707963267948966;  ///< actual initial valve angle
+  teleop::SuccessCriteria success;              ///< includes the open angle
+  double grasp_tolerance_m = 0.02;  ///< the weld engages when the gripper closes this near the handle
+
+  OperatorKind operator_kind = OperatorKind::kScripted;
+  operators::ScriptedOptions scripted;  ///< scripted.perception: the operator's belief errors
+  operators::RecordedOptions recorded;
+  teleop::ClutchOptions clutch;
+  delay::ChannelOptions uplink, downlink;
+
+  teleop::Mode mode = teleop::Mode::kDirect;  ///< mode at the start
+
+  double control_rate_hz = 1000.0;     ///< operator, drive, remote controller (≤ physics rate)
+  double tracking_std_m = 0.01;        ///< direct control: reference σ on position (LQR Q = Σ⁻¹)
+  double tracking_std_rad = 0.02;      ///< and on orientation (rotation vector)
+  double lqr_r = 1.0;                  ///< R = r·I of the remote LQR
+  control::OperationalSpaceOptions remote_tracker;
+  control::ImpedanceOptions master_drive;
+  Eigen::VectorXd master_q0, remote_q0;  ///< start poses (rad)
+
+  double time_limit_s = 40.0;   ///< the trial ends here at the latest
+  double linger_s = 0.5;        ///< keeps running this long after success (0: stop at success)
+  std::uint64_t seed = 1;
+  double log_period_s = 0.01;   ///< one row of trajectory.csv every this much simulated time
+  std::optional<TrialVideo> video;  ///< video.mp4 when set
+  bool png_frames = false;          ///< also frames/NNNNNN.png (with video)
+  /// Optional recording (demonstration format) the remote end-effector path is compared with
+  /// (metrics: trajectory_rmse_m, time-aligned).
+  std::filesystem::path reference_path;
+  bool quiet = false;  ///< no progress on stderr
+
+  /// The defaults with the project's files under `source_dir`.
+  static TrialOptions Defaults(const std::filesystem::path& source_dir);
+  /// Site names of the end-effector frames for the task: the tool tip (target) or the grasp point
+  /// (valve), on each arm.
+  std::string remote_site() const;
+  std::string master_site() const;
+};
+
+/// Reads a trial config over the defaults. Relative file names are resolved against the config's
+/// folder. @throws core::ConfigError naming file:line:col and the key on an unknown key or a bad
+/// value; core::MissingInputError for a missing config.
+TrialOptions ParseTrialConfig(const core::ConfigNode& root, const std::filesystem::path& source_dir);
+TrialOptions LoadTrialConfig(const std::filesystem::path& file, const std::filesystem::path& source_dir);
+
+/// The complete config of `options` as YAML (every key, resolved values); ParseTrialConfig() of it
+/// gives `options` back.
+std::string ResolvedConfigYaml(const TrialOptions& options);
+/// A complete, commented config with the default values (`teleassist trial --print-defaults`).
+std::string DefaultConfigYaml(const std::filesystem::path& source_dir);
+
+/// What a trial measured (also in metrics.json).
+struct TrialResult {
+  bool success = false;
+  bool complete = true;             ///< false when the simulation diverged
+  double completion_time_s = -1.0;  ///< first success time, -1 when never
+  double sim_time_s = 0.0;
+  long steps = 0;
+  double wall_time_s = 0.0;         ///< loop only (not in metrics.json: it varies)
+  double end_error_m = 0.0;         ///< target: tip–target distance at the end; valve: hand–handle
+  double final_valve_angle_rad = 0.0;
+  double trajectory_rmse_m = -1.0;  ///< against reference_path, -1 without one
+  double max_torque_fraction = 0.0; ///< max |τ_i| / τ_max,i over both arms and all steps
+  long saturated_steps = 0;
+  long mujoco_warnings = 0;
+  int grasps = 0, releases = 0, mode_switches = 0;
+  int operator_corrections = 0, operator_failed_attempts = 0;
+  delay::ChannelStats uplink, downlink;
+  int video_frames = 0;
+  std::string divergence;  ///< the divergence message when !complete
+};
+
+/// Runs the trial and writes its folder `out_dir` (created if missing).
+/// @throws the composer's errors (bad inputs: 65/66), operator file errors (65/66), IoError (74);
+///         sim::DivergenceError (70) after writing what the trial has, marked incomplete.
+TrialResult RunTrial(const TrialOptions& options, const std::filesystem::path& out_dir);
+
+}  // namespace teleassist::experiments

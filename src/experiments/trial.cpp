@@ -1,0 +1,480 @@
+// The teleoperation trial runner: owns the loop (see trial.hpp for the per-tick data flow).
+#include "teleassist/experiments/trial.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include "teleassist/control/pose_regulator.hpp"
+#include "teleassist/core/atomic_file.hpp"
+#include "teleassist/core/error.hpp"
+#include "teleassist/core/log.hpp"
+#include "teleassist/render/image.hpp"
+#include "teleassist/sim/arm.hpp"
+#include "teleassist/sim/handlers.hpp"
+#include "teleassist/sim/model.hpp"
+#include "teleassist/sim/simulation.hpp"
+#include "trial_log.hpp"
+
+namespace teleassist::experiments {
+namespace {
+
+using internal::TrajectoryRow;
+
+// where the task objects are in the composed model
+struct ObjectIds {
+  int valve_qpos = -1, valve_base = -1, handle_site = -1, target_site = -1, weld = -1;
+  int weld_body1 = -1, weld_body2 = -1;
+
+  explicit ObjectIds(const mjModel* m) {
+    valve_qpos = m->jnt_qposadr[sim::ObjectId(m, mjOBJ_JOINT, "valve_hinge")];
+    valve_base = sim::ObjectId(m, mjOBJ_BODY, "valve_base");
+    handle_site = sim::ObjectId(m, mjOBJ_SITE, "valve_handle");
+    target_site = sim::ObjectId(m, mjOBJ_SITE, "target_site");
+    weld = sim::ObjectId(m, mjOBJ_EQUALITY, "grasp_weld");
+    weld_body1 = m->eq_obj1id[weld];
+    weld_body2 = m->eq_obj2id[weld];
+  }
+
+  // the objects as the remote side senses them (true poses)
+  teleop::TaskObjects Sense(const mjData* d) const {
+    teleop::TaskObjects o;
+    o.valve_angle = d->qpos[valve_qpos];
+    o.X_valve = sim::BodyPose(d, valve_base);
+    o.X_handle = sim::SitePose(d, handle_site);
+    o.X_target = sim::SitePose(d, target_site);
+    return o;
+  }
+};
+
+// the grasp weld, engaged at the current relative pose so that nothing jumps (MUJOCO_2_2.md: in
+// 2.2.2 eq_data holds [anchor in body2 (3), pose of body2 in body1: position (3), quaternion (4)])
+void EngageWeld(mjModel* m, const mjData* d, const ObjectIds& ids) {
+  const core::Pose X1 = sim::BodyPose(d, ids.weld_body1);
+  const core::Pose X2 = sim::BodyPose(d, ids.weld_body2);
+  const Eigen::Vector3d p12 = core::QuatToRotation(X1.q).transpose() * (X2.p - X1.p);
+  const core::Quat4 q12 = core::QuatMultiply(core::QuatConjugate(X1.q), X2.q);
+  mjtNum* data = m->eq_data + mjNEQDATA * ids.weld;
+  for (int i = 0; i < 3; ++i) data[i] = 0.0;
+  for (int i = 0; i < 3; ++i) data[3 + i] = p12(i);
+  for (int i = 0; i < 4; ++i) data[6 + i] = q12(i);
+  m->eq_active[ids.weld] = 1;
+}
+
+std::unique_ptr<operators::Operator> MakeOperator(const TrialOptions& o, const core::Pose& X_start) {
+  if (o.operator_kind == OperatorKind::kRecorded) {
+    auto op = std::make_unique<operators::RecordedOperator>();
+    op->Reset(operators::ReadRecording(o.recorded.file), o.recorded);
+    return op;
+  }
+  auto op = std::make_unique<operators::ScriptedOperator>();
+  op->Reset(o.scripted, X_start, o.seed);
+  return op;
+}
+
+// direct control's reference covariance: σ_p² on position, σ_q² on the quaternion with
+// σ_q = σ_rot / 2, since the tangent map G = blkdiag(I, H) has H Hᵀ = 4 I (pose_space.hpp)
+Eigen::Matrix<double, 7, 7> DirectCovariance(const TrialOptions& o) {
+  Eigen::Matrix<double, 7, 1> var;
+  const double sq = 0.5 * o.tracking_std_rad;
+  var << Eigen::Vector3d::Constant(o.tracking_std_m * o.tracking_std_m),
+      Eigen::Vector4d::Constant(sq * sq);
+  return var.asDiagonal();
+}
+
+double TorqueFraction(const Eigen::VectorXd& tau, const core::ArmLimits& limits) {
+  return (tau.array().abs() / limits.tau_max.array()).maxCoeff();
+}
+
+void CheckStartPose(const std::string& name, const Eigen::VectorXd& q0, const sim::Arm& arm) {
+  for (int i = 0; i < arm.dof(); ++i) {
+    if (q0(i) < arm.limits().q_min(i) || q0(i) > arm.limits().q_max(i)) {
+      throw core::UsageError(fmt::format("{}: joint {} = {} rad is outside its limits [{}, {}]",
+                                         name, i + 1, q0(i), arm.limits().q_min(i),
+                                         arm.limits().q_max(i)));
+    }
+  }
+}
+
+// Everything one trial holds: model, data, stages, their inputs and outputs (preallocated).
+class Runner {
+ public:
+  Runner(const TrialOptions& options, const std::filesystem::path& out_dir)
+      : o_(options),
+        out_dir_(out_dir),
+        mjcf_(robot::ComposeWorkcell(options.compose)),
+        model_(Load(mjcf_, out_dir)),
+        data_(model_),
+        m_(model_.get_mutable()),
+        d_(data_.get()),
+        master_(m_, "master_", options.master_site()),
+        remote_(m_, "remote_", options.remote_site()),
+        tool_site_(sim::ObjectId(m_, mjOBJ_SITE, "remote_tool_tip")),
+        ids_(m_),
+        clutch_(options.clutch) {
+    CheckStartPose("control.master_q0", o_.master_q0, master_);
+    CheckStartPose("control.remote_q0", o_.remote_q0, remote_);
+    master_.SetPositions(m_, d_, o_.master_q0);
+    remote_.SetPositions(m_, d_, o_.remote_q0);
+    sim::Forward(m_, d_);
+    master_state_.Resize(master_.dof());
+    remote_state_.Resize(remote_.dof());
+    master_.Read(m_, d_, &master_state_);
+    remote_.Read(m_, d_, &remote_state_);
+    X_start_ = remote_state_.X_WE;
+    ResetStages();
+  }
+
+  TrialResult Run();
+
+ private:
+  static sim::Model Load(const std::string& mjcf, const std::filesystem::path& out_dir) {
+    const std::filesystem::path scene = out_dir / "scene.xml";
+    core::WriteFileAtomically(scene, mjcf);
+    return sim::Model::FromString(mjcf, scene.string());
+  }
+
+  void ResetStages();
+  void ControlTick(double t);
+  void OperatorSide(double t);
+  void RemoteSide(double t);
+  void Grasp(double t);
+  void SendDownlink(double t);
+  void LogRow(double t);
+  void Finish(TrialResult* result);
+
+  const TrialOptions& o_;
+  std::filesystem::path out_dir_;
+  std::string mjcf_;
+  sim::Model model_;
+  sim::Data data_;
+  mjModel* m_;
+  mjData* d_;
+  sim::Arm master_, remote_;
+  int tool_site_;
+  ObjectIds ids_;
+  teleop::ClutchMap clutch_;
+  core::Pose X_start_;
+
+  // stages
+  std::unique_ptr<operators::Operator> operator_;
+  control::ImpedanceDrive drive_;
+  delay::DelayLine<teleop::UplinkPacket> uplink_;
+  delay::DelayLine<teleop::DownlinkPacket> downlink_;
+  control::PoseRegulator regulator_;
+  control::OperationalSpaceTracker tracker_;
+
+  // per-tick inputs and outputs
+  core::ArmState master_state_, remote_state_;
+  teleop::TaskObjects objects_;
+  operators::OperatorOutput op_out_;
+  control::ImpedanceOutput drive_out_;
+  delay::Received<teleop::UplinkPacket> up_rx_;
+  delay::Received<teleop::DownlinkPacket> down_rx_;
+  teleop::UplinkPacket up_tx_;
+  int pending_mode_request_ = -1;
+  control::PoseRegulatorInput reg_in_;
+  control::PoseRegulatorOutput reg_out_;
+  control::TrackerOutput tracker_out_;
+  core::Pose X_ref_;
+  teleop::Vector6d V_ref_ = teleop::Vector6d::Zero();
+
+  // task state
+  int mode_ = 0;
+  bool grasped_ = false, gripper_cmd_ = false, missed_this_close_ = false;
+  bool success_ = false, saturated_ = false, operator_done_ = false;
+  int last_phase_ = -1;
+  // comparison with a reference path (time-aligned): Σ |p_ee − p_ref|² over logged rows
+  std::optional<operators::RecordedOperator> reference_;
+  double reference_start_s_ = 0.0, squared_error_sum_ = 0.0;
+  long squared_error_count_ = 0;
+  TrialResult result_;
+  std::unique_ptr<internal::TrialLog> log_;
+};
+
+void Runner::ResetStages() {
+  operator_ = MakeOperator(o_, X_start_);
+  drive_.Reset(master_.limits(), o_.master_drive, &drive_out_);
+  uplink_.Reset(o_.uplink, o_.seed * 2 + 1);
+  downlink_.Reset(o_.downlink, o_.seed * 2 + 2);
+  const double control_dt = 1.0 / o_.control_rate_hz;
+  regulator_.Reset(control_dt, o_.lqr_r);
+  tracker_.Reset(remote_.limits(), o_.remote_q0, o_.remote_tracker, &tracker_out_);
+  reg_in_.Sigma = DirectCovariance(o_);
+  X_ref_ = X_start_;
+  mode_ = static_cast<int>(o_.mode);
+  if (!o_.reference_path.empty()) {
+    // the reference is played like a recording: with the recorded operator's start delay
+    operators::RecordedOptions timing;
+    if (o_.operator_kind == OperatorKind::kRecorded) timing = o_.recorded;
+    timing.schedule.clear();
+    reference_start_s_ = timing.start_s;
+    reference_.emplace();
+    reference_->Reset(operators::ReadRecording(o_.reference_path), timing);
+  }
+}
+
+// operator → clutch⁻¹ → master drive; master hand → clutch → uplink
+void Runner::OperatorSide(double t) {
+  const core::Pose X_hand = clutch_.MasterToRemote(master_state_.X_WE);
+  operators::OperatorInput in;
+  in.time = t;
+  in.feedback = &down_rx_;
+  in.X_hand = X_hand;
+  const core::Status status = operator_->Step(in, &op_out_);
+  if (!core::IsUsable(status)) {
+    log_->Event(t, "operator_status", static_cast<double>(status), std::string(core::StatusName(status)));
+  }
+  if (op_out_.mode_request >= 0) pending_mode_request_ = op_out_.mode_request;
+  control::ImpedanceInput drive_in;
+  drive_in.arm = &master_state_;
+  drive_in.X_hand = clutch_.RemoteToMaster(op_out_.X_cmd);
+  drive_in.V_hand = clutch_.RemoteToMasterTwist(op_out_.V_cmd);
+  drive_.Step(drive_in, &drive_out_);
+  if (uplink_.SendDue(t)) {
+    up_tx_.send_time = t;
+    up_tx_.X_cmd = X_hand;
+    up_tx_.V_cmd = clutch_.MasterToRemoteTwist(master_state_.V_WE);
+    up_tx_.gripper_closed = op_out_.gripper_closed;
+    up_tx_.mode_request = pending_mode_request_;
+    pending_mode_request_ = -1;
+    uplink_.Send(t, up_tx_);
+  }
+}
+
+// newest operator packet → reference → LQR → operational-space torques
+void Runner::RemoteSide(double t) {
+  uplink_.Step(t, &up_rx_);
+  if (up_rx_.has_packet) {
+    const teleop::UplinkPacket& p = up_rx_.packet;
+    if (up_rx_.fresh && p.mode_request >= 0 && p.mode_request != mode_) {
+      log_->Event(t, "mode", p.mode_request,
+                  std::string(teleop::ModeName(static_cast<teleop::Mode>(p.mode_request))) +
+                      " requested (direct control only in this build)");
+      ++result_.mode_switches;
+    }
+    X_ref_ = p.X_cmd;
+    V_ref_ = p.V_cmd;
+    gripper_cmd_ = p.gripper_closed;
+  }
+  reg_in_.mu << X_ref_.p, core::QuatSameHemisphere(X_ref_.q, remote_state_.X_WE.q);
+  reg_in_.X_WE = remote_state_.X_WE;
+  reg_in_.V_WE = remote_state_.V_WE;
+  control::TrackerInput tracker_in;
+  tracker_in.arm = &remote_state_;
+  if (core::IsUsable(regulator_.Step(reg_in_, &reg_out_))) {
+    // the operator's twist as feed-forward: a_d = −K_p e − K_v (V − V_ref)
+    tracker_in.a_d = reg_out_.a_d;
+    tracker_in.a_d.noalias() += reg_out_.K.rightCols<6>() * V_ref_;
+  }
+  tracker_.Step(tracker_in, &tracker_out_);
+}
+
+// gripper closed near the handle → weld at the current relative pose; opened → release
+void Runner::Grasp(double t) {
+  if (o_.task != teleop::TaskKind::kValve) return;
+  const double distance = (remote_state_.X_WE.p - objects_.X_handle.p).norm();
+  if (gripper_cmd_ && !grasped_) {
+    if (distance <= o_.grasp_tolerance_m) {
+      EngageWeld(m_, d_, ids_);
+      grasped_ = true;
+      ++result_.grasps;
+      log_->Event(t, "grasp", distance, "hand-handle distance (m)");
+    } else if (!missed_this_close_) {
+      missed_this_close_ = true;
+      log_->Event(t, "grasp_miss", distance, "gripper closed away from the handle (m)");
+    }
+  } else if (!gripper_cmd_) {
+    missed_this_close_ = false;
+    if (grasped_) {
+      m_->eq_active[ids_.weld] = 0;
+      grasped_ = false;
+      ++result_.releases;
+      log_->Event(t, "release", distance);
+    }
+  }
+}
+
+void Runner::SendDownlink(double t) {
+  if (downlink_.SendDue(t)) {
+    teleop::DownlinkPacket p;
+    p.send_time = t;
+    p.X_ee = remote_state_.X_WE;
+    p.V_ee = remote_state_.V_WE;
+    p.gripper_closed = gripper_cmd_;
+    p.grasped = grasped_;
+    p.objects = objects_;
+    p.success = success_;
+    p.mode = mode_;
+    downlink_.Send(t, p);
+  }
+  downlink_.Step(t, &down_rx_);
+}
+
+void Runner::ControlTick(double t) {
+  master_.Read(m_, d_, &master_state_);
+  remote_.Read(m_, d_, &remote_state_);
+  objects_ = ids_.Sense(d_);
+  OperatorSide(t);
+  RemoteSide(t);
+  Grasp(t);
+  const core::Pose X_tool = sim::SitePose(d_, tool_site_);
+  if (!success_ && teleop::TaskSucceeded(o_.task, X_tool, objects_, o_.success)) {
+    success_ = true;
+    result_.success = true;
+    result_.completion_time_s = t;
+    log_->Event(t, "success", t);
+  }
+  if (op_out_.phase != last_phase_) {
+    last_phase_ = op_out_.phase;
+    log_->Event(t, "phase", op_out_.phase, operator_->PhaseName(op_out_.phase));
+  }
+  if (op_out_.done && !operator_done_) {
+    operator_done_ = true;
+    log_->Event(t, "operator_done", 1);
+  }
+  SendDownlink(t);
+}
+
+void Runner::LogRow(double t) {
+  TrajectoryRow row;
+  row.t = t;
+  row.mode = mode_;
+  row.phase = op_out_.phase;
+  row.gripper = gripper_cmd_;
+  row.grasped = grasped_;
+  row.success = success_;
+  row.cmd = op_out_.X_cmd;
+  row.sent = up_tx_.X_cmd;
+  row.received = up_rx_.packet.X_cmd;
+  row.uplink_age_s = up_rx_.has_packet ? up_rx_.age_s : -1.0;
+  row.downlink_age_s = down_rx_.has_packet ? down_rx_.age_s : -1.0;
+  row.ref = X_ref_;
+  row.ee = remote_state_.X_WE;
+  row.master_q = master_state_.q;
+  row.master_qd = master_state_.qd;
+  row.master_tau = drive_out_.tau;
+  row.remote_q = remote_state_.q;
+  row.remote_qd = remote_state_.qd;
+  row.remote_tau = tracker_out_.tau;
+  row.valve_angle = objects_.valve_angle;
+  log_->Row(row);
+  if (reference_ && t >= reference_start_s_ && t <= reference_->duration_s()) {
+    const core::Pose X = reference_->PoseAt(reference_->recording().t.front() +
+                                            o_.recorded.time_scale * (t - reference_start_s_));
+    squared_error_sum_ += (remote_state_.X_WE.p - X.p).squaredNorm();
+    ++squared_error_count_;
+  }
+}
+
+TrialResult Runner::Run() {
+  log_ = std::make_unique<internal::TrialLog>(out_dir_);
+  const double dt = m_->opt.timestep;
+  const long control_every = std::max(1L, std::lround(1.0 / (o_.control_rate_hz * dt)));
+  const long log_every = std::max(1L, std::lround(o_.log_period_s / dt));
+  const long max_steps = std::lround(o_.time_limit_s / dt);
+  const long linger_steps = std::lround(o_.linger_s / dt);
+  log_->Event(0.0, "mode", mode_, std::string(teleop::ModeName(o_.mode)));
+
+  std::optional<render::Renderer> renderer;
+  std::optional<render::VideoWriter> video;
+  std::vector<std::uint8_t> frame;
+  long frame_every = 0;
+  if (o_.video) {
+    renderer.emplace(m_, o_.video->render);
+    video.emplace(out_dir_ / "video.mp4", renderer->width(), renderer->height(), o_.video->video);
+    frame_every = std::max(1L, std::lround(1.0 / (o_.video->video.fps * dt)));
+    if (o_.png_frames) std::filesystem::create_directories(out_dir_ / "frames");
+  }
+
+  const long warnings_before = sim::WarningCount();
+  core::Progress progress("trial " + o_.name, max_steps, o_.quiet);
+  const auto start = std::chrono::steady_clock::now();
+  long k = 0, success_step = -1;
+  try {
+    for (; k <= max_steps; ++k) {
+      sim::Step1(m_, d_);
+      const double t = d_->time;
+      if (k % control_every == 0) ControlTick(t);
+      if (k % log_every == 0) LogRow(t);
+      if (video && k % frame_every == 0) {
+        renderer->Render(d_, &frame);
+        video->AddFrame(frame);
+        if (o_.png_frames) {
+          render::WritePng(out_dir_ / "frames" / fmt::format("{:06d}.png", video->frames() - 1),
+                           frame, renderer->width(), renderer->height());
+        }
+      }
+      if (success_ && success_step < 0) success_step = k;
+      if (k == max_steps || (success_step >= 0 && k - success_step >= linger_steps)) break;
+      const double fraction = std::max(TorqueFraction(drive_out_.tau, master_.limits()),
+                                       TorqueFraction(tracker_out_.tau, remote_.limits()));
+      result_.max_torque_fraction = std::max(result_.max_torque_fraction, fraction);
+      const bool saturated = drive_out_.saturated_joints > 0 || tracker_out_.saturated_joints > 0;
+      if (saturated) ++result_.saturated_steps;
+      if (saturated != saturated_) {
+        saturated_ = saturated;
+        log_->Event(t, saturated ? "saturation_start" : "saturation_end", 0);
+      }
+      master_.WriteTorques(d_, drive_out_.tau);
+      remote_.WriteTorques(d_, tracker_out_.tau);
+      sim::Step2(m_, d_);
+      progress.Update(k + 1);
+    }
+  } catch (const sim::DivergenceError& e) {
+    result_.complete = false;
+    result_.divergence = e.what();
+    log_->Event(e.time(), "divergence", e.warning(), sim::WarningName(e.warning()));
+  }
+  result_.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  progress.Finish();
+  result_.steps = k;
+  result_.mujoco_warnings = sim::WarningCount() - warnings_before;
+  if (video) {
+    video->Close();
+    result_.video_frames = video->frames();
+  }
+  Finish(&result_);
+  return result_;
+}
+
+void Runner::Finish(TrialResult* r) {
+  r->sim_time_s = d_->time;
+  r->final_valve_angle_rad = objects_.valve_angle;
+  r->end_error_m = o_.task == teleop::TaskKind::kTarget
+                       ? (sim::SitePose(d_, tool_site_).p - objects_.X_target.p).norm()
+                       : (remote_state_.X_WE.p - objects_.X_handle.p).norm();
+  if (squared_error_count_ > 0) r->trajectory_rmse_m = std::sqrt(squared_error_sum_ / squared_error_count_);
+  r->uplink = uplink_.stats();
+  r->downlink = downlink_.stats();
+  if (const auto* scripted = dynamic_cast<const operators::ScriptedOperator*>(operator_.get())) {
+    r->operator_corrections = scripted->corrections();
+    r->operator_failed_attempts = scripted->failed_attempts();
+  }
+  for (const auto& [name, s] : {std::pair{"uplink", r->uplink}, std::pair{"downlink", r->downlink}}) {
+    log_->Event(r->sim_time_s, std::string(name) + "_stats", static_cast<double>(s.delivered),
+                fmt::format("sent {} delivered {} lost {} reordered {} mean age {:.4f} s", s.sent,
+                            s.delivered, s.lost, s.reordered, s.mean_age_s()));
+  }
+  log_->Commit();
+  const std::string resolved = ResolvedConfigYaml(o_);
+  core::WriteFileAtomically(out_dir_ / "config.yaml", resolved);
+  core::WriteFileAtomically(out_dir_ / "manifest.json", internal::ManifestJson(o_, resolved));
+  core::WriteFileAtomically(out_dir_ / "metrics.json", internal::MetricsJson(o_, *r));
+}
+
+}  // namespace
+
+TrialResult RunTrial(const TrialOptions& options, const std::filesystem::path& out_dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw core::IoError(out_dir.string(), "cannot create folder: " + ec.message());
+  Runner runner(options, out_dir);
+  const TrialResult result = runner.Run();
+  if (!result.complete) throw core::InternalError(result.divergence + " (outputs marked incomplete)");
+  return result;
+}
+
+}  // namespace teleassist::experiments

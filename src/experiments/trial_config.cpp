@@ -1,0 +1,241 @@
+// Trial config: parsing over the defaults (ParseTrialConfig) and the resolved, complete config
+// (ResolvedConfigYaml), which parses back to the same options; --print-defaults is the resolved
+// config of the defaults with a comment on every key.
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "teleassist/core/config.hpp"
+#include "teleassist/core/csv.hpp"
+#include "teleassist/core/error.hpp"
+#include "teleassist/experiments/trial.hpp"
+
+namespace teleassist::experiments {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// BAXTER.md: a comfortable start pose for the right arm used by other simulators; left mirrored
+const double kRemoteStart[7] = {0.403, -0.636, 0.114, 1.432, 0.735, 1.205, -0.269};
+const double kMasterStart[7] = {-0.403, -0.636, -0.114, 1.432, -0.735, 1.205, 0.269};
+
+std::filesystem::path Resolve(const std::filesystem::path& base, const std::string& file) {
+  const std::filesystem::path p(file);
+  return p.is_absolute() ? p : (base / p).lexically_normal();
+}
+
+double Positive(const core::ConfigNode& node, const std::string& key, double fallback) {
+  const double v = node.GetDouble(key, fallback);
+  if (!(v > 0.0) || !std::isfinite(v)) node.Child(key).Fail(fmt::format("{} must be > 0", v));
+  return v;
+}
+
+double NonNegative(const core::ConfigNode& node, const std::string& key, double fallback) {
+  const double v = node.GetDouble(key, fallback);
+  if (!(v >= 0.0) || !std::isfinite(v)) node.Child(key).Fail(fmt::format("{} must be >= 0", v));
+  return v;
+}
+
+Eigen::Vector4d Quaternion(const core::ConfigNode& node, const std::string& key,
+                           const Eigen::Vector4d& fallback) {
+  if (!node.Has(key)) return fallback;
+  const Eigen::Vector4d q = node.GetVector(key, 4);
+  const double norm = q.norm();
+  if (!(norm > 0.0) || !std::isfinite(norm)) node.Child(key).Fail("quaternion has zero norm");
+  return q / norm;
+}
+
+void ParseTask(const core::ConfigNode& node, TrialOptions* o) {
+  node.ExpectKeys({"kind", "valve_angle_deg", "open_angle_deg", "valve", "target", "success",
+                   "grasp_tolerance_m"});
+  if (node.Has("kind")) {
+    const std::optional<teleop::TaskKind> kind = teleop::ParseTask(node.GetString("kind"));
+    if (!kind) node.Child("kind").Fail("unknown task '" + node.GetString("kind") +
+                                       "' (expected one of: target, valve)");
+    o->task = *kind;
+  }
+  o->valve_angle_rad = node.GetDouble("valve_angle_deg", o->valve_angle_rad / kDeg) * kDeg;
+  o->success.open_angle_rad = node.GetDouble("open_angle_deg", o->success.open_angle_rad / kDeg) * kDeg;
+  robot::WorkcellOptions& w = o->compose.workcell;
+  if (node.Has("valve")) {
+    const core::ConfigNode valve = node.Child("valve");
+    valve.ExpectKeys({"position", "orientation"});
+    if (valve.Has("position")) w.valve_position = valve.GetVector("position", 3);
+    if (valve.Has("orientation"))
+      w.valve_orientation = Quaternion(valve, "orientation", Eigen::Vector4d::UnitX());
+  }
+  if (node.Has("target")) {
+    const core::ConfigNode target = node.Child("target");
+    target.ExpectKeys({"position", "orientation"});
+    if (target.Has("position")) w.target_position = target.GetVector("position", 3);
+    if (target.Has("orientation"))
+      w.target_orientation = Quaternion(target, "orientation", Eigen::Vector4d::UnitX());
+  }
+  if (node.Has("success")) {
+    const core::ConfigNode s = node.Child("success");
+    s.ExpectKeys({"position_tolerance_m", "axis_tolerance_deg", "angle_tolerance_deg"});
+    o->success.position_tolerance_m =
+        Positive(s, "position_tolerance_m", o->success.position_tolerance_m);
+    o->success.axis_tolerance_rad =
+        Positive(s, "axis_tolerance_deg", o->success.axis_tolerance_rad / kDeg) * kDeg;
+    o->success.angle_tolerance_rad =
+        Positive(s, "angle_tolerance_deg", o->success.angle_tolerance_rad / kDeg) * kDeg;
+  }
+  o->grasp_tolerance_m = Positive(node, "grasp_tolerance_m", o->grasp_tolerance_m);
+}
+
+void ParseOperator(const core::ConfigNode& node, const std::filesystem::path& base,
+                   TrialOptions* o) {
+  node.ExpectKeys({"kind", "scripted", "recorded"});
+  const std::string kind = node.GetString("kind", "scripted");
+  if (kind == "scripted") {
+    o->operator_kind = OperatorKind::kScripted;
+  } else if (kind == "recorded") {
+    o->operator_kind = OperatorKind::kRecorded;
+  } else {
+    node.Child("kind").Fail("unknown operator '" + kind + "' (expected one of: scripted, recorded)");
+  }
+  if (node.Has("scripted")) o->scripted = operators::ParseScriptedOptions(node.Child("scripted"), o->task);
+  o->scripted.task = o->task;
+  if (node.Has("recorded")) {
+    o->recorded = operators::ParseRecordedOptions(node.Child("recorded"));
+    if (!o->recorded.file.empty()) o->recorded.file = Resolve(base, o->recorded.file.string());
+  }
+  if (o->operator_kind == OperatorKind::kRecorded && o->recorded.file.empty()) {
+    node.Fail("operator.kind is recorded but operator.recorded.file is not given");
+  }
+}
+
+void ParseControl(const core::ConfigNode& node, TrialOptions* o) {
+  node.ExpectKeys({"rate_hz", "tracking_std_m", "tracking_std_deg", "lqr_r", "master_drive",
+                   "master_q0", "remote_q0"});
+  o->control_rate_hz = Positive(node, "rate_hz", o->control_rate_hz);
+  o->tracking_std_m = Positive(node, "tracking_std_m", o->tracking_std_m);
+  o->tracking_std_rad = Positive(node, "tracking_std_deg", o->tracking_std_rad / kDeg) * kDeg;
+  o->lqr_r = Positive(node, "lqr_r", o->lqr_r);
+  if (node.Has("master_drive")) {
+    const core::ConfigNode m = node.Child("master_drive");
+    m.ExpectKeys({"stiffness", "damping", "joint_damping"});
+    o->master_drive.stiffness = m.GetVector("stiffness", Eigen::VectorXd(o->master_drive.stiffness));
+    o->master_drive.damping = m.GetVector("damping", Eigen::VectorXd(o->master_drive.damping));
+    o->master_drive.joint_damping = NonNegative(m, "joint_damping", o->master_drive.joint_damping);
+    for (int i = 0; i < 6; ++i) {
+      if (!(o->master_drive.stiffness(i) >= 0) || !(o->master_drive.damping(i) >= 0)) {
+        m.Fail("stiffness and damping must be >= 0");
+      }
+    }
+  }
+  o->master_q0 = node.GetVector("master_q0", o->master_q0);
+  o->remote_q0 = node.GetVector("remote_q0", o->remote_q0);
+}
+
+void ParseVideo(const core::ConfigNode& node, TrialOptions* o) {
+  node.ExpectKeys({"enabled", "camera", "width", "height", "fps", "png_frames"});
+  TrialVideo video = o->video.value_or(TrialVideo{});
+  if (!o->video) video.render.camera = "overview";
+  video.render.camera = node.GetString("camera", video.render.camera);
+  video.render.width = node.GetInt("width", video.render.width);
+  video.render.height = node.GetInt("height", video.render.height);
+  video.video.fps = node.GetInt("fps", video.video.fps);
+  if (video.render.width < 2 || video.render.width % 2 || video.render.height < 2 ||
+      video.render.height % 2) {
+    node.Fail("width and height must be even and >= 2 (yuv420p video)");
+  }
+  if (video.video.fps < 1 || video.video.fps > 1000) node.Child("fps").Fail("fps must be 1..1000");
+  o->png_frames = node.GetBool("png_frames", o->png_frames);
+  if (node.GetBool("enabled", o->video.has_value())) {
+    o->video = video;
+  } else {
+    o->video.reset();
+  }
+}
+
+void CheckStartPose(const core::ConfigNode& root, const char* key, const Eigen::VectorXd& q) {
+  if (q.size() != 7 || !q.allFinite()) {
+    root.Fail(fmt::format("control.{}: 7 finite joint positions expected, got {}", key, q.size()));
+  }
+}
+
+}  // namespace
+
+TrialOptions TrialOptions::Defaults(const std::filesystem::path& source_dir) {
+  TrialOptions o;
+  o.compose = robot::ComposeOptions::Defaults(source_dir);
+  // both arms carry the tool: the master's is the handle the operator holds, and both arms then
+  // have the same end-effector frames, so the mirror clutch maps start pose onto start pose
+  for (robot::ArmPlacement& arm : o.compose.arms) arm.carries_tool = true;
+  o.master_q0 = Eigen::Map<const Eigen::VectorXd>(kMasterStart, 7);
+  o.remote_q0 = Eigen::Map<const Eigen::VectorXd>(kRemoteStart, 7);
+  o.uplink.send_rate_hz = 100.0;
+  o.downlink.send_rate_hz = 100.0;
+  return o;
+}
+
+std::string TrialOptions::remote_site() const {
+  return task == teleop::TaskKind::kTarget ? "remote_tool_tip" : "remote_grasp";
+}
+std::string TrialOptions::master_site() const {
+  return task == teleop::TaskKind::kTarget ? "master_tool_tip" : "master_grasp";
+}
+
+TrialOptions ParseTrialConfig(const core::ConfigNode& root, const std::filesystem::path& source_dir) {
+  root.ExpectKeys({"name", "seed", "scene", "task", "operator", "clutch", "uplink", "downlink",
+                   "assistance", "control", "time_limit_s", "linger_s", "log_period_s", "reference",
+                   "video"});
+  const std::filesystem::path folder = std::filesystem::path(root.file()).parent_path();
+  const std::filesystem::path base =
+      folder.empty() ? std::filesystem::current_path() : std::filesystem::absolute(folder);
+  TrialOptions o = TrialOptions::Defaults(source_dir);
+  o.name = root.GetString("name", o.name);
+  if (root.Has("seed")) {
+    const int seed = root.GetInt("seed");
+    if (seed < 0) root.Child("seed").Fail("seed must be >= 0");
+    o.seed = static_cast<std::uint64_t>(seed);
+  }
+  if (root.Has("scene")) {
+    const core::ConfigNode scene = root.Child("scene");
+    scene.ExpectKeys({"stage", "arm", "torso", "tool"});
+    if (scene.Has("stage")) o.compose.stage = Resolve(base, scene.GetString("stage"));
+    if (scene.Has("arm")) o.compose.arm_urdf = Resolve(base, scene.GetString("arm"));
+    if (scene.Has("torso")) o.compose.torso_urdf = Resolve(base, scene.GetString("torso"));
+    if (scene.Has("tool")) o.compose.tool_mjcf = Resolve(base, scene.GetString("tool"));
+  }
+  if (root.Has("task")) ParseTask(root.Child("task"), &o);
+  o.compose.workcell.valve_angle = o.valve_angle_rad;
+  o.scripted.task = o.task;
+  o.scripted.open_angle_rad = o.success.open_angle_rad;
+  if (root.Has("operator")) ParseOperator(root.Child("operator"), base, &o);
+  if (root.Has("clutch")) o.clutch = teleop::ParseClutchOptions(root.Child("clutch"));
+  if (root.Has("uplink")) o.uplink = delay::ParseChannelOptions(root.Child("uplink"));
+  if (root.Has("downlink")) o.downlink = delay::ParseChannelOptions(root.Child("downlink"));
+  if (root.Has("assistance")) {
+    const core::ConfigNode a = root.Child("assistance");
+    a.ExpectKeys({"mode"});
+    const std::string name = a.GetString("mode", "dc");
+    const std::optional<teleop::Mode> mode = teleop::ParseMode(name);
+    if (!mode) a.Child("mode").Fail("unknown mode '" + name + "' (expected one of: dc, sc, ac, vfc)");
+    if (*mode != teleop::Mode::kDirect) {
+      a.Child("mode").Fail("mode '" + name +
+                           "' needs the assistance engine, which this build does not have yet");
+    }
+    o.mode = *mode;
+  }
+  if (root.Has("control")) ParseControl(root.Child("control"), &o);
+  CheckStartPose(root, "master_q0", o.master_q0);
+  CheckStartPose(root, "remote_q0", o.remote_q0);
+  o.time_limit_s = Positive(root, "time_limit_s", o.time_limit_s);
+  o.linger_s = NonNegative(root, "linger_s", o.linger_s);
+  o.log_period_s = Positive(root, "log_period_s", o.log_period_s);
+  if (root.Has("reference")) o.reference_path = Resolve(base, root.GetString("reference"));
+  if (root.Has("video")) ParseVideo(root.Child("video"), &o);
+  return o;
+}
+
+TrialOptions LoadTrialConfig(const std::filesystem::path& file,
+                             const std::filesystem::path& source_dir) {
+  return ParseTrialConfig(core::ConfigNode::LoadFile(file), source_dir);
+}
+
+}  // namespace teleassist::experiments

@@ -1,0 +1,54 @@
+#pragma once
+// The files a teleoperation trial writes (docs/FORMATS.md): trajectory.csv row by row, events.csv,
+// and at the end metrics.json and manifest.json. Every file goes through core::AtomicFile, so an
+// interrupted trial leaves no half-written file behind.
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "teleassist/core/atomic_file.hpp"
+#include "teleassist/core/quaternion.hpp"
+#include "teleassist/experiments/trial.hpp"
+
+namespace teleassist::experiments::internal {
+
+/// One row of trajectory.csv (the runner fills it at every log period).
+struct TrajectoryRow {
+  double t = 0.0;
+  int mode = 0, phase = 0;
+  bool gripper = false, grasped = false, success = false;
+  core::Pose cmd;       ///< the operator's desired remote end-effector pose
+  core::Pose sent;      ///< the master hand through the clutch map, as last sent on the uplink
+  core::Pose received;  ///< the newest uplink packet on the remote side
+  double uplink_age_s = -1.0, downlink_age_s = -1.0;  ///< -1 before the first packet
+  core::Pose ref;       ///< the reference the remote tracker follows
+  core::Pose ee;        ///< the remote end-effector
+  Eigen::VectorXd master_q, master_qd, master_tau, remote_q, remote_qd, remote_tau;  // 7 each
+  double valve_angle = 0.0;
+};
+
+class TrialLog {
+ public:
+  explicit TrialLog(const std::filesystem::path& out_dir);
+  void Row(const TrajectoryRow& row);
+  /// An event: `t,event,value,detail` (value numeric, detail free text without commas).
+  void Event(double t, const std::string& event, double value, const std::string& detail = "");
+  /// Commits trajectory.csv and events.csv.
+  void Commit();
+
+ private:
+  core::AtomicFile trajectory_, events_;
+  Eigen::VectorXd row_;
+};
+
+/// The column names of trajectory.csv, in order.
+const std::vector<std::string>& TrajectoryColumns();
+
+/// metrics.json of a result.
+std::string MetricsJson(const TrialOptions& options, const TrialResult& result);
+/// manifest.json: program version, git commit, MuJoCo version, seed, config hash.
+std::string ManifestJson(const TrialOptions& options, const std::string& resolved_config);
+
+}  // namespace teleassist::experiments::internal
