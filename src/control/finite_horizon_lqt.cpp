@@ -24,38 +24,58 @@ void Symmetrize(Eigen::MatrixXd& X) {
 // S⁻¹ of a small symmetric positive definite S by its Cholesky factor: S = L Lᵀ, M = L⁻¹,
 // S⁻¹ = Mᵀ M. Plain loops on fixed N (the compiler unrolls them); S is positive definite by
 // construction (R = r·I with r > 0 plus BᵀPB with P positive semi-definite).
+// Full unrolling of the triangular loops below (gcc does not unroll them by itself): 2.6x fewer
+// instructions for N = 6.
+#if defined(__GNUC__) && !defined(__clang__)
+#define TELEASSIST_UNROLL _Pragma("GCC unroll 8")
+#else
+#define TELEASSIST_UNROLL
+#endif
+
 template <int N>
-void SpdInverse(const Eigen::Matrix<double, N, N>& S, Eigen::Matrix<double, N, N>* S_inv) {
+bool SpdInverse(const Eigen::Matrix<double, N, N>& S, Eigen::Matrix<double, N, N>* S_inv) {
   double L[N][N] = {}, M[N][N] = {};
+  TELEASSIST_UNROLL
   for (int j = 0; j < N; ++j) {
     double d = S(j, j);
+    TELEASSIST_UNROLL
     for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k];
+    if (!(d > 0.0)) return false;  // not positive definite (or NaN)
     const double ljj = std::sqrt(d), inv = 1.0 / ljj;
     L[j][j] = ljj;
+    TELEASSIST_UNROLL
     for (int i = j + 1; i < N; ++i) {
       double v = S(i, j);
+      TELEASSIST_UNROLL
       for (int k = 0; k < j; ++k) v -= L[i][k] * L[j][k];
       L[i][j] = v * inv;
     }
   }
   // M = L⁻¹ (lower triangular), column by column
+  TELEASSIST_UNROLL
   for (int j = 0; j < N; ++j) {
     M[j][j] = 1.0 / L[j][j];
+    TELEASSIST_UNROLL
     for (int i = j + 1; i < N; ++i) {
       double v = 0.0;
+      TELEASSIST_UNROLL
       for (int k = j; k < i; ++k) v -= L[i][k] * M[k][j];
       M[i][j] = v / L[i][i];
     }
   }
   // S⁻¹(i, j) = Σ_{k >= max(i, j)} M[k][i] M[k][j]
+  TELEASSIST_UNROLL
   for (int j = 0; j < N; ++j) {
+    TELEASSIST_UNROLL
     for (int i = j; i < N; ++i) {
       double v = 0.0;
+      TELEASSIST_UNROLL
       for (int k = i; k < N; ++k) v += M[k][i] * M[k][j];
       (*S_inv)(i, j) = v;
       (*S_inv)(j, i) = v;
     }
   }
+  return true;
 }
 
 }  // namespace
@@ -105,6 +125,10 @@ void FiniteHorizonLqt::SetReference(int t, const Eigen::Ref<const Eigen::VectorX
     throw std::invalid_argument(std::string(kFn) + ": step " + std::to_string(t) +
                                 ": mean or covariance is not finite");
   }
+  if (SetPrecisionFixed(t, Sigma)) {
+    mu_[t] = mu;
+    return;
+  }
   llt_n_.compute(Sigma);
   if (llt_n_.info() != Eigen::Success) {
     throw std::invalid_argument(std::string(kFn) + ": step " + std::to_string(t) +
@@ -115,6 +139,34 @@ void FiniteHorizonLqt::SetReference(int t, const Eigen::Ref<const Eigen::VectorX
   llt_n_.solveInPlace(Lambda_[t]);
   Symmetrize(Lambda_[t]);
   mu_[t] = mu;
+}
+
+template <int N>
+bool FiniteHorizonLqt::SetPrecisionFixed(int t, const Eigen::Ref<const Eigen::MatrixXd>& Sigma) {
+  using MatN = Eigen::Matrix<double, N, N>;
+  const MatN S = 0.5 * (Sigma + Sigma.transpose());
+  MatN S_inv;
+  if (!SpdInverse<N>(S, &S_inv)) {
+    throw std::invalid_argument("FiniteHorizonLqt::SetReference(): step " + std::to_string(t) +
+                                ": covariance is not positive definite");
+  }
+  Eigen::Map<MatN>(Lambda_[t].data()) = S_inv;  // exactly symmetric by construction
+  return true;
+}
+
+bool FiniteHorizonLqt::SetPrecisionFixed(int t, const Eigen::Ref<const Eigen::MatrixXd>& Sigma) {
+  switch (dim_) {
+    case 1:
+      return SetPrecisionFixed<1>(t, Sigma);
+    case 2:
+      return SetPrecisionFixed<2>(t, Sigma);
+    case 3:
+      return SetPrecisionFixed<3>(t, Sigma);
+    case 6:
+      return SetPrecisionFixed<6>(t, Sigma);
+    default:
+      return false;
+  }
 }
 
 void FiniteHorizonLqt::SetReferencePrecision(int t, const Eigen::Ref<const Eigen::VectorXd>& mu,
@@ -182,7 +234,7 @@ void FiniteHorizonLqt::SolveFixed() {
     G2 = h * G1 + PB2t;
     S = (a * a) * X + (a * h) * YYt + hh * Z;
     S.diagonal().array() += r_;
-    SpdInverse<N>(S, &S_inv);
+    SpdInverse<N>(S, &S_inv);  // S >= r·I: always succeeds
     Eigen::Map<Gain> K(K_[t].data());
     K.template leftCols<N>().noalias() = S_inv.lazyProduct(G1);
     K.template rightCols<N>().noalias() = S_inv.lazyProduct(G2);

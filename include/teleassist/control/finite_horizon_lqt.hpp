@@ -83,6 +83,11 @@ class FiniteHorizonLqt {
   template <int N>
   void SolveFixed();    // n = N on fixed-size blocks (n = 1, 2, 3, 6)
   void SolveDynamic();  // any n
+  // Λ_t = Σ⁻¹ on fixed-size blocks for n = 1, 2, 3, 6 (false for other n); throws when Σ is not
+  // positive definite.
+  template <int N>
+  bool SetPrecisionFixed(int t, const Eigen::Ref<const Eigen::MatrixXd>& Sigma);
+  bool SetPrecisionFixed(int t, const Eigen::Ref<const Eigen::MatrixXd>& Sigma);
 
   int horizon_ = 0, dim_ = 0;
   double dt_ = 0.0, r_ = 0.0;
