@@ -19,7 +19,12 @@
 /// Receding-horizon use: Reset() once with the horizon; at every re-plan call SetReference() for
 /// each step (pad past the end of a trajectory with its last step) and Solve(); neither allocates.
 /// Pose references (7-D, quaternion) go through a PoseChart centred at the current orientation
-/// (pose_space.hpp): n = 6, position and world-frame rotation vector.
+/// (pose_space.hpp): n = 6, position and world-frame rotation vector. RecedingHorizonTracker
+/// (receding_horizon_tracker.hpp) does all of this for a stepwise plan on the model's grid.
+///
+/// Cost: for n = 1, 2, 3, 6 the recursion runs on fixed-size blocks (S_t⁻¹ by an unrolled
+/// Cholesky inverse, then five n×n products per step); 200 steps in 6-D take about 1.0 M
+/// instructions, 4.5x fewer than the dynamic-size pass kept for other n (tests/bench).
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
