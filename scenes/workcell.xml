@@ -16,8 +16,16 @@
   of the paper: 0 = open (handle at +x of the axis), pi/2 = handle below the axis, pi = handle at -x.
   The hinge `ref` is the initial angle: the valve body below is written rotated by that angle and the
   simulation starts there (qpos0 = ref); the composer's WorkcellOptions rotate it to another angle.
-  Valve geoms use contact bits 2 (contype = conaffinity = 2): they collide with nothing of the robot, so
-  the hand or tool reaches the handle and grasps it through the weld, not through contact.
+  Contacts: the composed model checks only the pairs the tasks need, as explicit <pair>s under
+  <option collision="predefined"> (robot/workcell.hpp; MuJoCo's broadphase over every geom was half of
+  a bare mj_step while nothing touched). In both tasks the arms touch nothing: the valve turns only
+  through the weld grasp_weld, the target's success is geometric. Kept: the arms' distal links (from
+  lower_elbow on, and the screwdriver) against `table_top`, the one obstacle
+  (ComposeOptions::obstacle_geoms), so an arm driven low stops on the table. Not checked: the floor,
+  the table legs, the valve and its post (the hand or tool reaches the handle through the wheel), the
+  screw block (it stays here when the target moves), self-collision, the torso, arm against arm
+  (ComposeOptions::arm_contacts turns that on). The contype/conaffinity bits below (valve geoms 2: never
+  the robot) and the composer's exclusions serve the full-contact model (ComposeOptions::all_contacts).
 
   Screwdriver target: mocap body `target`, site z pointing down (the tool's approach direction).
 -->

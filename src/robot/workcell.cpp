@@ -8,6 +8,8 @@
 #include <functional>
 #include <set>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "teleassist/core/atomic_file.hpp"
@@ -255,8 +257,10 @@ void SetShape(XMLElement* geom, const Shape& shape) {
   SetPose(geom, shape.X_LS);
 }
 
-/// Inertial, collision and visual geoms of one link into `body`.
-void EmitLinkContents(XMLElement* body, const Link& link, const std::string& body_name) {
+/// Inertial, collision and visual geoms of one link into `body`. Appends the collision geoms'
+/// names to `collision_names` when given.
+void EmitLinkContents(XMLElement* body, const Link& link, const std::string& body_name,
+                      std::vector<std::string>* collision_names) {
   if (link.inertial) {
     const Inertial& in = *link.inertial;
     XMLElement* inertial = body->InsertNewChildElement("inertial");
@@ -277,6 +281,7 @@ void EmitLinkContents(XMLElement* body, const Link& link, const std::string& bod
     geom->SetAttribute("group", 3);
     geom->SetAttribute("mass", 0);
     geom->SetAttribute("rgba", "0.5 0.5 0.5 0.4");
+    if (collision_names != nullptr) collision_names->push_back(geom->Attribute("name"));
   }
   for (std::size_t k = 0; k < link.visuals.size(); ++k) {
     XMLElement* geom = body->InsertNewChildElement("geom");
@@ -309,10 +314,13 @@ struct EmitContext {
   std::string tool_file;
 };
 
-void EmitArm(const EmitContext& ctx, XMLElement* torso, const ArmPlacement& placement,
-             const Eigen::Isometry3d& X_TM) {
+/// Emits one arm; returns the names of its collision geoms that the task pairs use (links from
+/// ComposeOptions::collide_from_joint on, and the tool).
+std::vector<std::string> EmitArm(const EmitContext& ctx, XMLElement* torso,
+                                 const ArmPlacement& placement, const Eigen::Isometry3d& X_TM) {
   const ArmDescription& arm = ctx.arm;
   const std::string& prefix = placement.prefix;
+  std::vector<std::string> distal_geoms;
   std::vector<std::string> body_names;
   std::vector<int> group;  // rigid group of every link: increments at every movable joint
   XMLElement* parent = torso;
@@ -352,7 +360,8 @@ void EmitArm(const EmitContext& ctx, XMLElement* torso, const ArmPlacement& plac
         speed->SetAttribute("data", Num(joint.velocity).c_str());
       }
     }
-    EmitLinkContents(body, link, name);
+    EmitLinkContents(body, link, name,
+                     group.back() >= ctx.options.collide_from_joint ? &distal_geoms : nullptr);
     body_names.push_back(name);
     parent = body;
   }
@@ -363,6 +372,13 @@ void EmitArm(const EmitContext& ctx, XMLElement* torso, const ArmPlacement& plac
   site->SetAttribute("size", "0.01");
   site->SetAttribute("group", 3);
   site->SetAttribute("rgba", "0.1 0.8 0.1 1");
+  // grasp point: on the hand axis, beyond the flange (what the recordings and the grasp refer to)
+  XMLElement* grasp = parent->InsertNewChildElement("site");
+  grasp->SetAttribute("name", (prefix + "grasp").c_str());
+  grasp->SetAttribute("pos", Vec(Eigen::Vector3d(0.0, 0.0, ctx.options.grasp_offset)).c_str());
+  grasp->SetAttribute("size", "0.008");
+  grasp->SetAttribute("group", 3);
+  grasp->SetAttribute("rgba", "0.9 0.5 0.1 1");
   // tool: a copy of the fragment's body with prefixed names, rigidly part of the end effector
   if (placement.carries_tool && ctx.tool_body != nullptr) {
     XMLElement* tool = ctx.tool_body->DeepClone(&ctx.doc)->ToElement();
@@ -378,6 +394,21 @@ void EmitArm(const EmitContext& ctx, XMLElement* torso, const ArmPlacement& plac
     };
     prefix_name(tool);
     ForEachElement(tool, prefix_name);
+    // the tool collides as the link that carries it; its geoms need names for the pairs
+    int unnamed = 0;
+    ForEachElement(tool, [&](XMLElement* e) {
+      if (std::string(e->Name()) != "geom") return;
+      if (e->Attribute("name") == nullptr) {
+        e->SetAttribute(
+            "name",
+            (std::string(tool->Attribute("name")) + "_geom" + std::to_string(unnamed++)).c_str());
+      }
+      const int contype = e->IntAttribute("contype", 1),
+                conaffinity = e->IntAttribute("conaffinity", 1);
+      if (group.back() >= ctx.options.collide_from_joint && (contype != 0 || conaffinity != 0)) {
+        distal_geoms.push_back(e->Attribute("name"));
+      }
+    });
     if (!has_tip) {
       throw core::FileFormatError(ctx.tool_file, "",
                                   "the tool has no site " + Quote(ctx.options.tool_tip_site));
@@ -398,6 +429,34 @@ void EmitArm(const EmitContext& ctx, XMLElement* torso, const ArmPlacement& plac
       }
     }
   }
+  return distal_geoms;
+}
+
+void Pair(XMLElement* contact, const std::string& a, const std::string& b) {
+  XMLElement* e = contact->InsertNewChildElement("pair");
+  e->SetAttribute("geom1", a.c_str());
+  e->SetAttribute("geom2", b.c_str());
+}
+
+// only the pairs the tasks need, and no broadphase: MuJoCo 2.2's collision="predefined"
+void EmitTaskPairs(XMLDocument& doc, XMLElement* mujoco, XMLElement* contact,
+                   const ComposeOptions& options,
+                   const std::vector<std::vector<std::string>>& distal_geoms) {
+  for (const std::string& obstacle : options.obstacle_geoms) {
+    for (const std::vector<std::string>& arm : distal_geoms) {
+      for (const std::string& geom : arm) Pair(contact, obstacle, geom);
+    }
+  }
+  if (options.arm_contacts) {
+    for (std::size_t a = 0; a < distal_geoms.size(); ++a) {
+      for (std::size_t b = a + 1; b < distal_geoms.size(); ++b) {
+        for (const std::string& x : distal_geoms[a]) {
+          for (const std::string& y : distal_geoms[b]) Pair(contact, x, y);
+        }
+      }
+    }
+  }
+  FindOrAppend(doc, mujoco, "option")->SetAttribute("collision", "predefined");
 }
 
 const XMLElement* LoadToolBody(XMLDocument& tool_doc, const std::filesystem::path& path) {
@@ -485,7 +544,7 @@ std::string ComposeWorkcell(const ComposeOptions& options) {
   XMLElement* torso = worldbody->InsertNewChildElement("body");
   torso->SetAttribute("name", options.torso_body.c_str());
   torso->SetAttribute("pos", "0 0 0");
-  EmitLinkContents(torso, mount.base, options.torso_body);
+  EmitLinkContents(torso, mount.base, options.torso_body, nullptr);
 
   XMLElement* contact = FindOrAppend(doc, mujoco, "contact");
   XMLElement* actuator = FindOrAppend(doc, mujoco, "actuator");
@@ -499,7 +558,11 @@ std::string ComposeWorkcell(const ComposeOptions& options) {
                         tool_body,
                         options.torso_body,
                         options.tool_mjcf.string()};
+  if (!std::isfinite(options.grasp_offset)) {
+    throw std::invalid_argument("ComposeWorkcell(): grasp_offset is not finite");
+  }
   std::set<std::string> prefixes;
+  std::vector<std::vector<std::string>> distal_geoms;  // per arm
   for (const ArmPlacement& placement : options.arms) {
     if (!prefixes.insert(placement.prefix).second || placement.prefix.empty()) {
       throw std::invalid_argument("ComposeWorkcell(): arm prefixes must be distinct and non-empty");
@@ -509,7 +572,7 @@ std::string ComposeWorkcell(const ComposeOptions& options) {
       throw core::FileFormatError(mount.file, "link " + Quote(placement.mount_frame),
                                   "not found: the " + placement.prefix + " arm is mounted there");
     }
-    EmitArm(ctx, torso, placement, mount_frame->second);
+    distal_geoms.push_back(EmitArm(ctx, torso, placement, mount_frame->second));
   }
 
   if (!options.grasp_body.empty()) {
@@ -520,6 +583,16 @@ std::string ComposeWorkcell(const ComposeOptions& options) {
     weld->SetAttribute("body1", (options.grasp_prefix + arm.end_effector().name).c_str());
     weld->SetAttribute("body2", options.grasp_body.c_str());
     weld->SetAttribute("active", "false");
+  }
+
+  if (!options.all_contacts) {
+    for (const std::string& obstacle : options.obstacle_geoms) {
+      if (FindNamed(worldbody, "geom", obstacle) == nullptr) {
+        throw core::FileFormatError(stage_file, "geom " + Quote(obstacle),
+                                    "not found (an obstacle of the arms' contact pairs)");
+      }
+    }
+    EmitTaskPairs(doc, mujoco, contact, options, distal_geoms);
   }
 
   doc.InsertFirstChild(doc.NewComment(

@@ -178,7 +178,8 @@ TEST(ComposeBaxter, InertialsSitesToolAndWeld) {
   EXPECT_STREQ(weld->Attribute("body1"), "remote_hand");
   EXPECT_STREQ(weld->Attribute("body2"), "valve");
   EXPECT_STREQ(weld->Attribute("active"), "false");
-  // collision geoms collide, visual ones do not; no geom adds mass to a URDF link
+  // collision geoms collide (in the full-contact model), visual ones do not; no geom adds mass
+  // to a URDF link
   for (XMLElement* g : mjcf.All("geom")) {
     const std::string name = g->Attribute("name") != nullptr ? g->Attribute("name") : "";
     if (name.find("_visual") != std::string::npos) {
@@ -189,7 +190,76 @@ TEST(ComposeBaxter, InertialsSitesToolAndWeld) {
       EXPECT_STREQ(g->Attribute("mass"), "0");
     }
   }
+  // the grasp sites: on both hands, grasp_offset along the hand's z axis, hand orientation
+  for (const std::string prefix : {"master_", "remote_"}) {
+    XMLElement* grasp = mjcf.Named("site", prefix + "grasp");
+    ASSERT_NE(grasp, nullptr);
+    EXPECT_STREQ(grasp->Parent()->ToElement()->Attribute("name"), (prefix + "hand").c_str());
+    EXPECT_EQ(Numbers(grasp, "pos"), Eigen::Vector3d(0.0, 0.0, Defaults().grasp_offset));
+    EXPECT_EQ(grasp->Attribute("quat"), nullptr);
+  }
+  ComposeOptions offset = Defaults();
+  offset.grasp_offset = 0.125;
+  Composed moved(ComposeWorkcell(offset));
+  EXPECT_EQ(Numbers(moved.Named("site", "remote_grasp"), "pos"), Eigen::Vector3d(0, 0, 0.125));
   EXPECT_STREQ(mjcf.All("compiler").front()->Attribute("angle"), "radian");
+}
+
+std::set<std::pair<std::string, std::string>> Pairs(Composed& mjcf) {
+  std::set<std::pair<std::string, std::string>> pairs;
+  for (XMLElement* e : mjcf.All("pair"))
+    pairs.emplace(e->Attribute("geom1"), e->Attribute("geom2"));
+  return pairs;
+}
+
+TEST(ComposeBaxter, OnlyTheTaskPairsAreCheckedTheDistalLinksAgainstTheTableTop) {
+  Composed mjcf(ComposeWorkcell(Defaults()));
+  EXPECT_STREQ(mjcf.All("option").front()->Attribute("collision"), "predefined");
+  // the collision geoms of the links after e1 (lower_elbow on) and the tool, of both arms
+  const std::vector<std::string> distal = {"lower_elbow", "upper_forearm", "lower_forearm", "wrist",
+                                           "hand"};
+  std::set<std::pair<std::string, std::string>> expected;
+  for (const std::string prefix : {"master_", "remote_"}) {
+    for (XMLElement* g : mjcf.All("geom")) {
+      const std::string name = g->Attribute("name");
+      for (const std::string& link : distal) {
+        if (name.rfind(prefix + link + "_collision", 0) == 0) expected.emplace("table_top", name);
+      }
+    }
+  }
+  expected.emplace("table_top", "remote_screwdriver_handle");
+  expected.emplace("table_top", "remote_screwdriver_shaft");
+  EXPECT_EQ(Pairs(mjcf), expected);
+  EXPECT_EQ(expected.size(), 14u);  // 6 collision geoms per Baxter arm from lower_elbow on, + 2
+
+  // arm contacts: and every distal geom of one arm against every one of the other
+  ComposeOptions with_arms = Defaults();
+  with_arms.arm_contacts = true;
+  Composed arms(ComposeWorkcell(with_arms));
+  const std::set<std::pair<std::string, std::string>> arm_pairs = Pairs(arms);
+  EXPECT_EQ(arm_pairs.size(), 14u + 6u * 8u);
+  EXPECT_EQ(arm_pairs.count({"master_hand_collision0", "remote_screwdriver_shaft"}), 1u);
+  // no arm geom after the last joint; the full-contact model has no pairs and the stage's option
+  ComposeOptions none = Defaults();
+  none.collide_from_joint = 8;
+  Composed quiet(ComposeWorkcell(none));
+  EXPECT_TRUE(Pairs(quiet).empty());
+  ComposeOptions all = Defaults();
+  all.all_contacts = true;
+  Composed full(ComposeWorkcell(all));
+  EXPECT_TRUE(Pairs(full).empty());
+  EXPECT_EQ(full.All("option").front()->Attribute("collision"), nullptr);
+  EXPECT_EQ(full.All("exclude").size(), 38u);
+  // an obstacle the stage does not have
+  ComposeOptions missing = Defaults();
+  missing.obstacle_geoms = {"table_top", "shelf"};
+  try {
+    ComposeWorkcell(missing);
+    ADD_FAILURE() << "expected a FileFormatError";
+  } catch (const core::FileFormatError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("geom 'shelf'"));
+    EXPECT_THAT(e.what(), HasSubstr("not found (an obstacle of the arms' contact pairs)"));
+  }
 }
 
 TEST(ComposeBaxter, WorkcellOptionsMoveTheValveAndTheTarget) {
@@ -280,6 +350,10 @@ TEST(ComposeErrors, BadStagesAndInputsNameTheFile) {
   EXPECT_THAT(ComposeError(options),
               HasSubstr("empty_stage.xml:body 'valve': not found (grasp_weld attaches it"));
   options.grasp_body.clear();
+  EXPECT_EQ(ComposeError(options),
+            Data("empty_stage.xml").string() +
+                ":geom 'table_top': not found (an obstacle of the arms' contact pairs)");
+  options.obstacle_geoms.clear();
   EXPECT_EQ(ComposeError(options), "");
   options.workcell.valve_angle = 1.0;
   EXPECT_THAT(ComposeError(options), HasSubstr("empty_stage.xml:joint 'valve_hinge': not found"));
@@ -313,6 +387,7 @@ TEST(ComposeStage, AssetFilesBecomeAbsoluteAndIncludesAreRefused) {
   }
   ComposeOptions options = Defaults();
   options.stage = dir / "stage.xml";
+  options.obstacle_geoms.clear();  // no table
   Composed mjcf(ComposeWorkcell(options));
   EXPECT_EQ(std::string(mjcf.Named("texture", "t")->Attribute("file")),
             (dir / "textures" / "wood.png").lexically_normal().string());

@@ -7,16 +7,31 @@
 /// What it adds, explicitly rather than through MuJoCo's URDF import (which drops limits, creates
 /// no actuators and no contact exclusions):
 /// - bodies `<prefix><link>` with inertial (pos, mass, fullinertia in the link axes), primitive
-/// geoms
-///   (collision: contype = conaffinity = 1, group 3; visual: no contact, group 1; geom masses 0 so
-///   the URDF inertial is the only mass), hinge (or slide) joints `<prefix><joint>` with
+///   geoms (collision: contype = conaffinity = 1, group 3; visual: no contact, group 1; geom masses
+///   0 so the URDF inertial is the only mass), hinge (or slide) joints `<prefix><joint>` with
 ///   limited="true", range, damping and frictionloss from the URDF and the armature of
 ///   ComposeOptions;
-/// - a site `<prefix>ee` at the end-effector link origin; the tool fragment in the tool arm's hand;
+/// - a site `<prefix>ee` at the end-effector link origin (the flange) and a site `<prefix>grasp`
+///   ComposeOptions::grasp_offset beyond it on the link's z axis, with the link's orientation (the
+///   grasp point: see grasp_offset); the tool fragment in the tool arm's hand;
 /// - motor actuators `<prefix><joint>` with gear 1, ctrllimited="true", ctrlrange ±effort;
 /// - the URDF speed limits as `<custom><numeric name="<prefix><joint>_qd_max" data="v"/>` (MJCF has
 ///   no joint speed limit; sim::Arm reads them);
-/// - `<contact><exclude>` between the links of each arm that touch by construction (links at most
+/// - only the contact pairs the tasks need, as explicit `<pair>`s, and `<option
+///   collision="predefined">` so that MuJoCo 2.2 checks those pairs and runs no broadphase at all
+///   (with every geom in the broadphase, collision detection was half of a bare mj_step with
+///   nothing touching: 105 k of 207 k instructions; with the task pairs 6 k of 108 k, against
+///   102 k with contacts disabled). In both tasks the arms touch nothing: the
+///   valve turns through the grasp weld, the target's success is geometric. What a trial can still
+///   run into is kept: every collision geom of every arm's distal links (from
+///   ComposeOptions::collide_from_joint on, and the tool) against each of the stage's
+///   ComposeOptions::obstacle_geoms (the table top), and with arm_contacts the arms' distal links
+///   against each other. Not modelled: self-collision within an arm, the torso, the upper arms
+///   (they cannot reach the table), the floor, the valve, its post and the screw block.
+///   ComposeOptions::all_contacts gives the full-contact model instead (below);
+/// - for the full-contact model (all_contacts; MuJoCo ignores both under collision="predefined"):
+///   contype = conaffinity = 1 on every robot collision geom, and `<contact><exclude>` between the
+///   links of each arm that touch by construction (links at most
 ///   ComposeOptions::exclude_joint_distance movable joints apart; links joined by fixed joints
 ///   count as one) and between the torso and the links up to the second movable joint;
 /// - the inactive weld `grasp_weld` between the grasping arm's end-effector body and the grasp
@@ -27,6 +42,7 @@
 /// No MuJoCo here (module robot is a math module): compiling the result is module sim's job.
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -85,6 +101,32 @@ struct ComposeOptions {
   /// range, upper_forearm–wrist over 67 % of the w1 range, upper_elbow–upper_forearm for
   /// e1 > 1.98 rad); 1 keeps only adjacent links apart.
   int exclude_joint_distance = 2;
+  /// Arm links in the contact pairs: those after this many movable joints, with the tool. 4 (after
+  /// e1 on Baxter: lower_elbow, the forearm, wrist, hand and tool), because nothing before e1 can
+  /// reach the table top (tests/integration samples the joint ranges). A value above the joint
+  /// count leaves no arm geom in a pair.
+  int collide_from_joint = 4;
+  /// Stage geoms the arms' distal links collide with (each must exist in the stage).
+  std::vector<std::string> obstacle_geoms = {"table_top"};
+  /// Also pairs between the distal links of different arms. Off: with the default clutch map (the
+  /// mirror through the sagittal plane) and every task object at y <= -0.35 m, the master works
+  /// mirrored at y >= 0.35 m and the arms stay ~0.7 m apart; on, they add 48 pairs, 8 % of a
+  /// bare step.
+  bool arm_contacts = false;
+  /// The full-contact model instead of the task pairs: MuJoCo's broadphase over every geom of the
+  /// robot and the stage (collision="all", the contype/conaffinity bits and exclusions), as the
+  /// workcell was before the task pairs; for contact studies and as the benchmark's baseline.
+  bool all_contacts = false;
+  /// Distance of the grasp site `<prefix>grasp` beyond the end-effector link origin along its z
+  /// axis (m). The real recordings (../shared/data/baxter_valve) give the pose of the gripper's
+  /// grasp point, not of the flange: read as the `right_hand` flange, 56 of 160 sampled poses lie
+  /// beyond the reach of the arm (which matches Rethink's URDF to 1e-11 m) by up to 6 cm, and all
+  /// of them are reachable only for a point at least 0.17 m beyond the flange. 0.2 m: the
+  /// smallest offset with every sample reachable (tests/integration/grasp_reach_test.cpp: IK
+  /// within 1 mm and 1° with joint limits) plus margin; it is the remote end-effector frame that
+  /// recordings, the model and the grasp refer to (the screwdriver tip stays the target task's
+  /// tool frame).
+  double grasp_offset = 0.2;
   std::string torso_body = "torso";      ///< body name of the mount's base link
   std::string grasp_prefix = "remote_";  ///< arm whose end-effector body is welded by grasp_weld
   std::string grasp_body = "valve";      ///< stage body welded to it; empty: no weld
