@@ -125,6 +125,12 @@ void RunLearn(const LearnArgs& args) {
     throw core::Error(core::ExitCode::kDataError,
                       std::string("cannot learn from these demonstrations: ") + e.what());
   }
+  if (report.stop == hsmm::EmStop::kLikelihoodDecreased) {
+    std::fprintf(stderr,
+                 "warning: EM log-likelihood decreased by %s at iteration %d (beyond round-off); "
+                 "the model of the last M-step is saved, but learning did not converge\n",
+                 core::FormatNumber(report.likelihood_decrease).c_str(), report.iterations);
+  }
   hsmm::SaveModel(args.out, model);
 
   std::printf("learned TP-HSMM: K = %d states, P = %d frames, D = %d (input %d, output %d)\n",
@@ -132,7 +138,10 @@ void RunLearn(const LearnArgs& args) {
   std::printf("data: %zu demonstrations, %ld samples, dt = %s s\n", demos.size(), samples,
               Short(model.dt).c_str());
   std::printf("EM: %d iterations, %s, final log-likelihood %s\n", report.iterations,
-              report.converged ? "converged" : "stopped at --max-iter",
+              report.stop == hsmm::EmStop::kConverged ? "converged"
+              : report.stop == hsmm::EmStop::kLikelihoodDecreased
+                  ? "STOPPED: log-likelihood decreased"
+                  : "stopped at --max-iter",
               core::FormatNumber(model.training.log_likelihood).c_str());
   std::printf("s_max = %d steps (%s s)\n", model.s_max, Short(model.s_max * model.dt).c_str());
   if (!report.states_without_segments.empty()) {

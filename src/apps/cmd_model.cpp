@@ -19,6 +19,7 @@
 #include "teleassist/core/csv.hpp"
 #include "teleassist/core/error.hpp"
 #include "teleassist/core/quaternion.hpp"
+#include "teleassist/core/status.hpp"
 #include "teleassist/hsmm/adapt.hpp"
 #include "teleassist/hsmm/demonstration_io.hpp"
 #include "teleassist/hsmm/gmr.hpp"
@@ -136,6 +137,21 @@ hsmm::TpHsmm LoadUsableModel(const std::string& path) {
     throw core::FileFormatError(path, "", std::string("cannot be used for inference: ") + e.what());
   }
   return model;
+}
+
+/// An adaptation that fails is a property of the model for these frames: bad data (exit 65).
+void CheckAdapted(core::Status status, const hsmm::AdaptedModel& adapted,
+                  const std::string& model_path) {
+  if (status == core::Status::kOk) return;
+  std::string where;
+  if (adapted.failed_state() >= 0) {
+    where = " at state " + std::to_string(adapted.failed_state()) +
+            (adapted.failed_frame() >= 0 ? ", frame " + std::to_string(adapted.failed_frame())
+                                         : std::string(", product of the frames"));
+  }
+  throw core::FileFormatError(
+      model_path, "",
+      "cannot be adapted to these frames (" + std::string(core::StatusName(status)) + where + ")");
 }
 
 /// Writes CSV to a file (atomically) or to stdout.
@@ -291,11 +307,10 @@ void RunCondition(const ConditionArgs& args) {
 
   // Eq. (2)-(3) for these frames, then GMR (Eq. 4-9) per input
   hsmm::AdaptedModel adapted(m);
-  adapted.Adapt(frames);
+  CheckAdapted(adapted.Adapt(frames), adapted, args.model);
   hsmm::GmrOptions options;
   options.compute_jacobian = false;
-  hsmm::Gmr gmr(m, options);
-  gmr.Update(adapted);
+  hsmm::Gmr gmr(adapted, options);
   hsmm::GmrResult result = gmr.MakeResult();
 
   std::vector<std::string> columns;
@@ -310,9 +325,12 @@ void RunCondition(const ConditionArgs& args) {
   const int din = m.input_dim, dout = m.output_dim();
   Eigen::VectorXd row(static_cast<Eigen::Index>(columns.size()));
   for (Eigen::Index r = 0; r < inputs.rows(); ++r) {
-    gmr.Predict(inputs.row(r).transpose(), &result);
-    if (!result.valid) {
-      throw core::InternalError("GMR gave no result for input row " + std::to_string(r + 1));
+    const core::Status status = gmr.Step(inputs.row(r).transpose(), &result);
+    if (status != core::Status::kOk) {
+      // the inputs were checked above, so what fails is the model's covariances for these frames
+      throw core::FileFormatError(args.model, "",
+                                  "GMR gives no result for input row " + std::to_string(r + 1) +
+                                      " (" + std::string(core::StatusName(status)) + ")");
     }
     int c = 0;
     if (time) row(c++) = (*time)(r);
@@ -344,12 +362,25 @@ void RunPlan(const PlanArgs& args) {
   const core::Pose start = ParsePose(args.start, "--start");
 
   hsmm::AdaptedModel adapted(m);
-  adapted.Adapt(frames);
+  CheckAdapted(adapted.Adapt(frames), adapted, args.model);
   Eigen::VectorXd xi(m.dim);
-  hsmm::AugmentedObservation(m, start.AsVector(), args.phase, xi);
-  hsmm::Planner planner(m, args.steps);
+  if (hsmm::AugmentedObservation(m, start.AsVector(), args.phase, xi) != core::Status::kOk) {
+    throw core::FileFormatError(args.model, "/dims",
+                                "input_dim " + std::to_string(m.input_dim) +
+                                    " is neither 7 (pose), 1 (phase) nor 0: cannot plan");
+  }
+  hsmm::Planner planner(adapted, args.steps);
   hsmm::PlanResult plan = planner.MakeResult();
-  planner.Plan(adapted, xi, &plan);
+  const core::Status status = planner.Step(xi, &plan);
+  if (status == core::Status::kNoSupport) {
+    // bad data (exit 65): the start is outside every state of the model for these frames
+    throw core::FileFormatError("--start", "",
+                                "no state of the model explains the start pose (zero emission "
+                                "for every state); is it in the task's workspace?");
+  }
+  if (status != core::Status::kOk) {
+    throw core::InternalError(std::string("planner: ") + std::string(core::StatusName(status)));
+  }
 
   std::vector<std::string> columns = {"t", "state"};
   for (const std::string& n : OutputNames(m)) columns.push_back("mu_" + n);

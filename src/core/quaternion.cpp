@@ -54,7 +54,9 @@ Quat4 QuatMultiply(const Quat4& a, const Quat4& b) { return QuatLeftMatrix(a) * 
 
 Quat4 QuatConjugate(const Quat4& q) { return Quat4(q(0), -q(1), -q(2), -q(3)); }
 
-Eigen::Matrix3d QuatToRotation(const Quat4& q) { return ToEigen(q).normalized().toRotationMatrix(); }
+Eigen::Matrix3d QuatToRotation(const Quat4& q) {
+  return ToEigen(q).normalized().toRotationMatrix();
+}
 
 Quat4 QuatNormalized(const Quat4& q) {
   const double n = q.norm();
@@ -66,6 +68,14 @@ Quat4 QuatNormalized(const Quat4& q) {
 
 Quat4 QuatSameHemisphere(const Quat4& q, const Quat4& reference) {
   return q.dot(reference) < 0.0 ? Quat4(-q) : q;
+}
+
+Quat4 QuatCanonical(const Quat4& q) {
+  for (int k = 0; k < 4; ++k) {
+    if (q(k) > 0.0) return q;
+    if (q(k) < 0.0) return -q;
+  }
+  return q;  // zero (or NaN) quaternion: nothing to choose
 }
 
 Eigen::Vector3d QuatLog(const Quat4& q_in) {

@@ -12,8 +12,11 @@ namespace teleassist::hsmm {
 namespace {
 
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+/// A tick reaches a grid point when the accumulated time is within this fraction of Δt of it:
+/// 1000 ticks of 1 ms sum to 1 s only up to ~1e-13 s of round-off, far below it.
+constexpr double kGridTolerance = 1e-6;
 
-double SafeLog(double x) { return x > 0.0 ? std::log(x) : kNegInf; }
+using gauss::SafeLog;
 
 }  // namespace
 
@@ -121,7 +124,7 @@ SegmentEndForwardResult SegmentEndForward(const TpHsmm& model,
 }
 
 OccupancyFilter::OccupancyFilter(const TpHsmm& model)
-    : model_(model),
+    : model_(&model),
       pmf_(DurationPmf(model)),
       transition_(EffectiveTransition(model)),
       lattice_(Eigen::MatrixXd::Zero(model.num_states, model.s_max)),
@@ -133,58 +136,75 @@ OccupancyFilter::OccupancyFilter(const TpHsmm& model)
   ValidateModel(model);
 }
 
+FilterInput OccupancyFilter::MakeInput() const {
+  FilterInput in;
+  in.log_emission = Eigen::VectorXd::Zero(model_->num_states);
+  return in;
+}
+
+FilterOutput OccupancyFilter::MakeOutput() const {
+  FilterOutput out;
+  out.occupancy = Eigen::VectorXd::Zero(model_->num_states);
+  return out;
+}
+
 void OccupancyFilter::Normalize() {
   const double total = lattice_.sum();
   lattice_ /= total;
   occupancy_.noalias() = lattice_.rowwise().sum();
 }
 
-FilterStatus OccupancyFilter::Update(const Eigen::Ref<const Eigen::VectorXd>& log_emission) {
+core::Status OccupancyFilter::Update(const Eigen::Ref<const Eigen::VectorXd>& log_emission) {
   // rescale by the largest log-emission among states that carry predicted mass
   double m = kNegInf;
-  for (int i = 0; i < model_.num_states; ++i) {
+  for (int i = 0; i < model_->num_states; ++i) {
     const double l = log_emission(i);
     if (std::isnan(l) || l == std::numeric_limits<double>::infinity()) {
       Normalize();
-      return FilterStatus::kInvalidObservation;
+      return core::Status::kNotFinite;
     }
     if (occupancy_(i) > 0.0 && l > m) m = l;
   }
   if (m == kNegInf) {
     Normalize();
-    return FilterStatus::kNoSupport;
+    return core::Status::kNoSupport;
   }
-  for (int i = 0; i < model_.num_states; ++i) weight_(i) = std::exp(log_emission(i) - m);
+  for (int i = 0; i < model_->num_states; ++i) weight_(i) = std::exp(log_emission(i) - m);
   next_.noalias() = weight_.asDiagonal() * lattice_;
   const double r = next_.sum();
   if (!(r > 0.0)) {
     Normalize();
-    return FilterStatus::kNoSupport;
+    return core::Status::kNoSupport;
   }
   lattice_.swap(next_);
   lattice_ /= r;
   occupancy_.noalias() = lattice_.rowwise().sum();
   log_likelihood_ += m + std::log(r);
-  return FilterStatus::kOk;
+  return core::Status::kOk;
 }
 
-FilterStatus OccupancyFilter::Reset(const Eigen::Ref<const Eigen::VectorXd>& log_emission) {
-  return Reset(log_emission, model_.initial);
+core::Status OccupancyFilter::Reset(const Eigen::Ref<const Eigen::VectorXd>& log_emission) {
+  return Reset(log_emission, model_->initial);
 }
 
-FilterStatus OccupancyFilter::Reset(const Eigen::Ref<const Eigen::VectorXd>& log_emission,
+core::Status OccupancyFilter::Reset(const Eigen::Ref<const Eigen::VectorXd>& log_emission,
                                     const Eigen::Ref<const Eigen::VectorXd>& prior) {
-  // F(i, d) = Π_i p_i(d) before the first observation
+  const int K = model_->num_states;
+  if (log_emission.size() != K || prior.size() != K) return core::Status::kSizeMismatch;
+  if (!prior.allFinite() || (prior.array() < 0.0).any()) return core::Status::kNotFinite;
   const double total = prior.sum();
-  lattice_.noalias() = (prior / total).asDiagonal() * pmf_;
+  if (!(total > 0.0)) return core::Status::kNoSupport;
+  // F(i, d) = Π_i p_i(d) before the first observation
+  for (int i = 0; i < K; ++i) lattice_.row(i) = (prior(i) / total) * pmf_.row(i);
   occupancy_.noalias() = lattice_.rowwise().sum();
   log_likelihood_ = 0.0;
+  since_grid_s_ = 0.0;
   steps_ = 1;
   return Update(log_emission);
 }
 
 void OccupancyFilter::PredictLattice() {
-  const int smax = model_.s_max;
+  const int smax = model_->s_max;
   // mass whose segment ends now enters the successors: u(i) = Σ_j F(j, 1) a_ji
   entry_.noalias() = transition_.transpose() * lattice_.col(0);
   // F(i, d) ← F(i, d + 1) + u(i) p_i(d)
@@ -195,10 +215,38 @@ void OccupancyFilter::PredictLattice() {
   occupancy_.noalias() = lattice_.rowwise().sum();
 }
 
-FilterStatus OccupancyFilter::Step(const Eigen::Ref<const Eigen::VectorXd>& log_emission) {
+core::Status OccupancyFilter::GridStep(const Eigen::Ref<const Eigen::VectorXd>& log_emission) {
+  if (steps_ == 0) return core::Status::kNotReset;
+  if (log_emission.size() != model_->num_states) return core::Status::kSizeMismatch;
   PredictLattice();
   ++steps_;
   return Update(log_emission);
+}
+
+core::Status OccupancyFilter::Step(const FilterInput& in, FilterOutput* out) {
+  if (steps_ == 0) return core::Status::kNotReset;
+  if (in.log_emission.size() != model_->num_states || out->occupancy.size() != model_->num_states) {
+    return core::Status::kSizeMismatch;
+  }
+  core::Status status = core::Status::kOk;
+  if (!std::isfinite(in.elapsed_s) || in.elapsed_s < 0.0) {
+    status = core::Status::kNotFinite;  // the clock is broken: hold the belief
+    out->grid_steps = 0;
+  } else {
+    // decimation onto the model grid: n whole steps of Δt reached by this tick
+    const double dt = model_->dt;
+    const double reached = std::floor((since_grid_s_ + in.elapsed_s) / dt + kGridTolerance);
+    const int n = static_cast<int>(reached);
+    since_grid_s_ = std::max(0.0, since_grid_s_ + in.elapsed_s - n * dt);
+    for (int k = 0; k + 1 < n; ++k) Predict();
+    if (n >= 1) status = GridStep(in.log_emission);
+    out->grid_steps = n;
+  }
+  out->occupancy = occupancy_;
+  out->state = MostLikelyState();
+  out->since_grid_s = since_grid_s_;
+  out->log_likelihood = log_likelihood_;
+  return status;
 }
 
 void OccupancyFilter::Predict() {
@@ -207,16 +255,18 @@ void OccupancyFilter::Predict() {
   Normalize();
 }
 
-FilterStatus OccupancyFilter::Reset(const AdaptedModel& adapted,
+core::Status OccupancyFilter::Reset(const AdaptedModel& adapted,
                                     const Eigen::Ref<const Eigen::VectorXd>& xi) {
+  if (xi.size() != model_->dim) return core::Status::kSizeMismatch;
   adapted.LogEmission(xi, emission_);
   return Reset(emission_);
 }
 
-FilterStatus OccupancyFilter::Step(const AdaptedModel& adapted,
-                                   const Eigen::Ref<const Eigen::VectorXd>& xi) {
+core::Status OccupancyFilter::GridStep(const AdaptedModel& adapted,
+                                       const Eigen::Ref<const Eigen::VectorXd>& xi) {
+  if (xi.size() != model_->dim) return core::Status::kSizeMismatch;
   adapted.LogEmission(xi, emission_);
-  return Step(emission_);
+  return GridStep(emission_);
 }
 
 int OccupancyFilter::MostLikelyState() const {
@@ -225,9 +275,16 @@ int OccupancyFilter::MostLikelyState() const {
   return static_cast<int>(best);
 }
 
-void OccupancyFilter::SetLattice(const Eigen::Ref<const Eigen::MatrixXd>& lattice) {
+core::Status OccupancyFilter::SetLattice(const Eigen::Ref<const Eigen::MatrixXd>& lattice) {
+  if (lattice.rows() != lattice_.rows() || lattice.cols() != lattice_.cols()) {
+    return core::Status::kSizeMismatch;
+  }
+  if (!lattice.allFinite() || (lattice.array() < 0.0).any()) return core::Status::kNotFinite;
+  if (!(lattice.sum() > 0.0)) return core::Status::kNoSupport;
   lattice_ = lattice;
   Normalize();
+  if (steps_ == 0) steps_ = 1;
+  return core::Status::kOk;
 }
 
 }  // namespace teleassist::hsmm

@@ -1,22 +1,30 @@
 #include "teleassist/hsmm/gmr.hpp"
 
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
+#include "teleassist/core/quaternion.hpp"
 #include "teleassist/gauss/gaussian.hpp"
+#include "teleassist/gauss/logsumexp.hpp"
 #include "teleassist/hsmm/adapt.hpp"
 
 namespace teleassist::hsmm {
 
-Gmr::Gmr(const TpHsmm& model, const GmrOptions& options)
-    : model_(model),
+Gmr::Gmr(const AdaptedModel& adapted, const GmrOptions& options)
+    : adapted_(&adapted),
+      model_(&adapted.model()),
       options_(options),
-      K_(model.num_states),
-      P_(model.num_frames),
-      din_(model.input_dim),
-      dout_(model.output_dim()) {
-  ValidateModel(model_);
+      K_(model_->num_states),
+      P_(model_->num_frames),
+      din_(model_->input_dim),
+      dout_(model_->output_dim()) {
+  if (din_ < 1) {
+    throw std::invalid_argument(
+        "Gmr(): the model has no input part (input_dim = 0); GMR "
+        "conditions on the input");
+  }
   if (dout_ < 1) throw std::invalid_argument("Gmr(): the model has no output part");
   const int n = K_ * P_;
   llt_in_.assign(n, Eigen::LLT<Eigen::MatrixXd>(din_));
@@ -44,30 +52,25 @@ Gmr::Gmr(const TpHsmm& model, const GmrOptions& options)
   llt_sum_ = Eigen::LLT<Eigen::MatrixXd>(dout_);
 }
 
-void Gmr::Update(const AdaptedModel& adapted) {
-  if (adapted.num_states() != K_ || adapted.num_frames() != P_ || adapted.dim() != model_.dim) {
-    throw std::invalid_argument(
-        "Gmr::Update(): the adapted model has K, P, D = " + std::to_string(adapted.num_states()) +
-        ", " + std::to_string(adapted.num_frames()) + ", " + std::to_string(adapted.dim()) +
-        ", expected " + std::to_string(K_) + ", " + std::to_string(P_) + ", " +
-        std::to_string(model_.dim));
-  }
-  const double mix_sum = model_.mixing.sum();
+core::Status Gmr::Refresh() {
+  cached_ = false;
+  generation_ = adapted_->generation();
+  if (!adapted_->valid()) return core::Status::kNotReset;
+  const double mix_sum = model_->mixing.sum();
   for (int j = 0; j < P_; ++j) {
     for (int k = 0; k < K_; ++k) {
       const int n = j * K_ + k;
-      const Eigen::VectorXd& mu = adapted.frame_mean(j, k);
-      const Eigen::MatrixXd& S = adapted.frame_covariance(j, k);
+      const Eigen::VectorXd& mu = adapted_->frame_mean(j, k);
+      const Eigen::MatrixXd& S = adapted_->frame_covariance(j, k);
       mu_in_[n] = mu.head(din_);
       mu_out_[n] = mu.tail(dout_);
       llt_in_[n].compute(S.topLeftCorner(din_, din_));
-      if (llt_in_[n].info() != Eigen::Success) {
-        throw std::invalid_argument("Gmr::Update(): the input block of state " + std::to_string(k) +
-                                    " in frame " + std::to_string(j) + " is not positive definite");
-      }
       const double log_det = 2.0 * llt_in_[n].matrixLLT().diagonal().array().log().sum();
+      if (llt_in_[n].info() != Eigen::Success || !std::isfinite(log_det)) {
+        return core::Status::kNotPositiveDefinite;
+      }
       log_norm_[n] =
-          std::log(model_.mixing(k) / mix_sum) + gauss::LogNormalizer(din_) - 0.5 * log_det;
+          gauss::SafeLog(model_->mixing(k) / mix_sum) + gauss::LogNormalizer(din_) - 0.5 * log_det;
       // A_k = Σ^OI Σ^II⁻¹, i.e. A_kᵀ = Σ^II⁻¹ Σ^IO
       tmp_oi_.transpose() = S.topRightCorner(din_, dout_);
       gain_[n] = tmp_oi_;
@@ -78,7 +81,8 @@ void Gmr::Update(const AdaptedModel& adapted) {
       gauss::Symmetrize(cond_cov_[n]);
     }
   }
-  updated_ = true;
+  cached_ = true;
+  return core::Status::kOk;
 }
 
 GmrResult Gmr::MakeResult() const {
@@ -93,27 +97,146 @@ GmrResult Gmr::MakeResult() const {
   return r;
 }
 
-void Gmr::PredictPhase(double s, GmrResult* result) {
-  phase_(0) = s;
-  Predict(phase_, result);
-}
-
-void Gmr::Predict(const Eigen::Ref<const Eigen::VectorXd>& input, GmrResult* result) {
-  result->valid = false;
-  if (!updated_ || input.size() != din_ || !input.allFinite()) return;
-  x_ = input;
-  // q and −q are the same rotation: use the sign of the nearest state's input quaternion
-  if (options_.align_input_quaternion && din_ == kPoseDim) {
-    double best = -1.0, sign = 1.0;
-    for (int n = 0; n < K_ * P_; ++n) {
-      const double d = x_.tail<4>().dot(mu_in_[n].tail<4>());
-      if (std::abs(d) > best) {
-        best = std::abs(d);
-        sign = d < 0.0 ? -1.0 : 1.0;
+// The same computation as StepDynamic() with compile-time sizes (the valve layout, D_in = 7 or 1,
+// D_out = 7): Eigen unrolls the 7×7 products and solves, and the per-frame factorisations live on
+// the stack. Reads the dynamic caches through fixed-size maps, so both paths share one cache.
+template <int DI, int DO>
+core::Status Gmr::StepFixed(GmrResult* result) {
+  using VI = Eigen::Matrix<double, DI, 1>;
+  using VO = Eigen::Matrix<double, DO, 1>;
+  using MII = Eigen::Matrix<double, DI, DI>;
+  using MOI = Eigen::Matrix<double, DO, DI>;
+  using MOO = Eigen::Matrix<double, DO, DO>;
+  const bool jac = options_.compute_jacobian;
+  const VI x = Eigen::Map<const VI>(x_.data());
+  std::array<Eigen::LLT<MOO>, kMaxFixedFrames> llt_frame;
+  for (int j = 0; j < P_; ++j) {
+    // Eq. (7): h_k ∝ π_k N(x | μ_k^I, Σ_k^II), in the log domain
+    for (int k = 0; k < K_; ++k) {
+      const int n = j * K_ + k;
+      VI r = x - Eigen::Map<const VI>(mu_in_[n].data());
+      // Eq. (8): m_k = μ_k^O + A_k (x − μ_k^I)
+      Eigen::Map<VO> m(m_[n].data());
+      m = Eigen::Map<const VO>(mu_out_[n].data());
+      m.noalias() += Eigen::Map<const MOI>(gain_[n].data()) * r;
+      const Eigen::Map<const MII> L(llt_in_[n].matrixLLT().data());
+      L.template triangularView<Eigen::Lower>().solveInPlace(r);
+      logw_(k) = log_norm_[n] - 0.5 * r.squaredNorm();
+      if (jac) {
+        // g_k = −Σ^II⁻¹ (x − μ^I) = −L⁻ᵀ (L⁻¹ (x − μ^I))
+        Eigen::Map<VI> g(g_[n].data());
+        g = -r;
+        L.transpose().template triangularView<Eigen::Upper>().solveInPlace(g);
       }
     }
-    x_.tail<4>() *= sign;
+    const double mx = logw_.maxCoeff();
+    logw_ = (logw_.array() - mx).exp();
+    logw_ /= logw_.sum();
+    result->responsibility.col(j) = logw_;
+    // Eq. (5)–(6)
+    VO mu_j = VO::Zero();
+    MOO S_j = MOO::Zero();
+    for (int k = 0; k < K_; ++k) {
+      const int n = j * K_ + k;
+      const double h = logw_(k);
+      const Eigen::Map<const VO> m(m_[n].data());
+      mu_j.noalias() += h * m;
+      S_j.noalias() += h * Eigen::Map<const MOO>(cond_cov_[n].data());
+      S_j.noalias() += (h * m) * m.transpose();
+    }
+    S_j.noalias() -= mu_j * mu_j.transpose();
+    gauss::Symmetrize(S_j);
+    Eigen::Map<VO>(result->frame_mean[j].data()) = mu_j;
+    Eigen::Map<MOO>(result->frame_covariance[j].data()) = S_j;
+    if (jac) {
+      // J_j = Σ_k [h_k A_k + m_k (h_k (g_k − ḡ))ᵀ]
+      VI gbar = VI::Zero();
+      for (int k = 0; k < K_; ++k)
+        gbar.noalias() += logw_(k) * Eigen::Map<const VI>(g_[j * K_ + k].data());
+      MOI J_j = MOI::Zero();
+      for (int k = 0; k < K_; ++k) {
+        const int n = j * K_ + k;
+        J_j.noalias() += logw_(k) * Eigen::Map<const MOI>(gain_[n].data());
+        const VI r = logw_(k) * (Eigen::Map<const VI>(g_[n].data()) - gbar);
+        J_j.noalias() += Eigen::Map<const VO>(m_[n].data()) * r.transpose();
+      }
+      Eigen::Map<MOI>(result->frame_jacobian[j].data()) = J_j;
+    }
   }
+  Eigen::Map<VO> mean(result->mean.data());
+  Eigen::Map<MOO> cov(result->covariance.data());
+  Eigen::Map<MOI> jacobian(result->jacobian.data());
+  // product over frames: Σ̂ = (Σ_j Λ_j)⁻¹, μ̂ = Σ̂ Σ_j Λ_j μ_j
+  if (P_ == 1) {
+    mean = Eigen::Map<const VO>(result->frame_mean[0].data());
+    cov = Eigen::Map<const MOO>(result->frame_covariance[0].data());
+    if (jac) jacobian = Eigen::Map<const MOI>(result->frame_jacobian[0].data());
+    return core::Status::kOk;
+  }
+  MOO sum_precision = MOO::Zero();
+  VO eta = VO::Zero();
+  for (int j = 0; j < P_; ++j) {
+    llt_frame[j].compute(Eigen::Map<const MOO>(result->frame_covariance[j].data()));
+    if (llt_frame[j].info() != Eigen::Success) return core::Status::kNotPositiveDefinite;
+    MOO lambda = MOO::Identity();
+    llt_frame[j].solveInPlace(lambda);
+    sum_precision += lambda;
+    VO t = Eigen::Map<const VO>(result->frame_mean[j].data());
+    llt_frame[j].solveInPlace(t);
+    eta += t;
+  }
+  gauss::Symmetrize(sum_precision);
+  const Eigen::LLT<MOO> llt_sum(sum_precision);
+  if (llt_sum.info() != Eigen::Success) return core::Status::kNotPositiveDefinite;
+  MOO c = MOO::Identity();
+  llt_sum.solveInPlace(c);
+  gauss::Symmetrize(c);
+  cov = c;
+  VO mhat = eta;
+  llt_sum.solveInPlace(mhat);
+  mean = mhat;
+  if (jac) {
+    // as StepDynamic(): ∂μ̂/∂x_l = Σ̂ Σ_j Λ_j [J_j e_l − (∂Σ_j/∂x_l) v_j]
+    MOI total = MOI::Zero();
+    for (int j = 0; j < P_; ++j) {
+      const VO mu_j = Eigen::Map<const VO>(result->frame_mean[j].data());
+      const MOI J_j = Eigen::Map<const MOI>(result->frame_jacobian[j].data());
+      VO v = mu_j - mhat;
+      llt_frame[j].solveInPlace(v);
+      VI gbar = VI::Zero();
+      for (int k = 0; k < K_; ++k) {
+        gbar.noalias() +=
+            result->responsibility(k, j) * Eigen::Map<const VI>(g_[j * K_ + k].data());
+      }
+      MOI M = MOI::Zero();
+      for (int k = 0; k < K_; ++k) {
+        const int n = j * K_ + k;
+        const double h = result->responsibility(k, j);
+        const Eigen::Map<const VO> m(m_[n].data());
+        const Eigen::Map<const MOI> G(gain_[n].data());
+        const double mv = m.dot(v);
+        VO t = Eigen::Map<const MOO>(cond_cov_[n].data()) * v;
+        t += mv * m;
+        VI r = h * (Eigen::Map<const VI>(g_[n].data()) - gbar);
+        M.noalias() += t * r.transpose();
+        M.noalias() += (h * mv) * G;
+        r.noalias() = G.transpose() * v;
+        M.noalias() += (h * m) * r.transpose();
+      }
+      M.noalias() -= mu_j.dot(v) * J_j;
+      const VI r = J_j.transpose() * v;
+      M.noalias() -= mu_j * r.transpose();
+      MOI t = J_j - M;
+      llt_frame[j].solveInPlace(t);  // Λ_j (J_j − M_j)
+      total += t;
+    }
+    llt_sum.solveInPlace(total);  // Σ̂ ·
+    jacobian = total;
+  }
+  return core::Status::kOk;
+}
+
+core::Status Gmr::StepDynamic(GmrResult* result) {
   const bool jac = options_.compute_jacobian;
   for (int j = 0; j < P_; ++j) {
     // Eq. (7): h_k ∝ π_k N(x | μ_k^I, Σ_k^II), in the log domain
@@ -173,7 +296,7 @@ void Gmr::Predict(const Eigen::Ref<const Eigen::VectorXd>& input, GmrResult* res
     eta_.setZero();
     for (int j = 0; j < P_; ++j) {
       llt_frame_[j].compute(result->frame_covariance[j]);
-      if (llt_frame_[j].info() != Eigen::Success) return;  // degenerate mixture: result invalid
+      if (llt_frame_[j].info() != Eigen::Success) return core::Status::kNotPositiveDefinite;
       lambda_block_.setIdentity();
       llt_frame_[j].solveInPlace(lambda_block_);
       sum_precision_ += lambda_block_;
@@ -183,7 +306,7 @@ void Gmr::Predict(const Eigen::Ref<const Eigen::VectorXd>& input, GmrResult* res
     }
     gauss::Symmetrize(sum_precision_);
     llt_sum_.compute(sum_precision_);
-    if (llt_sum_.info() != Eigen::Success) return;
+    if (llt_sum_.info() != Eigen::Success) return core::Status::kNotPositiveDefinite;
     result->covariance.setIdentity();
     llt_sum_.solveInPlace(result->covariance);
     gauss::Symmetrize(result->covariance);
@@ -226,6 +349,50 @@ void Gmr::Predict(const Eigen::Ref<const Eigen::VectorXd>& input, GmrResult* res
       llt_sum_.solveInPlace(result->jacobian);  // Σ̂ ·
     }
   }
+  return core::Status::kOk;
+}
+
+core::Status Gmr::StepPhase(double s, GmrResult* result) {
+  phase_(0) = s;
+  return Step(phase_, result);
+}
+
+core::Status Gmr::Step(const Eigen::Ref<const Eigen::VectorXd>& input, GmrResult* result) {
+  result->valid = false;
+  if (input.size() != din_ || result->mean.size() != dout_ ||
+      static_cast<int>(result->frame_mean.size()) != P_) {
+    return core::Status::kSizeMismatch;
+  }
+  if (!input.allFinite()) return core::Status::kNotFinite;
+  if (!cached_ || generation_ != adapted_->generation()) {
+    const core::Status refreshed = Refresh();
+    if (refreshed != core::Status::kOk) return refreshed;
+  }
+  x_ = input;
+  double input_sign = 1.0;
+  // q and −q are the same rotation: use the sign of the nearest state's input quaternion
+  if (options_.align_input_quaternion && din_ == kPoseDim) {
+    double best = -1.0, sign = 1.0;
+    for (int n = 0; n < K_ * P_; ++n) {
+      const double d = x_.tail<4>().dot(mu_in_[n].tail<4>());
+      if (std::abs(d) > best) {
+        best = std::abs(d);
+        sign = d < 0.0 ? -1.0 : 1.0;
+      }
+    }
+    x_.tail<4>() *= sign;
+    input_sign = sign;
+  }
+  const bool jac = options_.compute_jacobian;
+  core::Status status;
+  if (din_ == kPoseDim && dout_ == kPoseDim && P_ <= kMaxFixedFrames) {
+    status = StepFixed<kPoseDim, kPoseDim>(result);
+  } else if (din_ == 1 && dout_ == kPoseDim && P_ <= kMaxFixedFrames) {
+    status = StepFixed<1, kPoseDim>(result);
+  } else {
+    status = StepDynamic(result);
+  }
+  if (status != core::Status::kOk) return status;
   // renormalised quaternion in the hemisphere of the previous one; chain rule on the Jacobian
   const int qo = options_.quaternion_offset;
   if (options_.normalize_quaternion && qo >= 0 && qo + 4 <= dout_) {
@@ -233,13 +400,13 @@ void Gmr::Predict(const Eigen::Ref<const Eigen::VectorXd>& input, GmrResult* res
     const double norm = q.norm();
     if (norm > 0.0) {
       q /= norm;
-      double sign = 1.0;
-      if (have_previous_ ? q.dot(previous_q_) < 0.0 : q(0) < 0.0) sign = -1.0;
-      q *= sign;
+      const core::Quat4 unit = q;
+      q = have_previous_ ? core::QuatSameHemisphere(unit, previous_q_) : core::QuatCanonical(unit);
+      const double sign = q.dot(unit) < 0.0 ? -1.0 : 1.0;
       if (jac) {
         // d(q/|q|) = (I − q̂ q̂ᵀ) dq / |q|
         const Eigen::Matrix4d N = (Eigen::Matrix4d::Identity() - q * q.transpose()) * (sign / norm);
-        tmp_oi_.topRows<4>() = N * result->jacobian.middleRows<4>(qo);
+        tmp_oi_.topRows<4>().noalias() = N * result->jacobian.middleRows<4>(qo);  // no temporary
         result->jacobian.middleRows<4>(qo) = tmp_oi_.topRows<4>();
       }
       result->mean.segment<4>(qo) = q;
@@ -247,7 +414,13 @@ void Gmr::Predict(const Eigen::Ref<const Eigen::VectorXd>& input, GmrResult* res
       have_previous_ = true;
     }
   }
+  // d/dx of f(S x) is J S: the quaternion columns flip with the input
+  if (jac && input_sign < 0.0) {
+    result->jacobian.rightCols<4>() *= -1.0;
+    for (int j = 0; j < P_; ++j) result->frame_jacobian[j].rightCols<4>() *= -1.0;
+  }
   result->valid = true;
+  return core::Status::kOk;
 }
 
 }  // namespace teleassist::hsmm

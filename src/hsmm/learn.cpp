@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "teleassist/core/error.hpp"
 #include "teleassist/gauss/gaussian.hpp"
 #include "teleassist/gauss/logsumexp.hpp"
 #include "teleassist/hsmm/task_frame.hpp"
@@ -21,6 +22,12 @@ constexpr double kNegInf = -std::numeric_limits<double>::infinity();
 /// A state whose total responsibility is below this keeps its previous Gaussian (it explains no
 /// data; re-estimating it would divide by ~0).
 constexpr double kMinStateWeight = 1e-8;
+/// Relative change of the total log-likelihood that summation round-off explains (about 1e3
+/// samples of |log b| ~ 1e2 summed in double give ~1e-13 relative; 1e-10 leaves margin).
+constexpr double kEmRoundOff = 1e-10;
+/// A sample whose responsibility is below this fraction of the state's largest adds less than
+/// round-off to the state's covariance (N·1e-17 ≪ 1e-16 relative for N ~ 1e3): skipped.
+constexpr double kNegligibleWeight = 1e-17;
 
 [[noreturn]] void Bad(const std::string& what) {
   throw std::invalid_argument("LearnTpHsmm(): " + what);
@@ -142,9 +149,10 @@ bool RunForwardBackwardScaled(const Eigen::MatrixXd& log_b, const Eigen::VectorX
 /// the belief barely reaches, every rescaled term underflows at once (seen with k-means, K = 7,
 /// valve).
 void RunForwardBackwardLog(const Eigen::MatrixXd& log_b, const Eigen::VectorXd& initial,
-                           const Eigen::MatrixXd& A, ForwardBackward* out) {
+                           const Eigen::MatrixXd& A, const std::string& source,
+                           ForwardBackward* out) {
   const int K = static_cast<int>(log_b.rows()), T = static_cast<int>(log_b.cols());
-  const auto safe_log = [](double x) { return x > 0.0 ? std::log(x) : kNegInf; };
+  const auto safe_log = [](double x) { return gauss::SafeLog(x); };
   const Eigen::MatrixXd log_A = A.unaryExpr(safe_log);
   Eigen::MatrixXd log_alpha(K, T), log_beta(K, T);
   Eigen::VectorXd terms(K);
@@ -160,9 +168,10 @@ void RunForwardBackwardLog(const Eigen::MatrixXd& log_b, const Eigen::VectorXd& 
   if (!std::isfinite(out->log_likelihood)) {
     int t = 0;
     while (t < T && std::isfinite(gauss::LogSumExp(log_alpha.col(t)))) ++t;
-    throw std::runtime_error(
-        "LearnTpHsmm(): the data have zero likelihood under the model at sample " +
-        std::to_string(t + 1));
+    // bad data (exit 65), not a bug: e.g. a sample far outside every state after a jump
+    throw core::FileFormatError(source, "sample " + std::to_string(t + 1),
+                                "no state of the model explains this sample (zero likelihood "
+                                "during EM); check the demonstration for jumps or outliers");
   }
   // backward: log β_t(i) = logsumexp_j (log a_ij + log b_j(t+1) + log β_{t+1}(j))
   log_beta.col(T - 1).setZero();
@@ -191,15 +200,40 @@ void FitGaussian(const Eigen::MatrixXd& X, const Eigen::Ref<const Eigen::VectorX
                  Eigen::MatrixXd* sigma) {
   const double total = w.sum();
   *mu = X * w / total;
-  // Y = (X − μ) diag(√w), Σ = Y Yᵀ / Σw
+  // Y = (X − μ) diag(√w) over the samples whose weight is not negligible, Σ = Y Yᵀ / Σw as a
+  // symmetric rank update (half the products of a full Y Yᵀ)
+  const double cut = kNegligibleWeight * w.maxCoeff();
   scratch->resize(X.rows(), X.cols());
-  scratch->noalias() = X.colwise() - *mu;
-  scratch->array().rowwise() *= w.transpose().array().sqrt();
-  sigma->resize(X.rows(), X.rows());
-  sigma->noalias() = *scratch * scratch->transpose();
-  *sigma /= total;
+  Eigen::Index n = 0;
+  for (Eigen::Index c = 0; c < X.cols(); ++c) {
+    if (!(w(c) > cut)) continue;
+    scratch->col(n++) = (X.col(c) - *mu) * std::sqrt(w(c));
+  }
+  sigma->setZero(X.rows(), X.rows());
+  sigma->selfadjointView<Eigen::Lower>().rankUpdate(scratch->leftCols(n), 1.0 / total);
+  sigma->triangularView<Eigen::StrictlyUpper>() = sigma->transpose();
   sigma->diagonal() += reg_diag;
-  gauss::Symmetrize(*sigma);
+}
+
+/// log b_i(ξ_n) of every sample of every demonstration at once (the frames' data concatenated,
+/// X[j] is D × N): one factorisation per state and frame per E-step instead of one per
+/// demonstration. `R` (D × N) is scratch.
+void TpLogEmissionAll(const TpHsmm& model, const std::vector<Eigen::MatrixXd>& X,
+                      Eigen::MatrixXd* R, Eigen::MatrixXd* log_b) {
+  const int K = model.num_states, P = model.num_frames;
+  const double c = gauss::LogNormalizer(model.dim);
+  log_b->setZero(K, X.front().cols());
+  Eigen::LLT<Eigen::MatrixXd> llt(model.dim);
+  for (int i = 0; i < K; ++i) {
+    for (int j = 0; j < P; ++j) {
+      // b_i(ξ) = Π_j N(ξ^(j) | μ_i^(j), Σ_i^(j)), through the Cholesky factor
+      llt.compute(model.sigma[j][i]);
+      const double log_det = 2.0 * llt.matrixLLT().diagonal().array().log().sum();
+      *R = X[j].colwise() - model.mu[j][i];
+      llt.matrixL().solveInPlace(*R);
+      log_b->row(i).array() += c - 0.5 * log_det - 0.5 * R->colwise().squaredNorm().array();
+    }
+  }
 }
 
 }  // namespace
@@ -335,7 +369,7 @@ Eigen::VectorXi Viterbi(const Eigen::Ref<const Eigen::MatrixXd>& log_emission,
                         const Eigen::Ref<const Eigen::VectorXd>& initial,
                         const Eigen::Ref<const Eigen::MatrixXd>& transition) {
   const int K = static_cast<int>(log_emission.rows()), T = static_cast<int>(log_emission.cols());
-  auto safe_log = [](double x) { return x > 0.0 ? std::log(x) : kNegInf; };
+  const auto safe_log = [](double x) { return gauss::SafeLog(x); };
   Eigen::MatrixXd log_a(K, K);
   for (int r = 0; r < K; ++r)
     for (int c = 0; c < K; ++c) log_a(r, c) = safe_log(transition(r, c));
@@ -484,6 +518,7 @@ TpHsmm LearnTpHsmm(const std::vector<Demonstration>& demos, const LearnOptions& 
 
   // EM (Baum–Welch, rescaled)
   ForwardBackward fb;
+  Eigen::MatrixXd residual(D, Ntot), log_b_all(K, Ntot);
   Eigen::MatrixXd gamma(K, Ntot);
   Eigen::MatrixXd xi_sum(K, K);
   Eigen::VectorXd gamma_first(K);
@@ -491,10 +526,11 @@ TpHsmm LearnTpHsmm(const std::vector<Demonstration>& demos, const LearnOptions& 
     double ll = 0.0;
     xi_sum.setZero();
     gamma_first.setZero();
+    TpLogEmissionAll(model, X, &residual, &log_b_all);
     for (int d = 0; d < M; ++d) {
-      const Eigen::MatrixXd log_b = TpLogEmission(model, local[d]);
+      const Eigen::MatrixXd log_b = log_b_all.middleCols(offset[d], demos[d].size());
       if (!RunForwardBackwardScaled(log_b, initial, A, &fb)) {
-        RunForwardBackwardLog(log_b, initial, A, &fb);
+        RunForwardBackwardLog(log_b, initial, A, DemoName(demos[d], d), &fb);
       }
       ll += fb.log_likelihood;
       gamma.middleCols(offset[d], demos[d].size()) = fb.gamma;
@@ -509,8 +545,15 @@ TpHsmm LearnTpHsmm(const std::vector<Demonstration>& demos, const LearnOptions& 
     ll = e_step();
     rep.log_likelihood.push_back(ll);
     if (options.progress) options.progress(iteration + 1, ll);
+    if (iteration > 0 && ll - ll_prev < -kEmRoundOff * std::abs(ll_prev)) {
+      // EM never lowers the likelihood: a decrease beyond round-off is a problem, not convergence
+      rep.stop = EmStop::kLikelihoodDecreased;
+      rep.likelihood_decrease = ll_prev - ll;
+      break;
+    }
     if (iteration > 0 && ll - ll_prev < options.tolerance * std::abs(ll_prev)) {
       rep.converged = true;
+      rep.stop = EmStop::kConverged;
       break;
     }
     if (iteration == options.max_iterations) break;

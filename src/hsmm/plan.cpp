@@ -1,19 +1,27 @@
 #include "teleassist/hsmm/plan.hpp"
 
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
+#include "teleassist/core/quaternion.hpp"
 #include "teleassist/hsmm/adapt.hpp"
 #include "teleassist/hsmm/task_frame.hpp"
 
 namespace teleassist::hsmm {
 
-Planner::Planner(const TpHsmm& model, int horizon)
-    : model_(model),
+Planner::Planner(const AdaptedModel& adapted, int horizon)
+    : adapted_(&adapted),
+      model_(&adapted.model()),
       horizon_(horizon),
-      filter_(model),
-      log_b_(model.num_states),
-      prior_(model.num_states) {
+      pmf_(DurationPmf(*model_)),
+      transition_(EffectiveTransition(*model_)),
+      ring_(model_->num_states, model_->s_max),
+      occupancy_(model_->num_states),
+      ended_(model_->num_states),
+      entry_(model_->num_states),
+      log_b_(model_->num_states) {
   if (horizon < 1) {
     throw std::invalid_argument("Planner(): horizon is " + std::to_string(horizon) +
                                 ", expected >= 1");
@@ -21,48 +29,102 @@ Planner::Planner(const TpHsmm& model, int horizon)
 }
 
 PlanResult Planner::MakeResult() const {
-  const int K = model_.num_states, dout = model_.output_dim();
+  const int K = model_->num_states, dout = model_->output_dim();
   PlanResult r;
   r.states = Eigen::VectorXi::Zero(horizon_);
   r.occupancy = Eigen::MatrixXd::Zero(K, horizon_);
   r.means = Eigen::MatrixXd::Zero(horizon_, dout);
   r.covariances.assign(horizon_, Eigen::MatrixXd::Zero(dout, dout));
+  r.dt_s = model_->dt;
   return r;
 }
 
-void Planner::Plan(const AdaptedModel& adapted, const Eigen::Ref<const Eigen::VectorXd>& xi,
-                   PlanResult* result) {
+bool Planner::SizesMatch(const PlanResult& r) const {
+  const int K = model_->num_states, dout = model_->output_dim();
+  return r.states.size() == horizon_ && r.occupancy.rows() == K && r.occupancy.cols() == horizon_ &&
+         r.means.rows() == horizon_ && r.means.cols() == dout &&
+         static_cast<int>(r.covariances.size()) == horizon_;
+}
+
+core::Status Planner::Step(const Eigen::Ref<const Eigen::VectorXd>& xi, PlanResult* result) {
+  if (xi.size() != model_->dim || !SizesMatch(*result)) return core::Status::kSizeMismatch;
+  if (!adapted_->valid()) return core::Status::kNotReset;
+  const int K = model_->num_states;
   // the paper's initialisation: α_{t_o, i} ∝ π_i N(ξ_{t_o} | μ̃_i, Σ̃_i), each state just entered
-  adapted.LogEmission(xi, log_b_);
-  prior_ = model_.mixing;
-  filter_.Reset(log_b_, prior_);
-  Propagate(adapted, result);
+  adapted_->LogEmission(xi, log_b_);
+  core::Status status = core::Status::kOk;
+  double m = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < K; ++i) {
+    if (model_->mixing(i) > 0.0 && log_b_(i) > m) m = log_b_(i);
+  }
+  if (std::isnan(m) || !std::isfinite(m)) {
+    status = core::Status::kNoSupport;
+    occupancy_ = model_->mixing;
+  } else {
+    for (int i = 0; i < K; ++i) occupancy_(i) = model_->mixing(i) * std::exp(log_b_(i) - m);
+  }
+  occupancy_ /= occupancy_.sum();
+  for (int i = 0; i < K; ++i) ring_.row(i) = occupancy_(i) * pmf_.row(i);
+  head_ = 0;
+  result->start_offset_s = 0.0;
+  Propagate(result);
+  return status;
 }
 
-void Planner::Plan(const AdaptedModel& adapted, const OccupancyFilter& filter, PlanResult* result) {
-  filter_.SetLattice(filter.lattice());
-  Propagate(adapted, result);
+core::Status Planner::Step(const OccupancyFilter& belief, PlanResult* result) {
+  if (!SizesMatch(*result) || belief.lattice().rows() != ring_.rows() ||
+      belief.lattice().cols() != ring_.cols()) {
+    return core::Status::kSizeMismatch;
+  }
+  if (!belief.is_reset() || !adapted_->valid()) return core::Status::kNotReset;
+  ring_ = belief.lattice();
+  head_ = 0;
+  occupancy_ = belief.occupancy();
+  result->start_offset_s = belief.since_grid_s();
+  Propagate(result);
+  return core::Status::kOk;
 }
 
-void Planner::Propagate(const AdaptedModel& adapted, PlanResult* result) {
-  const int dout = model_.output_dim();
+void Planner::Propagate(PlanResult* result) {
+  const int K = model_->num_states, smax = model_->s_max;
+  const int dout = model_->output_dim();
   const bool pose_out = dout == kPoseDim;
+  result->dt_s = model_->dt;
   Eigen::Vector4d previous = Eigen::Vector4d::Zero();
   for (int t = 0; t < horizon_; ++t) {
-    // Eq. (10) with emission 1 after t_o
-    if (t > 0) filter_.Predict();
-    const int z = filter_.MostLikelyState();
+    if (t > 0) {
+      // Eq. (10) with emission 1 after t_o: the mass ending a segment enters the successors
+      ended_ = ring_.col(head_);
+      entry_.noalias() = transition_.transpose() * ended_;
+      ring_.col(head_).setZero();  // becomes d = s_max, empty before the entries below
+      head_ = head_ + 1 == smax ? 0 : head_ + 1;
+      const int first = smax - head_;  // slots head_..smax−1 hold d = 1..first
+      for (int i = 0; i < K; ++i) {
+        occupancy_(i) += entry_(i) - ended_(i);
+        if (entry_(i) == 0.0) continue;
+        // F(i, d) += u(i) p_i(d), over the two contiguous pieces of the ring
+        ring_.row(i).segment(head_, first) += entry_(i) * pmf_.row(i).head(first);
+        if (head_ > 0) {
+          ring_.row(i).head(head_) += entry_(i) * pmf_.row(i).segment(first, head_);
+        }
+      }
+    }
+    Eigen::Index z = 0;
+    occupancy_.maxCoeff(&z);
+    const Eigen::VectorXd& mu = adapted_->mean(static_cast<int>(z));
     // Eq. (11): z_t = argmax, μ̂_t = μ̃^O_{z_t}, Σ̂_t = Σ̃^O_{z_t}
-    result->states(t) = z;
-    result->occupancy.col(t) = filter_.occupancy();
-    result->means.row(t) = adapted.mean(z).tail(dout).transpose();
-    result->covariances[t] = adapted.covariance(z).bottomRightCorner(dout, dout);
+    result->states(t) = static_cast<int>(z);
+    result->occupancy.col(t) = occupancy_;
+    result->means.row(t) = mu.tail(dout).transpose();
+    result->covariances[t] =
+        adapted_->covariance(static_cast<int>(z)).bottomRightCorner(dout, dout);
     if (pose_out) {
-      Eigen::Vector4d q = result->means.block<1, 4>(t, 3).transpose();
+      Eigen::Vector4d q = mu.tail<4>();
       const double n = q.norm();
       if (n > 0.0) {
         q /= n;
-        if (previous.squaredNorm() > 0.0 ? q.dot(previous) < 0.0 : q(0) < 0.0) q = -q;
+        q = previous.squaredNorm() > 0.0 ? core::QuatSameHemisphere(q, previous)
+                                         : core::QuatCanonical(q);
         result->means.block<1, 4>(t, 3) = q.transpose();
         previous = q;
       }

@@ -201,14 +201,13 @@ TEST_F(CliTest, ConditionMatchesTheLibrary) {
   adapted.Adapt(frames.poses.at(2));
   hsmm::GmrOptions options;
   options.compute_jacobian = false;
-  hsmm::Gmr gmr(model, options);
-  gmr.Update(adapted);
+  hsmm::Gmr gmr(adapted, options);
   hsmm::GmrResult result = gmr.MakeResult();
   const core::CsvTable demo = core::ReadCsv(ReachDir() / "demo_2.csv");
   for (Eigen::Index k = 0; k < 40; ++k) {
     Eigen::VectorXd x = demo.values.row(k).segment(1, 7).transpose();
     x.tail<4>() = hsmm::RenormaliseQuaternion(x.tail<4>());
-    gmr.Predict(x, &result);
+    ASSERT_EQ(gmr.Step(x, &result), core::Status::kOk);
     ASSERT_TRUE(result.valid);
     // printed with round-trip numbers: exactly equal
     EXPECT_EQ(out.values(k, 0), demo.values(k, 0));
@@ -259,9 +258,9 @@ TEST_F(CliTest, PlanMatchesTheLibrary) {
   core::Pose pose;
   pose.p = Eigen::Vector3d(0.3, -0.35, 0.4);
   hsmm::AugmentedObservation(model, pose.AsVector(), 0.0, xi);
-  hsmm::Planner planner(model, steps);
+  hsmm::Planner planner(adapted, steps);
   hsmm::PlanResult plan = planner.MakeResult();
-  planner.Plan(adapted, xi, &plan);
+  ASSERT_EQ(planner.Step(xi, &plan), core::Status::kOk);
   for (int k = 0; k < steps; ++k) {
     EXPECT_EQ(out.values(k, 0), k * model.dt);
     EXPECT_EQ(out.values(k, 1), plan.states(k));

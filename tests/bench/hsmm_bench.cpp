@@ -6,8 +6,10 @@
 #include <random>
 #include <string>
 
+#include "../gauss/random_spd.hpp"
 #include "teleassist/core/csv.hpp"
 #include "teleassist/hsmm/adapt.hpp"
+#include "teleassist/hsmm/demonstration_io.hpp"
 #include "teleassist/hsmm/forward.hpp"
 #include "teleassist/hsmm/gmr.hpp"
 #include "teleassist/hsmm/learn.hpp"
@@ -17,14 +19,7 @@ namespace {
 
 using namespace teleassist;  // NOLINT
 
-Eigen::MatrixXd RandomSpd(int d, std::mt19937& rng) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  Eigen::MatrixXd M(d, d);
-  for (int r = 0; r < d; ++r)
-    for (int c = 0; c < d; ++c) M(r, c) = n(rng);
-  Eigen::MatrixXd S = 0.05 * (M * M.transpose() / d + 0.5 * Eigen::MatrixXd::Identity(d, d));
-  return S;
-}
+Eigen::MatrixXd RandomSpd(int d, std::mt19937& rng) { return gauss::test::RandomSpd(d, 0.05, rng); }
 
 /// A valve-sized model (K = 7, P = 2, D = 14), left-right, durations ≈ 30 steps, s_max = 100.
 hsmm::TpHsmm ValveSizedModel() {
@@ -35,6 +30,8 @@ hsmm::TpHsmm ValveSizedModel() {
   m.num_frames = 2;
   m.input_dim = 7;
   m.dim = 14;
+  m.variable_names = {"x",  "y",  "z",  "qw",  "qx",  "qy",  "qz",
+                      "ox", "oy", "oz", "oqw", "oqx", "oqy", "oqz"};
   m.mu.assign(2, std::vector<Eigen::VectorXd>(7));
   m.sigma.assign(2, std::vector<Eigen::MatrixXd>(7));
   for (int j = 0; j < 2; ++j) {
@@ -68,91 +65,97 @@ std::vector<core::Pose> TwoFrames() {
   return {a, b};
 }
 
+std::filesystem::path ValveDir() {
+  return std::filesystem::path(TELEASSIST_SHARED_DIR) / "data" / "baxter_valve";
+}
+
+bool HaveValve() { return std::filesystem::exists(ValveDir() / "frames.csv"); }
+
+/// The eight valve demonstrations through the production loader.
+const std::vector<hsmm::Demonstration>& ValveDemos() {
+  static const std::vector<hsmm::Demonstration> demos = hsmm::LoadDemonstrationFolder(ValveDir());
+  return demos;
+}
+
+/// The model the benchmarks run on: learned from the valve demonstrations (K = 7, the default
+/// options) when they are present, the valve-sized random model otherwise.
+const hsmm::TpHsmm& BenchModel() {
+  static const hsmm::TpHsmm model = [] {
+    if (!HaveValve()) return ValveSizedModel();
+    hsmm::LearnOptions options;
+    options.num_states = 7;
+    return hsmm::LearnTpHsmm(ValveDemos(), options);
+  }();
+  return model;
+}
+
+std::vector<core::Pose> BenchFrames() { return HaveValve() ? ValveDemos()[2].frames : TwoFrames(); }
+
 void BM_GmrQuery(benchmark::State& state) {
-  const hsmm::TpHsmm m = ValveSizedModel();
+  const hsmm::TpHsmm& m = BenchModel();
   hsmm::AdaptedModel adapted(m);
-  adapted.Adapt(TwoFrames());
+  adapted.Adapt(BenchFrames());
   hsmm::GmrOptions options;
   options.compute_jacobian = state.range(0) != 0;
-  hsmm::Gmr gmr(m, options);
-  gmr.Update(adapted);
+  hsmm::Gmr gmr(adapted, options);
   hsmm::GmrResult r = gmr.MakeResult();
   Eigen::VectorXd x = adapted.frame_mean(0, 3).head(7);
   for (auto _ : state) {
-    gmr.Predict(x, &r);
+    gmr.Step(x, &r);
     benchmark::DoNotOptimize(r.mean.data());
   }
 }
 BENCHMARK(BM_GmrQuery)->Arg(0)->Arg(1)->ArgName("jacobian");
 
 void BM_Adapt(benchmark::State& state) {
-  const hsmm::TpHsmm m = ValveSizedModel();
+  const hsmm::TpHsmm& m = BenchModel();
   hsmm::AdaptedModel adapted(m);
-  hsmm::Gmr gmr(m);
-  const std::vector<core::Pose> frames = TwoFrames();
+  hsmm::Gmr gmr(adapted);
+  hsmm::GmrResult r = gmr.MakeResult();
+  const std::vector<core::Pose> frames = BenchFrames();
+  const Eigen::VectorXd x = adapted.frame_mean(0, 3).head(7);
   for (auto _ : state) {
     adapted.Adapt(frames);
-    gmr.Update(adapted);  // what a tick with moving objects costs
+    gmr.Step(x, &r);  // what a tick with moving objects costs: adaptation, cache refresh, query
     benchmark::DoNotOptimize(adapted.mean(0).data());
   }
 }
 BENCHMARK(BM_Adapt);
 
 void BM_Plan200(benchmark::State& state) {
-  const hsmm::TpHsmm m = ValveSizedModel();
+  const hsmm::TpHsmm& m = BenchModel();
   hsmm::AdaptedModel adapted(m);
-  adapted.Adapt(TwoFrames());
-  hsmm::Planner planner(m, 200);
+  adapted.Adapt(BenchFrames());
+  hsmm::Planner planner(adapted, 200);
   hsmm::PlanResult plan = planner.MakeResult();
   const Eigen::VectorXd xi = adapted.mean(0);
   for (auto _ : state) {
-    planner.Plan(adapted, xi, &plan);
+    planner.Step(xi, &plan);
     benchmark::DoNotOptimize(plan.means.data());
   }
 }
 BENCHMARK(BM_Plan200);
 
 void BM_OccupancyStep(benchmark::State& state) {
-  const hsmm::TpHsmm m = ValveSizedModel();
+  const hsmm::TpHsmm& m = BenchModel();
   hsmm::AdaptedModel adapted(m);
-  adapted.Adapt(TwoFrames());
+  adapted.Adapt(BenchFrames());
   hsmm::OccupancyFilter filter(m);
   const Eigen::VectorXd xi = adapted.mean(2);
   filter.Reset(adapted, xi);
   for (auto _ : state) {
-    filter.Step(adapted, xi);  // emissions of 7 states in 14-D plus the lattice update
+    filter.GridStep(adapted, xi);  // emissions of 7 states in 14-D plus the lattice update
     benchmark::DoNotOptimize(filter.occupancy().data());
   }
 }
 BENCHMARK(BM_OccupancyStep);
 
-std::filesystem::path ValveDir() {
-  return std::filesystem::path(TELEASSIST_SHARED_DIR) / "data" / "baxter_valve";
-}
-
 void BM_EmValve(benchmark::State& state) {
-  if (!std::filesystem::exists(ValveDir() / "frames.csv")) {
+  if (!HaveValve()) {
     state.SkipWithError("valve demonstrations absent");
     return;
   }
-  const core::CsvTable frames = core::ReadCsv(ValveDir() / "frames.csv");
-  std::vector<hsmm::Demonstration> demos;
-  const char* names[7] = {"x", "y", "z", "qw", "qx", "qy", "qz"};
-  for (int n = 1; n <= 8; ++n) {
-    const core::CsvTable t = core::ReadCsv(ValveDir() / ("demo_" + std::to_string(n) + ".csv"));
-    hsmm::Demonstration d;
-    d.t = t.Column("t");
-    d.pose.resize(t.values.rows(), 7);
-    for (int c = 0; c < 7; ++c) d.pose.col(c) = t.Column(names[c]);
-    for (Eigen::Index r = 0; r < frames.values.rows(); ++r) {
-      if (frames.values(r, frames.ColumnIndex("demo")) != n) continue;
-      core::Pose X;
-      for (int c = 0; c < 3; ++c) X.p(c) = frames.values(r, frames.ColumnIndex(names[c]));
-      for (int c = 0; c < 4; ++c) X.q(c) = frames.values(r, frames.ColumnIndex(names[3 + c]));
-      d.frames.push_back(X);
-    }
-    demos.push_back(d);
-  }
+  const std::vector<hsmm::Demonstration>& demos = ValveDemos();
   hsmm::LearnOptions options;
   options.num_states = 7;
   hsmm::LearnReport report;

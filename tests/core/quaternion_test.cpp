@@ -49,6 +49,19 @@ TEST(QuaternionTest, HemisphereAndNormalise) {
   EXPECT_THROW(QuatNormalized(Quat4::Zero()), std::invalid_argument);
 }
 
+TEST(QuaternionTest, CanonicalSignIsTheSameForBothSigns) {
+  // w decides; at w = 0 the first non-zero of x, y, z does (a half-turn about an axis)
+  const Quat4 cases[] = {Quat4(0.5, -0.5, 0.5, 0.5), Quat4(-0.5, 0.5, 0.5, 0.5),
+                         Quat4(0.0, -1.0, 0.0, 0.0), Quat4(0.0, 0.0, -0.6, 0.8)};
+  for (const Quat4& q : cases) {
+    const Quat4 c = QuatCanonical(q);
+    EXPECT_TRUE(testing::CompareMatrices(QuatCanonical(-q), c, 0.0));
+    EXPECT_TRUE(c == q || c == Quat4(-q));
+    const int first = c(0) != 0.0 ? 0 : (c(1) != 0.0 ? 1 : (c(2) != 0.0 ? 2 : 3));
+    EXPECT_GT(c(first), 0.0);
+  }
+}
+
 TEST(QuaternionTest, PoseIsometryRoundTrip) {
   Pose pose;
   pose.p = Eigen::Vector3d(0.1, -0.2, 0.3);

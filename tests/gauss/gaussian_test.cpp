@@ -8,6 +8,7 @@
 #include <numbers>
 #include <random>
 
+#include "random_spd.hpp"
 #include "teleassist/gauss/logsumexp.hpp"
 #include "testing.hpp"
 
@@ -16,14 +17,8 @@ namespace {
 
 constexpr double kTol = 1e-12;  // a few Cholesky solves of well-conditioned small matrices
 
-Eigen::MatrixXd RandomSpd(int d, std::mt19937& rng) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  Eigen::MatrixXd M(d, d);
-  for (int r = 0; r < d; ++r)
-    for (int c = 0; c < d; ++c) M(r, c) = n(rng);
-  Eigen::MatrixXd S = M * M.transpose() + d * Eigen::MatrixXd::Identity(d, d);
-  return S;
-}
+/// M Mᵀ + d I (the shared helper with scale d, floor 1).
+Eigen::MatrixXd RandomSpd(int d, std::mt19937& rng) { return test::RandomSpd(d, d, rng, 1.0); }
 
 Eigen::VectorXd RandomVector(int d, std::mt19937& rng) {
   std::normal_distribution<double> n(0.0, 1.0);

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <random>
+#include <string>
 
 #include "random_model.hpp"
 #include "teleassist/gauss/gaussian.hpp"
@@ -34,7 +37,12 @@ TEST(AdaptTest, TwoFramesGiveTheProductOfTheirImages) {
   for (int i = 0; i < 3; ++i) {
     std::vector<gauss::Gaussian> images;
     for (int j = 0; j < 2; ++j) {
-      const TaskFrame f = MakeTaskFrame(frames[j], 7);
+      // the sign rule: each image in the hemisphere of the state's input quaternion
+      core::Pose X = frames[j];
+      const TaskFrame f0 = MakeTaskFrame(X, 7);
+      const Eigen::VectorXd image_mean = f0.A * m.mu[j][i] + f0.b;
+      if (image_mean.segment<4>(10).dot(m.mu[0][i].segment<4>(3)) < 0.0) X.q = -X.q;
+      const TaskFrame f = MakeTaskFrame(X, 7);
       images.push_back(
           gauss::LinearTransform(gauss::Gaussian(m.mu[j][i], m.sigma[j][i]), f.A, f.b));
       EXPECT_TRUE(testing::CompareMatrices(adapted.frame_mean(j, i), images.back().mean(), kTol));
@@ -80,19 +88,33 @@ TEST(AdaptTest, Errors) {
   std::mt19937 rng(44);
   TpHsmm m = test::RandomModel(2, 2, 7, rng);
   AdaptedModel adapted(m);
-  try {
-    adapted.Adapt(std::vector<core::Pose>{core::Pose()});
-    FAIL() << "expected std::invalid_argument";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "AdaptedModel::Adapt(): got 1 frames, expected P = 2");
-  }
+  // per re-plan setter: statuses, no throw
+  EXPECT_EQ(adapted.Adapt(std::vector<core::Pose>{core::Pose()}), core::Status::kSizeMismatch);
+  EXPECT_FALSE(adapted.valid());
+  core::Pose nan_pose;
+  nan_pose.p(1) = std::nan("");
+  EXPECT_EQ(adapted.Adapt(std::vector<core::Pose>{nan_pose, core::Pose()}),
+            core::Status::kNotFinite);
+  core::Pose zero_q;
+  zero_q.q.setZero();
+  EXPECT_EQ(adapted.Adapt(std::vector<core::Pose>{core::Pose(), zero_q}), core::Status::kNotFinite);
+  Eigen::VectorXd out(2);
+  adapted.LogEmission(adapted.mean(0), out);  // invalid adaptation: no state explains anything
+  EXPECT_TRUE((out.array() == -std::numeric_limits<double>::infinity()).all());
+  EXPECT_EQ(adapted.Adapt(std::vector<core::Pose>{core::Pose(), core::Pose()}), core::Status::kOk);
+  EXPECT_TRUE(adapted.valid());
+  // one validation for file and inference: the model file's messages, as a JSON pointer
   TpHsmm bad = m;
   bad.sigma[1][1](0, 0) = -1.0;
   try {
     AdaptedModel a(bad);
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "TpHsmm: sigma[1][1] is not positive definite");
+    EXPECT_EQ(std::string(e.what()).rfind("TpHsmm: /states/1/frames/1/covariance: not positive "
+                                          "definite",
+                                          0),
+              0u)
+        << e.what();
   }
   bad = m;
   bad.mixing.resize(3);
@@ -108,13 +130,128 @@ TEST(AdaptTest, AugmentedObservation) {
   const TpHsmm phase_model = test::RandomModel(2, 1, 1, rng);
   const Eigen::VectorXd pose = test::RandomPose(rng).AsVector();
   Eigen::VectorXd xi(14), xs(8);
-  AugmentedObservation(pose_model, pose, 0.0, xi);
+  EXPECT_EQ(AugmentedObservation(pose_model, pose, 0.0, xi), core::Status::kOk);
   EXPECT_TRUE(testing::CompareMatrices(xi.head(7), pose, 0.0));
   EXPECT_TRUE(testing::CompareMatrices(xi.tail(7), pose, 0.0));
   AugmentedObservation(phase_model, pose, 0.25, xs);
   EXPECT_EQ(xs(0), 0.25);
   EXPECT_TRUE(testing::CompareMatrices(xs.tail(7), pose, 0.0));
-  EXPECT_THROW(AugmentedObservation(phase_model, pose, 0.0, xi), std::invalid_argument);
+  EXPECT_EQ(AugmentedObservation(phase_model, pose, 0.0, xi), core::Status::kSizeMismatch);
+}
+
+}  // namespace
+}  // namespace teleassist::hsmm
+
+namespace teleassist::hsmm {
+namespace {
+
+/// Same adapted model, to round-off, whatever the signs of the frame quaternions.
+void ExpectSameAdaptation(const AdaptedModel& a, const AdaptedModel& b) {
+  constexpr double kSignTol = 1e-12;  // the same arithmetic up to the sign of E_j: round-off only
+  for (int i = 0; i < a.num_states(); ++i) {
+    EXPECT_TRUE(testing::CompareMatrices(a.mean(i), b.mean(i), kSignTol)) << "state " << i;
+    EXPECT_TRUE(testing::CompareMatrices(a.covariance(i), b.covariance(i), kSignTol));
+    for (int j = 0; j < a.num_frames(); ++j) {
+      EXPECT_TRUE(testing::CompareMatrices(a.frame_mean(j, i), b.frame_mean(j, i), kSignTol));
+    }
+  }
+}
+
+class AdaptSignTest : public ::testing::TestWithParam<int> {};  // D_in: 7 (pose) or 1 (phase)
+
+TEST_P(AdaptSignTest, FlippedFrameQuaternionsGiveTheSameModel) {
+  std::mt19937 rng(46);
+  const int din = GetParam();
+  const TpHsmm m = test::RandomModel(4, 2, din, rng);
+  const std::vector<core::Pose> frames = {test::RandomPose(rng), test::RandomPose(rng)};
+  AdaptedModel reference(m);
+  ASSERT_EQ(reference.Adapt(frames), core::Status::kOk);
+  for (int flips = 1; flips < 4; ++flips) {
+    std::vector<core::Pose> flipped = frames;
+    for (int j = 0; j < 2; ++j) {
+      if (flips & (1 << j)) flipped[j].q = -flipped[j].q;
+    }
+    AdaptedModel adapted(m);
+    ASSERT_EQ(adapted.Adapt(flipped), core::Status::kOk);
+    ExpectSameAdaptation(reference, adapted);
+  }
+  // the product never mixes hemispheres: every image of a state lies in the state's reference
+  // hemisphere (its input quaternion for D_in = 7, frame 0's canonical image otherwise)
+  const int qo = din + 3;
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector4d ref = din == 7
+                                    ? Eigen::Vector4d(m.mu[0][i].segment<4>(3))
+                                    : Eigen::Vector4d(reference.frame_mean(0, i).segment<4>(qo));
+    if (din != 7) EXPECT_EQ(core::QuatCanonical(ref), ref);
+    for (int j = 0; j < 2; ++j) {
+      EXPECT_GE(reference.frame_mean(j, i).segment<4>(qo).dot(ref), 0.0);
+    }
+  }
+}
+
+TEST_P(AdaptSignTest, FlippedOperatorQuaternionGivesTheSameEmissions) {
+  std::mt19937 rng(47);
+  const int din = GetParam();
+  const TpHsmm m = test::RandomModel(4, 2, din, rng);
+  AdaptedModel adapted(m);
+  ASSERT_EQ(adapted.Adapt({test::RandomPose(rng), test::RandomPose(rng)}), core::Status::kOk);
+  Eigen::VectorXd pose = adapted.mean(2).tail(7);
+  pose.tail<4>().normalize();
+  Eigen::VectorXd flipped = pose;
+  flipped.tail<4>() *= -1.0;
+  Eigen::VectorXd xi(m.dim), xf(m.dim);
+  ASSERT_EQ(AugmentedObservation(m, pose, 0.3, xi), core::Status::kOk);
+  ASSERT_EQ(AugmentedObservation(m, flipped, 0.3, xf), core::Status::kOk);
+  Eigen::VectorXd log_b(4), log_f(4);
+  adapted.LogEmission(xi, log_b);
+  adapted.LogEmission(xf, log_f);
+  EXPECT_TRUE(testing::CompareMatrices(log_b, log_f, 0.0));
+  EXPECT_GT(log_b(2), -1e3);  // a real emission, not a collapsed one
+  if (din == 7) {
+    adapted.LogEmissionInput(xi.head(7), log_b);
+    adapted.LogEmissionInput(xf.head(7), log_f);
+    EXPECT_TRUE(testing::CompareMatrices(log_b, log_f, 0.0));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(InputDim, AdaptSignTest, ::testing::Values(7, 1));
+
+TEST(AdaptTest, NonPositiveDefiniteImageIsAClearError) {
+  std::mt19937 rng(48);
+  const TpHsmm m = test::RandomModel(2, 1, 7, rng);
+  AdaptedModel adapted(m);
+  // a degenerate frame (rotation block zero): the image covariance A Σ Aᵀ is singular
+  TaskFrame degenerate = MakeTaskFrame(core::Pose(), 7);
+  degenerate.A.block<3, 3>(7, 7).setZero();
+  EXPECT_EQ(adapted.Adapt(std::vector<TaskFrame>{degenerate}), core::Status::kNotPositiveDefinite);
+  EXPECT_FALSE(adapted.valid());
+  EXPECT_EQ(adapted.failed_state(), 0);
+  EXPECT_EQ(adapted.failed_frame(), 0);
+  const std::uint64_t generation = adapted.generation();
+  EXPECT_EQ(adapted.Adapt(std::vector<TaskFrame>{MakeTaskFrame(core::Pose(), 7)}),
+            core::Status::kOk);
+  EXPECT_EQ(adapted.generation(), generation + 1);
+  EXPECT_EQ(adapted.failed_state(), -1);
+}
+
+TEST(AdaptTest, NoInputModelIsValidForRecognition) {
+  // D_in = 0: the file format accepts it, and so does inference (recognition and planning)
+  std::mt19937 rng(49);
+  TpHsmm m = test::RandomModel(3, 1, 1, rng);
+  for (int j = 0; j < 1; ++j) {
+    for (int i = 0; i < 3; ++i) {
+      m.mu[j][i] = Eigen::VectorXd(m.mu[j][i].tail(7));
+      m.sigma[j][i] = Eigen::MatrixXd(m.sigma[j][i].bottomRightCorner(7, 7));
+    }
+  }
+  m.input_dim = 0;
+  m.dim = 7;
+  m.variable_names.erase(m.variable_names.begin());
+  AdaptedModel adapted(m);
+  Eigen::VectorXd xi(7), log_b(3);
+  ASSERT_EQ(AugmentedObservation(m, adapted.mean(1), 0.0, xi), core::Status::kOk);
+  adapted.LogEmission(xi, log_b);
+  EXPECT_TRUE(log_b.allFinite());
 }
 
 }  // namespace

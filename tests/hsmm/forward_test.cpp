@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "random_model.hpp"
@@ -22,6 +24,7 @@ TpHsmm SmallModel(bool final_state_absorbing) {
   m.num_frames = 1;
   m.input_dim = 1;
   m.dim = 8;
+  m.variable_names = {"s", "ox", "oy", "oz", "oqw", "oqx", "oqy", "oqz"};
   m.mu.assign(1, std::vector<Eigen::VectorXd>(3, Eigen::VectorXd::Zero(8)));
   m.sigma.assign(1, std::vector<Eigen::MatrixXd>(3, Eigen::MatrixXd::Identity(8, 8)));
   m.initial = Eigen::Vector3d(0.6, 0.3, 0.1);
@@ -141,8 +144,8 @@ TEST_P(ForwardAgainstBruteForce, BothFormsMatchExpandedStateFilter) {
   OccupancyFilter filter(m);
   double worst_occ = 0.0, worst_end = 0.0;
   for (int t = 0; t < T; ++t) {
-    const FilterStatus status = t == 0 ? filter.Reset(log_b.col(0)) : filter.Step(log_b.col(t));
-    ASSERT_EQ(status, FilterStatus::kOk);
+    const core::Status status = t == 0 ? filter.Reset(log_b.col(0)) : filter.GridStep(log_b.col(t));
+    ASSERT_EQ(status, core::Status::kOk);
     worst_occ =
         std::max(worst_occ, (filter.occupancy() - ref.occupancy.col(t)).cwiseAbs().maxCoeff());
     worst_end =
@@ -172,7 +175,7 @@ TEST(ForwardTest, FourteenDimensionalEmissionsDoNotUnderflow) {
   EXPECT_EQ(std::exp(log_b.maxCoeff()), 0.0);
 
   OccupancyFilter filter(m);
-  ASSERT_EQ(filter.Reset(adapted, xi), FilterStatus::kOk);
+  ASSERT_EQ(filter.Reset(adapted, xi), core::Status::kOk);
   // log-domain answer: occupancy ∝ Π_i b_i Σ_d p_i(d) = Π_i b_i
   Eigen::VectorXd expected = log_b + m.initial.array().log().matrix();
   gauss::NormalizeLogWeights(expected);
@@ -191,7 +194,7 @@ TEST(ForwardTest, FourteenDimensionalEmissionsDoNotUnderflow) {
     Eigen::VectorXd col(3);
     adapted.LogEmission(xi, col);
     L.col(t) = col;
-    ASSERT_EQ(filter.Step(col), FilterStatus::kOk);
+    ASSERT_EQ(filter.GridStep(col), core::Status::kOk);
   }
   const SegmentEndForwardResult seg = SegmentEndForward(m, L, m.initial);
   Eigen::VectorXd end_post(3);
@@ -205,15 +208,94 @@ TEST(ForwardTest, FourteenDimensionalEmissionsDoNotUnderflow) {
 TEST(ForwardTest, InvalidObservationOnlyPredicts) {
   const TpHsmm m = SmallModel(false);
   OccupancyFilter filter(m);
-  ASSERT_EQ(filter.Reset(Eigen::Vector3d(-1.0, -2.0, -3.0)), FilterStatus::kOk);
+  ASSERT_EQ(filter.Reset(Eigen::Vector3d(-1.0, -2.0, -3.0)), core::Status::kOk);
   const double ll = filter.log_likelihood();
-  EXPECT_EQ(filter.Step(Eigen::Vector3d(std::nan(""), 0.0, 0.0)),
-            FilterStatus::kInvalidObservation);
+  EXPECT_EQ(filter.GridStep(Eigen::Vector3d(std::nan(""), 0.0, 0.0)), core::Status::kNotFinite);
   EXPECT_EQ(filter.log_likelihood(), ll);
   EXPECT_NEAR(filter.occupancy().sum(), 1.0, 1e-15);
   const double kInf = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(filter.Step(Eigen::Vector3d(-kInf, -kInf, -kInf)), FilterStatus::kNoSupport);
+  EXPECT_EQ(filter.GridStep(Eigen::Vector3d(-kInf, -kInf, -kInf)), core::Status::kNoSupport);
   EXPECT_NEAR(filter.occupancy().sum(), 1.0, 1e-15);
+}
+
+TEST(ForwardTest, TimeBaseGivesTheSameBeliefAtOneKilohertzAndTenHertz) {
+  // one pose stream along the states' means, sampled at 1 kHz for 3 s; the 10 Hz stream is every
+  // 100th sample (the model grid, Δt = 0.1 s)
+  std::mt19937 rng(32);
+  TpHsmm m = test::RandomModel(4, 1, 7, rng, 0.5, 0.01);
+  m.dt = 0.1;
+  AdaptedModel adapted(m);
+  constexpr int kTicksPerStep = 100;
+  constexpr int kSteps = 30;
+  auto observation = [&](int tick, Eigen::VectorXd* xi) {
+    const double s = 3.0 * tick / (kSteps * kTicksPerStep);  // 0 .. 3 across states 0 .. 3
+    const int i = std::min(2, static_cast<int>(s));
+    *xi = (1.0 - (s - i)) * adapted.mean(i) + (s - i) * adapted.mean(i + 1);
+  };
+  OccupancyFilter fast(m), slow(m), naive(m);
+  FilterInput in = fast.MakeInput();
+  FilterOutput out_fast = fast.MakeOutput(), out_slow = slow.MakeOutput();
+  Eigen::VectorXd xi(14);
+  observation(0, &xi);
+  adapted.LogEmission(xi, in.log_emission);
+  ASSERT_EQ(fast.Reset(in.log_emission), core::Status::kOk);
+  ASSERT_EQ(slow.Reset(in.log_emission), core::Status::kOk);
+  ASSERT_EQ(naive.Reset(in.log_emission), core::Status::kOk);
+  int compared = 0;
+  for (int tick = 1; tick <= kSteps * kTicksPerStep; ++tick) {
+    observation(tick, &xi);
+    adapted.LogEmission(xi, in.log_emission);
+    in.elapsed_s = 0.001;
+    ASSERT_EQ(fast.Step(in, &out_fast), core::Status::kOk);
+    if (tick <= 300) naive.GridStep(in.log_emission);  // what calling Step per tick used to do
+    if (tick % kTicksPerStep == 0) {
+      in.elapsed_s = 0.1;
+      ASSERT_EQ(slow.Step(in, &out_slow), core::Status::kOk);
+      ASSERT_EQ(out_slow.grid_steps, 1);
+      ASSERT_EQ(out_fast.grid_steps, 1) << "tick " << tick;
+      // the same observations at the same grid points: the same belief, to round-off
+      EXPECT_TRUE(testing::CompareMatrices(out_fast.occupancy, out_slow.occupancy, 1e-12))
+          << "tick " << tick;
+      EXPECT_NEAR(out_fast.log_likelihood, out_slow.log_likelihood, 1e-9);
+      ++compared;
+    } else {
+      EXPECT_EQ(out_fast.grid_steps, 0);
+    }
+  }
+  EXPECT_EQ(compared, kSteps);
+  EXPECT_EQ(fast.steps(), kSteps + 1);
+  // the per-tick grid step shrinks durations 100x: its belief differs from the grid's
+  EXPECT_GT((naive.occupancy() - slow.occupancy()).cwiseAbs().maxCoeff(), 0.0);
+  // a tick spanning several grid points predicts the missing steps
+  in.elapsed_s = 0.35;
+  ASSERT_EQ(slow.Step(in, &out_slow), core::Status::kOk);
+  EXPECT_EQ(out_slow.grid_steps, 3);
+  EXPECT_NEAR(out_slow.since_grid_s, 0.05, 1e-12);
+  in.elapsed_s = -1.0;
+  EXPECT_EQ(slow.Step(in, &out_slow), core::Status::kNotFinite);
+}
+
+TEST(ForwardTest, ResetAndSetLatticeCheckSizesAndSums) {
+  const TpHsmm m = SmallModel(false);
+  OccupancyFilter filter(m);
+  FilterInput in = filter.MakeInput();
+  FilterOutput out = filter.MakeOutput();
+  EXPECT_EQ(filter.Step(in, &out), core::Status::kNotReset);
+  const Eigen::Vector3d log_b(-1.0, -2.0, -3.0);
+  EXPECT_EQ(filter.Reset(log_b, Eigen::Vector2d(0.5, 0.5)), core::Status::kSizeMismatch);
+  EXPECT_EQ(filter.Reset(log_b, Eigen::Vector3d(0.5, -0.1, 0.6)), core::Status::kNotFinite);
+  EXPECT_EQ(filter.Reset(log_b, Eigen::Vector3d(std::nan(""), 0.1, 0.6)), core::Status::kNotFinite);
+  EXPECT_EQ(filter.Reset(log_b, Eigen::Vector3d::Zero()), core::Status::kNoSupport);
+  EXPECT_FALSE(filter.is_reset());
+  ASSERT_EQ(filter.Reset(log_b, Eigen::Vector3d(2.0, 1.0, 1.0)), core::Status::kOk);  // normalised
+  const Eigen::MatrixXd before = filter.lattice();
+  EXPECT_EQ(filter.SetLattice(Eigen::MatrixXd::Ones(3, 5)), core::Status::kSizeMismatch);
+  EXPECT_EQ(filter.SetLattice(-Eigen::MatrixXd::Ones(3, m.s_max)), core::Status::kNotFinite);
+  EXPECT_EQ(filter.SetLattice(Eigen::MatrixXd::Zero(3, m.s_max)), core::Status::kNoSupport);
+  EXPECT_TRUE(testing::CompareMatrices(filter.lattice(), before, 0.0));  // unchanged on error
+  EXPECT_EQ(filter.SetLattice(Eigen::MatrixXd::Ones(3, m.s_max)), core::Status::kOk);
+  EXPECT_NEAR(filter.lattice().sum(), 1.0, 1e-15);
+  EXPECT_EQ(filter.GridStep(Eigen::Vector2d(0.0, 0.0)), core::Status::kSizeMismatch);
 }
 
 TEST(ForwardTest, SizeErrors) {

@@ -26,10 +26,10 @@ Eigen::MatrixXd FiniteDifferenceJacobian(Gmr& gmr, const Eigen::VectorXd& x, Gmr
     xp(l) += kFdStep;
     xm(l) -= kFdStep;
     gmr.ResetContinuity();
-    gmr.Predict(xp, scratch);
+    gmr.Step(xp, scratch);
     const Eigen::VectorXd fp = scratch->mean;
     gmr.ResetContinuity();
-    gmr.Predict(xm, scratch);
+    gmr.Step(xm, scratch);
     J.col(l) = (fp - scratch->mean) / (2 * kFdStep);
   }
   return J;
@@ -42,11 +42,10 @@ TEST(GmrTest, OneStateEqualsConditioning) {
   GmrOptions options;
   options.normalize_quaternion = false;
   options.align_input_quaternion = false;
-  Gmr gmr(m, options);
-  gmr.Update(adapted);
+  Gmr gmr(adapted, options);
   GmrResult r = gmr.MakeResult();
   const Eigen::VectorXd x = m.mu[0][0].head(7) + 0.05 * Eigen::VectorXd::Ones(7);
-  gmr.Predict(x, &r);
+  gmr.Step(x, &r);
   ASSERT_TRUE(r.valid);
   const gauss::Gaussian c = gauss::Condition(gauss::Gaussian(m.mu[0][0], m.sigma[0][0]), 7, x);
   EXPECT_TRUE(testing::CompareMatrices(r.mean, c.mean(), kTol));
@@ -65,11 +64,10 @@ TEST(GmrTest, OneStateTwoFramesIsProductOfConditionals) {
   adapted.Adapt(std::vector<core::Pose>{test::RandomPose(rng), test::RandomPose(rng)});
   GmrOptions options;
   options.normalize_quaternion = false;
-  Gmr gmr(m, options);
-  gmr.Update(adapted);
+  Gmr gmr(adapted, options);
   GmrResult r = gmr.MakeResult();
   const Eigen::VectorXd x = adapted.frame_mean(0, 0).head(7);
-  gmr.Predict(x, &r);
+  gmr.Step(x, &r);
   std::vector<gauss::Gaussian> conditionals;
   for (int j = 0; j < 2; ++j) {
     conditionals.push_back(gauss::Condition(
@@ -85,11 +83,10 @@ TEST(GmrTest, ResponsibilitiesAreEquationSeven) {
   TpHsmm m = test::RandomModel(3, 1, 7, rng);
   m.mixing = Eigen::Vector3d(0.5, 0.3, 0.2);
   AdaptedModel adapted(m);
-  Gmr gmr(m);
-  gmr.Update(adapted);
+  Gmr gmr(adapted);
   GmrResult r = gmr.MakeResult();
   const Eigen::VectorXd x = m.mu[0][1].head(7);
-  gmr.Predict(x, &r);
+  gmr.Step(x, &r);
   Eigen::Vector3d h;
   for (int k = 0; k < 3; ++k) {
     h(k) =
@@ -114,15 +111,29 @@ TEST_P(GmrJacobianTest, PoseInputMatchesFiniteDifferences) {
   for (bool normalize : {false, true}) {
     GmrOptions options;
     options.normalize_quaternion = normalize;
-    Gmr gmr(m, options);
-    gmr.Update(adapted);
+    Gmr gmr(adapted, options);
     GmrResult r = gmr.MakeResult(), scratch = gmr.MakeResult();
-    for (int trial = 0; trial < 3; ++trial) {
-      Eigen::VectorXd x = adapted.frame_mean(0, trial).head(7);
+    for (int trial = 0; trial < 6; ++trial) {
+      Eigen::VectorXd x = adapted.frame_mean(0, trial / 2).head(7);
       x.head(3) += 0.05 * Eigen::Vector3d::Ones();
+      // odd trials: the same rotation as −q, which GMR flips into the model's hemisphere; the
+      // Jacobian is that of the function of the input as given (its quaternion columns flip)
+      if (trial % 2 == 1) x.tail<4>() *= -1.0;
       gmr.ResetContinuity();
-      gmr.Predict(x, &r);
+      ASSERT_EQ(gmr.Step(x, &r), core::Status::kOk);
       ASSERT_TRUE(r.valid);
+      if (trial % 2 == 1) {
+        GmrResult unflipped = gmr.MakeResult();
+        Eigen::VectorXd x_pos = x;
+        x_pos.tail<4>() *= -1.0;
+        gmr.ResetContinuity();
+        ASSERT_EQ(gmr.Step(x_pos, &unflipped), core::Status::kOk);
+        EXPECT_TRUE(testing::CompareMatrices(r.mean, unflipped.mean, 0.0));
+        EXPECT_TRUE(
+            testing::CompareMatrices(r.jacobian.leftCols(3), unflipped.jacobian.leftCols(3), 0.0));
+        EXPECT_TRUE(testing::CompareMatrices(r.jacobian.rightCols(4),
+                                             -unflipped.jacobian.rightCols(4), 0.0));
+      }
       // the mixture must be mixed, or the test would not exercise the h_k terms
       EXPECT_LT(r.responsibility.col(0).maxCoeff(), 0.999);
       const Eigen::MatrixXd fd = FiniteDifferenceJacobian(gmr, x, &scratch);
@@ -135,9 +146,9 @@ TEST_P(GmrJacobianTest, PoseInputMatchesFiniteDifferences) {
           Eigen::VectorXd xp = x, xm = x;
           xp(l) += kFdStep;
           xm(l) -= kFdStep;
-          gmr.Predict(xp, &scratch);
+          gmr.Step(xp, &scratch);
           const Eigen::VectorXd fp = scratch.frame_mean[j];
-          gmr.Predict(xm, &scratch);
+          gmr.Step(xm, &scratch);
           fdj.col(l) = (fp - scratch.frame_mean[j]) / (2 * kFdStep);
         }
         EXPECT_TRUE(
@@ -161,19 +172,18 @@ TEST(GmrTest, PhaseJacobianMatchesFiniteDifferences) {
   }
   AdaptedModel adapted(m);
   adapted.Adapt(std::vector<core::Pose>{test::RandomPose(rng), test::RandomPose(rng)});
-  Gmr gmr(m);
-  gmr.Update(adapted);
+  Gmr gmr(adapted);
   GmrResult r = gmr.MakeResult(), scratch = gmr.MakeResult();
   for (double s : {0.05, 0.33, 0.5, 0.81}) {
     gmr.ResetContinuity();
-    gmr.PredictPhase(s, &r);
+    gmr.StepPhase(s, &r);
     ASSERT_TRUE(r.valid);
     ASSERT_EQ(r.jacobian.cols(), 1);
     gmr.ResetContinuity();
-    gmr.PredictPhase(s + kFdStep, &scratch);
+    gmr.StepPhase(s + kFdStep, &scratch);
     const Eigen::VectorXd fp = scratch.mean;
     gmr.ResetContinuity();
-    gmr.PredictPhase(s - kFdStep, &scratch);
+    gmr.StepPhase(s - kFdStep, &scratch);
     const Eigen::VectorXd fd = (fp - scratch.mean) / (2 * kFdStep);
     EXPECT_TRUE(testing::CompareMatrices(r.jacobian, fd, kFdTol * std::max(1.0, fd.norm())))
         << "s = " << s;
@@ -184,18 +194,41 @@ TEST(GmrTest, QuaternionContinuityAndInputHemisphere) {
   std::mt19937 rng(71);
   const TpHsmm m = test::RandomModel(3, 1, 7, rng);
   AdaptedModel adapted(m);
-  Gmr gmr(m);
-  gmr.Update(adapted);
+  Gmr gmr(adapted);
   GmrResult a = gmr.MakeResult(), b = gmr.MakeResult();
   Eigen::VectorXd x = m.mu[0][0].head(7);
-  gmr.Predict(x, &a);
+  gmr.Step(x, &a);
   x.tail<4>() = -x.tail<4>();  // the same rotation
-  gmr.Predict(x, &b);
+  gmr.Step(x, &b);
   EXPECT_TRUE(testing::CompareMatrices(a.mean, b.mean, 1e-12));
   // a NaN input leaves the result flagged invalid
   x(0) = std::nan("");
-  gmr.Predict(x, &b);
+  EXPECT_EQ(gmr.Step(x, &b), core::Status::kNotFinite);
   EXPECT_FALSE(b.valid);
+  EXPECT_EQ(gmr.Step(Eigen::VectorXd::Zero(3), &b), core::Status::kSizeMismatch);
+}
+
+TEST(GmrTest, ReadaptationIsNeverServedFromAStaleCache) {
+  std::mt19937 rng(72);
+  const TpHsmm m = test::RandomModel(3, 2, 7, rng);
+  AdaptedModel adapted(m);
+  ASSERT_EQ(adapted.Adapt({test::RandomPose(rng), test::RandomPose(rng)}), core::Status::kOk);
+  Gmr gmr(adapted);
+  GmrResult r = gmr.MakeResult();
+  const Eigen::VectorXd x = m.mu[0][1].head(7);
+  ASSERT_EQ(gmr.Step(x, &r), core::Status::kOk);
+  // the frames move: the next query uses the new adaptation, as a fresh workspace would
+  ASSERT_EQ(adapted.Adapt({test::RandomPose(rng), test::RandomPose(rng)}), core::Status::kOk);
+  Gmr fresh(adapted);
+  GmrResult expected = fresh.MakeResult();
+  gmr.ResetContinuity();
+  ASSERT_EQ(gmr.Step(x, &r), core::Status::kOk);
+  ASSERT_EQ(fresh.Step(x, &expected), core::Status::kOk);
+  EXPECT_TRUE(testing::CompareMatrices(r.mean, expected.mean, 0.0));
+  // a failed adaptation is reported, not answered from the old cache
+  EXPECT_EQ(adapted.Adapt(std::vector<core::Pose>{core::Pose()}), core::Status::kSizeMismatch);
+  EXPECT_EQ(gmr.Step(x, &r), core::Status::kNotReset);
+  EXPECT_FALSE(r.valid);
 }
 
 }  // namespace

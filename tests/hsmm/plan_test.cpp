@@ -20,9 +20,10 @@ TEST(PlanTest, NarrowDurationsGiveTheStepwiseSequence) {
   AdaptedModel adapted(m);
   const core::Pose X = test::RandomPose(rng);
   adapted.Adapt(std::vector<core::Pose>{X});
-  Planner planner(m, 20);
+  Planner planner(adapted, 20);
   PlanResult plan = planner.MakeResult();
-  planner.Plan(adapted, adapted.mean(0), &plan);  // observed exactly at state 0
+  ASSERT_EQ(planner.Step(adapted.mean(0), &plan),
+            core::Status::kOk);  // observed exactly at state 0
   Eigen::VectorXi expected(20);
   expected << 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2;
   EXPECT_EQ(plan.states, expected);
@@ -49,16 +50,16 @@ TEST(PlanTest, FromFilterKeepsElapsedDuration) {
   AdaptedModel adapted(m);
   OccupancyFilter filter(m);
   filter.Reset(adapted, adapted.mean(0));
-  filter.Step(adapted, adapted.mean(0));
-  filter.Step(adapted, adapted.mean(0));  // three steps spent in state 0
-  Planner planner(m, 6);
+  filter.GridStep(adapted, adapted.mean(0));
+  filter.GridStep(adapted, adapted.mean(0));  // three steps spent in state 0
+  Planner planner(adapted, 6);
   PlanResult plan = planner.MakeResult();
-  planner.Plan(adapted, filter, &plan);
+  ASSERT_EQ(planner.Step(filter, &plan), core::Status::kOk);
   Eigen::VectorXi expected(6);
   // row 0 is the current (third) step of state 0; its 4-step duration leaves one more step
   expected << 0, 0, 1, 1, 1, 1;
   EXPECT_EQ(plan.states, expected);
-  EXPECT_THROW(Planner(m, 0), std::invalid_argument);
+  EXPECT_THROW(Planner(adapted, 0), std::invalid_argument);
 }
 
 }  // namespace

@@ -4,20 +4,15 @@
 
 #include <Eigen/Core>
 #include <random>
+#include <string>
 
+#include "../gauss/random_spd.hpp"
 #include "teleassist/core/quaternion.hpp"
 #include "teleassist/hsmm/tp_hsmm.hpp"
 
 namespace teleassist::hsmm::test {
 
-inline Eigen::MatrixXd RandomSpd(int d, double scale, std::mt19937& rng) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  Eigen::MatrixXd M(d, d);
-  for (int r = 0; r < d; ++r)
-    for (int c = 0; c < d; ++c) M(r, c) = n(rng);
-  Eigen::MatrixXd S = scale * (M * M.transpose() / d + 0.5 * Eigen::MatrixXd::Identity(d, d));
-  return S;
-}
+using gauss::test::RandomSpd;
 
 inline core::Pose RandomPose(std::mt19937& rng, double spread = 1.0) {
   std::normal_distribution<double> n(0.0, 1.0);
@@ -40,6 +35,13 @@ inline TpHsmm RandomModel(int K, int P, int din, std::mt19937& rng, double input
   m.input_dim = din;
   m.dim = din + 7;
   const int D = m.dim;
+  const char* pose_names[7] = {"x", "y", "z", "qw", "qx", "qy", "qz"};
+  if (din == 7) {
+    for (const char* n : pose_names) m.variable_names.emplace_back(n);
+  } else {
+    for (int k = 0; k < din; ++k) m.variable_names.push_back("in" + std::to_string(k));
+  }
+  for (const char* n : pose_names) m.variable_names.push_back(std::string("o") + n);
   m.mu.assign(P, std::vector<Eigen::VectorXd>(K));
   m.sigma.assign(P, std::vector<Eigen::MatrixXd>(K));
   const core::Quat4 q0 = core::Quat4(0.9, 0.2, -0.3, 0.2).normalized();

@@ -8,6 +8,7 @@
 
 #include "teleassist/core/csv.hpp"
 #include "teleassist/hsmm/adapt.hpp"
+#include "teleassist/hsmm/demonstration_io.hpp"
 #include "teleassist/hsmm/gmr.hpp"
 #include "teleassist/hsmm/learn.hpp"
 #include "teleassist/hsmm/plan.hpp"
@@ -16,36 +17,23 @@
 namespace teleassist::hsmm {
 namespace {
 
-/// The eight demonstrations, read with a minimal local reader (columns of the data README).
+/// The eight demonstrations through the production loader (docs/FORMATS.md).
 std::vector<Demonstration> LoadValveDemos() {
-  const std::filesystem::path dir = testing::ValveDataDir();
-  const core::CsvTable frames = core::ReadCsv(dir / "frames.csv");
-  std::vector<Demonstration> demos;
-  for (int n = 1; n <= 8; ++n) {
-    const std::string file = "demo_" + std::to_string(n) + ".csv";
-    const core::CsvTable table = core::ReadCsv(dir / file);
-    Demonstration demo;
-    demo.source = file;
-    demo.t = table.Column("t");
-    demo.pose.resize(table.values.rows(), 7);
-    const char* names[7] = {"x", "y", "z", "qw", "qx", "qy", "qz"};
-    for (int c = 0; c < 7; ++c) demo.pose.col(c) = table.Column(names[c]);
-    for (int f = 1; f <= 2; ++f) {
-      for (Eigen::Index r = 0; r < frames.values.rows(); ++r) {
-        if (frames.values(r, frames.ColumnIndex("demo")) != n ||
-            frames.values(r, frames.ColumnIndex("frame")) != f) {
-          continue;
-        }
-        core::Pose X;
-        for (int c = 0; c < 3; ++c) X.p(c) = frames.values(r, frames.ColumnIndex(names[c]));
-        for (int c = 0; c < 4; ++c) X.q(c) = frames.values(r, frames.ColumnIndex(names[3 + c]));
-        demo.frames.push_back(X);
-      }
-    }
-    demos.push_back(demo);
-  }
-  return demos;
+  return LoadDemonstrationFolder(testing::ValveDataDir());
 }
+
+/// Learning baselines recorded on the valve data (K = 7, default options, this commit's EM):
+/// what the N_p check is paired with, so that a learner that breaks (wrong E-step, M-step, init)
+/// fails here. EM stops at a relative rise of 1e-6, so an implementation change that moves the
+/// iterate by round-off can change the stopping iteration by one: the log-likelihood is compared
+/// within 1e-6 relative (~0.1 nats), the mixing weights within 1e-3.
+constexpr double kKBinsLogLikelihood = 108556.44634818738;
+constexpr double kKMeansLogLikelihood = 104386.66848543983;
+constexpr double kBaselineRelTol = 1e-6;
+constexpr double kMixingTol = 1e-3;
+const double kKBinsMixing[7] = {0.14457169154912539, 0.11956715991254688, 0.16714080690770403,
+                                0.16461162044573627, 0.18729872165451775, 0.066803393487495616,
+                                0.15000660604287408};
 
 TEST(ValveTest, LearnsAndPlansToEachDemonstrationsEnd) {
   TELEASSIST_REQUIRE_VALVE_DATA();
@@ -63,6 +51,11 @@ TEST(ValveTest, LearnsAndPlansToEachDemonstrationsEnd) {
   EXPECT_GT(report.log_likelihood.back(), report.log_likelihood.front());
   EXPECT_EQ(model.ParameterCount(), 1736);
   EXPECT_TRUE(report.states_without_segments.empty());
+  // the learning baseline: log-likelihood and state usage
+  EXPECT_EQ(report.stop, EmStop::kConverged);
+  EXPECT_NEAR(model.training.log_likelihood, kKBinsLogLikelihood,
+              kBaselineRelTol * kKBinsLogLikelihood);
+  for (int i = 0; i < 7; ++i) EXPECT_NEAR(model.mixing(i), kKBinsMixing[i], kMixingTol) << i;
   RecordProperty("em_iterations", report.iterations);
   RecordProperty("log_likelihood", std::to_string(report.log_likelihood.back()));
 
@@ -78,11 +71,11 @@ TEST(ValveTest, LearnsAndPlansToEachDemonstrationsEnd) {
   for (size_t n = 0; n < demos.size(); ++n) {
     const Demonstration& d = demos[n];
     adapted.Adapt(d.frames);
-    Planner planner(model, d.size());
+    Planner planner(adapted, d.size());
     PlanResult plan = planner.MakeResult();
     Eigen::VectorXd xi(model.dim);
     AugmentedObservation(model, d.pose.row(0).transpose(), 0.0, xi);
-    planner.Plan(adapted, xi, &plan);
+    ASSERT_EQ(planner.Step(xi, &plan), core::Status::kOk);
     const Eigen::Vector3d end_planned = plan.means.row(d.size() - 1).head<3>().transpose();
     const Eigen::Vector3d end_demo = d.pose.row(d.size() - 1).head<3>().transpose();
     Eigen::Vector3d others = Eigen::Vector3d::Zero();
@@ -106,14 +99,13 @@ TEST(ValveTest, LearnsAndPlansToEachDemonstrationsEnd) {
   // shared control: GMR at each demo's end pose predicts a pose near it (measured worst 4.2 cm,
   // demo 4; the others below 1 cm)
   constexpr double kGmrBound = 0.08;
-  Gmr gmr(model);
+  Gmr gmr(adapted);
   GmrResult r = gmr.MakeResult();
   for (const Demonstration& d : demos) {
     adapted.Adapt(d.frames);
-    gmr.Update(adapted);
     gmr.ResetContinuity();
     const Eigen::VectorXd x = d.pose.row(d.size() - 1).transpose();
-    gmr.Predict(x, &r);
+    gmr.Step(x, &r);
     ASSERT_TRUE(r.valid);
     std::printf("%s: GMR at the end pose is %.4f m from it\n", d.source.c_str(),
                 (r.mean.head<3>() - x.head<3>()).norm());
@@ -141,6 +133,20 @@ TEST(ValveTest, KMeansInitialisationConvergesToo) {
   for (double ll : report.log_likelihood) ASSERT_TRUE(std::isfinite(ll));
   EXPECT_GT(report.log_likelihood.back(), report.log_likelihood.front());
   EXPECT_EQ(model.ParameterCount(), 1736);
+  EXPECT_EQ(report.stop, EmStop::kConverged);
+  EXPECT_NEAR(model.training.log_likelihood, kKMeansLogLikelihood,
+              kBaselineRelTol * kKMeansLogLikelihood);
+  // the documented reason for the k-bins default (LearnOptions::init, docs/FORMATS.md): k-means
+  // leaves a state that no demonstration visits (mixing weight 0) and a lower log-likelihood
+  ASSERT_FALSE(report.states_without_segments.empty());
+  EXPECT_EQ(model.mixing(report.states_without_segments.front()), 0.0);
+  LearnOptions kbins = options;
+  kbins.init = InitMethod::kKBins;
+  LearnReport kbins_report;
+  const TpHsmm kbins_model = LearnTpHsmm(LoadValveDemos(), kbins, &kbins_report);
+  EXPECT_TRUE(kbins_report.states_without_segments.empty());
+  EXPECT_GT((kbins_model.mixing.array() > 0.01).count(), 6);  // every state used
+  EXPECT_GT(kbins_model.training.log_likelihood, model.training.log_likelihood + 1000.0);
 }
 
 }  // namespace

@@ -37,7 +37,11 @@ Eigen::Matrix3d QuatToRotation(const Quat4& q);
 /// Normalises q; @throws std::invalid_argument when |q| is zero or not finite.
 Quat4 QuatNormalized(const Quat4& q);
 /// Returns q or −q, whichever lies in the hemisphere of `reference` (non-negative dot product).
+/// The one hemisphere rule of the code base (docs/FORMATS.md, "Quaternion signs").
 Quat4 QuatSameHemisphere(const Quat4& q, const Quat4& reference);
+/// The canonical sign of a rotation: q or −q with w > 0; when w = 0, the first non-zero of
+/// (x, y, z) positive. QuatCanonical(q) == QuatCanonical(−q) exactly.
+Quat4 QuatCanonical(const Quat4& q);
 /// Log map of a unit quaternion to a rotation vector θ·axis (rad), using the shorter rotation.
 Eigen::Vector3d QuatLog(const Quat4& q);
 /// Exp map of a rotation vector θ·axis to a unit quaternion.

@@ -3,8 +3,16 @@
 /// Sums of probabilities kept in the log domain: log Σ exp(v_k) without overflow or underflow.
 
 #include <Eigen/Core>
+#include <cmath>
+#include <limits>
 
 namespace teleassist::gauss {
+
+/// log x for a probability: −∞ for x = 0 (and for negative x, which no caller should pass), the
+/// one safe log of the code base.
+inline double SafeLog(double x) {
+  return x > 0.0 ? std::log(x) : -std::numeric_limits<double>::infinity();
+}
 
 /// log Σ_k exp(v_k), shifted by max_k v_k. Returns −∞ for an empty vector or when every entry is
 /// −∞; +∞ when an entry is +∞; NaN when an entry is NaN.

@@ -17,6 +17,7 @@
 
 #include <Eigen/Core>
 
+#include "teleassist/core/status.hpp"
 #include "teleassist/hsmm/tp_hsmm.hpp"
 
 namespace teleassist::hsmm {
@@ -48,38 +49,68 @@ SegmentEndForwardResult SegmentEndForward(const TpHsmm& model,
                                           const Eigen::Ref<const Eigen::MatrixXd>& log_emission,
                                           const Eigen::Ref<const Eigen::VectorXd>& initial);
 
-/// What a filter step did with its observation.
-enum class FilterStatus {
-  kOk,
-  kInvalidObservation,  ///< a log-emission was NaN or +∞: the step only predicted
-  kNoSupport,           ///< no state could have produced the observation: the step only predicted
+/// One control tick of the online filter: the log-emissions of the current observation and the
+/// time since the previous tick (see OccupancyFilter, "time base").
+struct FilterInput {
+  Eigen::VectorXd log_emission;  ///< log b_i(ξ_t) (K), e.g. from AdaptedModel::LogEmission
+  double elapsed_s = 0.0;        ///< time since the previous Step() or Reset() (s, >= 0)
+};
+
+/// What a tick did: the belief after it and how far the model grid advanced.
+struct FilterOutput {
+  Eigen::VectorXd occupancy;    ///< P(state i | ξ on the grid so far) (K, sums to 1)
+  int state = 0;                ///< argmax_i occupancy
+  int grid_steps = 0;           ///< model steps (Δt) taken by this tick (0 between grid points)
+  double since_grid_s = 0.0;    ///< time since the last grid point, in [0, Δt)
+  double log_likelihood = 0.0;  ///< log P(ξ at the grid points so far)
 };
 
 /// Online recognition: P(state i at t | ξ_1..t) on the remaining-duration lattice
 /// F_t(i, d) = P(state i at t with d steps left including t | ξ_1..t), d = 1..s_max.
 ///
 /// Prediction: F(i, d) ← F(i, d+1) + p_i(d) Σ_j F(j, 1) a_ji; update: F(i, d) ∝ F(i, d) b_i(ξ_t).
+///
+/// Time base: durations count steps of the model's Δt (TpHsmm::dt, 0.1 s for the valve data). The
+/// tick interface Step(FilterInput, FilterOutput*) accumulates elapsed time and decimates onto that
+/// grid: a tick that crosses n ≥ 1 grid points predicts n − 1 steps without an observation and one
+/// step with the tick's observation; a tick between grid points only holds the belief. So a
+/// stream sampled at 1 kHz and the same stream at 10 Hz give the same belief (the observation used
+/// at a grid point is the one of the tick that reaches it). GridStep() advances exactly one model
+/// step, for callers that already run on the grid (learning, tests, the planner).
+///
+/// All methods after construction are no-throw and allocation-free; statuses: kOk; kSizeMismatch
+/// (an input of the wrong size: nothing changed); kNotFinite (a NaN or +∞ log-emission, a negative
+/// or non-finite prior, lattice or elapsed time: a step only predicts, a Reset or SetLattice
+/// changes nothing); kNoSupport (no state could have produced the observation: the step only
+/// predicted; for a prior or lattice: it sums to zero); kNotReset (Step before Reset).
 class OccupancyFilter {
  public:
-  /// Allocates the lattice and precomputes p_i(s). @pre the model outlives the filter.
-  /// @throws std::invalid_argument from ValidateModel().
+  /// Allocates the lattice and precomputes p_i(s). @pre the model outlives the filter (it cannot
+  /// bind to a temporary). @throws std::invalid_argument from ValidateModel().
   explicit OccupancyFilter(const TpHsmm& model);
+  explicit OccupancyFilter(const TpHsmm&& model) = delete;
+
+  /// A FilterInput / FilterOutput of the right sizes.
+  FilterInput MakeInput() const;
+  FilterOutput MakeOutput() const;
 
   /// First observation, with the model's initial distribution Π: F(i, d) ∝ Π_i p_i(d) b_i(ξ_1).
-  /// @param log_emission log b_i(ξ_1) (K).
-  FilterStatus Reset(const Eigen::Ref<const Eigen::VectorXd>& log_emission);
-  /// Same with another prior over the state (K, non-negative, not all zero), e.g. the mixing
-  /// weights when the task is joined midway.
-  FilterStatus Reset(const Eigen::Ref<const Eigen::VectorXd>& log_emission,
+  /// The grid starts here (time 0). @param log_emission log b_i(ξ_1) (K).
+  core::Status Reset(const Eigen::Ref<const Eigen::VectorXd>& log_emission);
+  /// Same with another prior over the state (K, non-negative, finite, not all zero; normalised
+  /// here), e.g. the mixing weights when the task is joined midway.
+  core::Status Reset(const Eigen::Ref<const Eigen::VectorXd>& log_emission,
                      const Eigen::Ref<const Eigen::VectorXd>& prior);
-  /// Next observation. No allocation.
-  FilterStatus Step(const Eigen::Ref<const Eigen::VectorXd>& log_emission);
-  /// A step without an observation (emission = 1), as used for planning. No allocation.
+  /// One control tick on the time base (class comment); fills `out` (from MakeOutput()).
+  core::Status Step(const FilterInput& in, FilterOutput* out);
+  /// Exactly one model step with an observation.
+  core::Status GridStep(const Eigen::Ref<const Eigen::VectorXd>& log_emission);
+  /// A model step without an observation (emission = 1), as used for planning.
   void Predict();
 
-  /// Conveniences that evaluate the emissions of `adapted` at ξ (D) first.
-  FilterStatus Reset(const AdaptedModel& adapted, const Eigen::Ref<const Eigen::VectorXd>& xi);
-  FilterStatus Step(const AdaptedModel& adapted, const Eigen::Ref<const Eigen::VectorXd>& xi);
+  /// Conveniences that evaluate the emissions of `adapted` at ξ (D) first (one grid step).
+  core::Status Reset(const AdaptedModel& adapted, const Eigen::Ref<const Eigen::VectorXd>& xi);
+  core::Status GridStep(const AdaptedModel& adapted, const Eigen::Ref<const Eigen::VectorXd>& xi);
 
   /// P(state i at t | ξ_1..t) (K, sums to 1).
   const Eigen::VectorXd& occupancy() const { return occupancy_; }
@@ -91,23 +122,27 @@ class OccupancyFilter {
   double log_likelihood() const { return log_likelihood_; }
   /// argmax_i occupancy (the first on ties).
   int MostLikelyState() const;
-  /// Observations and predictions since Reset (Reset counts as 1).
+  /// Grid steps since Reset (Reset counts as 1).
   int steps() const { return steps_; }
+  /// Time since the last grid point (s), in [0, Δt).
+  double since_grid_s() const { return since_grid_s_; }
+  bool is_reset() const { return steps_ > 0; }
 
-  /// Overwrites the lattice (K × s_max, non-negative, normalised here); for the planner.
-  void SetLattice(const Eigen::Ref<const Eigen::MatrixXd>& lattice);
+  /// Overwrites the lattice (K × s_max, non-negative, finite, not all zero; normalised here).
+  core::Status SetLattice(const Eigen::Ref<const Eigen::MatrixXd>& lattice);
 
  private:
   void PredictLattice();
-  FilterStatus Update(const Eigen::Ref<const Eigen::VectorXd>& log_emission);
+  core::Status Update(const Eigen::Ref<const Eigen::VectorXd>& log_emission);
   void Normalize();
 
-  const TpHsmm& model_;
+  const TpHsmm* model_;
   Eigen::MatrixXd pmf_;         // K × s_max
   Eigen::MatrixXd transition_;  // effective a_ij
   Eigen::MatrixXd lattice_, next_;
   Eigen::VectorXd occupancy_, entry_, weight_, emission_;
   double log_likelihood_ = 0.0;
+  double since_grid_s_ = 0.0;
   int steps_ = 0;
 };
 

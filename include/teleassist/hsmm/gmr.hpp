@@ -12,12 +12,16 @@
 ///   ∂μ̂/∂x_l = Σ̂ Σ_j Λ_j [∂μ_j/∂x_l − (∂Σ_j/∂x_l) Λ_j (μ_j − μ̂)].
 /// When the output is a pose, its quaternion is renormalised and kept in the hemisphere of the
 /// previous prediction; the Jacobian returned is that of the renormalised mean. The covariance is
-/// the one of Eq. (6) and the product, not transformed by the renormalisation.
+/// the one of Eq. (6) and the product, not transformed by the renormalisation. A 7-D pose input
+/// whose quaternion is flipped into the model's hemisphere (x → S x, S = diag(I₃, ±I₄)) gives the
+/// Jacobian of the function of the input as given, J S: its quaternion columns flip with it.
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
+#include "teleassist/core/status.hpp"
 #include "teleassist/hsmm/tp_hsmm.hpp"
 
 namespace teleassist::hsmm {
@@ -37,45 +41,61 @@ struct GmrOptions {
   bool compute_jacobian = true;
 };
 
-/// Output of one GMR query; MakeResult() sizes it, Predict() then writes without allocating.
+/// Output of one GMR query; MakeResult() sizes it, Step() then writes without allocating.
 struct GmrResult {
   Eigen::VectorXd mean;        ///< μ̂ (D_out), quaternion renormalised when requested
   Eigen::MatrixXd covariance;  ///< Σ̂ (D_out × D_out)
-  Eigen::MatrixXd jacobian;    ///< ∂μ̂/∂x (D_out × D_in)
+  Eigen::MatrixXd jacobian;    ///< ∂μ̂/∂x (D_out × D_in), w.r.t. the input as given
   std::vector<Eigen::VectorXd> frame_mean;        ///< μ̃_t^{O j} per frame (D_out), Eq. (5)
   std::vector<Eigen::MatrixXd> frame_covariance;  ///< Σ̃_t^{O j} per frame, Eq. (6)
   std::vector<Eigen::MatrixXd> frame_jacobian;  ///< ∂μ̃_t^{O j}/∂x per frame (D_out × D_in)
   Eigen::MatrixXd responsibility;               ///< h_i(x) of Eq. (7), K × P
-  bool valid = false;  ///< false when the input was not finite (outputs then untouched)
+  bool valid = false;  ///< true when Step() returned kOk (outputs otherwise unspecified)
 };
 
-/// GMR workspace bound to one model; Update() after every adaptation, Predict() per query.
+/// GMR workspace of one adaptation (MuJoCo's data of a model): per-frame, per-state caches of the
+/// input-block Cholesky, A_k and Eq. (9), refreshed whenever the AdaptedModel's generation changes,
+/// so a query after a re-adaptation never uses a stale cache. One per trial; many may share a
+/// TpHsmm. Holds a pointer to `adapted`: @pre it outlives this object (cannot bind a temporary).
 class Gmr {
  public:
-  /// @pre the model outlives this object. @throws std::invalid_argument from ValidateModel() or
-  ///      when the model has no output part.
-  explicit Gmr(const TpHsmm& model, const GmrOptions& options = {});
+  /// @throws std::invalid_argument when the model has no input (D_in = 0) or no output part.
+  explicit Gmr(const AdaptedModel& adapted, const GmrOptions& options = {});
+  explicit Gmr(const AdaptedModel&& adapted, const GmrOptions& options = {}) = delete;
 
-  /// Caches, per frame and state, the input-block Cholesky, A_k and the conditional covariance of
-  /// Eq. (9) for the adapted Gaussians. No allocation.
-  /// @throws std::invalid_argument when `adapted` belongs to a model of another size, or
-  ///         an input block is not positive definite.
-  void Update(const AdaptedModel& adapted);
   /// A result of the right sizes.
   GmrResult MakeResult() const;
-  /// GMR for input x (D_in). @pre Update() was called and `result` came from MakeResult().
-  /// No allocation; never throws.
-  void Predict(const Eigen::Ref<const Eigen::VectorXd>& input, GmrResult* result);
-  /// Predict() for a model whose input is the phase variable s (D_in = 1); the Jacobian is dμ̂/ds.
-  void PredictPhase(double s, GmrResult* result);
-  /// Forgets the previous quaternion (the next prediction chooses w ≥ 0).
+  /// GMR for input x (D_in). No allocation, no throw.
+  /// @return kOk; kSizeMismatch (input or result sizes); kNotFinite (input not finite);
+  ///         kNotReset (the adapted model is invalid: its last Adapt() failed);
+  ///         kNotPositiveDefinite (an input block of the adaptation, or a per-frame or the fused
+  ///         output covariance, is not positive definite). result->valid = (return == kOk).
+  core::Status Step(const Eigen::Ref<const Eigen::VectorXd>& input, GmrResult* result);
+  /// Step() for a model whose input is the phase variable s (D_in = 1); the Jacobian is dμ̂/ds.
+  core::Status StepPhase(double s, GmrResult* result);
+  /// Forgets the previous quaternion (the next prediction chooses w ≥ 0). No throw.
   void ResetContinuity() { have_previous_ = false; }
+  /// Switches the Jacobian on or off for the next queries. No throw, no allocation.
+  void set_compute_jacobian(bool on) { options_.compute_jacobian = on; }
+  const GmrOptions& options() const { return options_; }
+  const AdaptedModel& adapted() const { return *adapted_; }
 
  private:
-  const TpHsmm& model_;
+  core::Status Refresh();
+  /// Eq. (5)–(9) and the product on x_ (already in the model's hemisphere): sizes fixed at compile
+  /// time for the pose layouts, dynamic otherwise; the same arithmetic.
+  template <int DI, int DO>
+  core::Status StepFixed(GmrResult* result);
+  core::Status StepDynamic(GmrResult* result);
+  /// Frames the fixed-size path keeps on the stack; more go through StepDynamic().
+  static constexpr int kMaxFixedFrames = 4;
+
+  const AdaptedModel* adapted_;
+  const TpHsmm* model_;
   GmrOptions options_;
   int K_, P_, din_, dout_;
-  bool updated_ = false;
+  std::uint64_t generation_ = 0;
+  bool cached_ = false;
   // per frame j, state k (index j*K + k)
   std::vector<Eigen::LLT<Eigen::MatrixXd>> llt_in_;
   std::vector<double> log_norm_;  // log π_k − ½(D_in log 2π + log|Σ^II|)

@@ -37,8 +37,9 @@ struct LearnOptions {
   unsigned seed = 0;  ///< std::mt19937 seed of k-means++
   int kmeans_iterations = 100;
   int max_iterations = 100;  ///< EM iterations at most
-  /// Stop when the log-likelihood rises by less than tolerance·|log-likelihood| (a tiny decrease,
-  /// which regularisation can cause, also stops it and is not an error).
+  /// Stop when the log-likelihood rises by less than tolerance·|log-likelihood|. A decrease
+  /// beyond round-off (1e-10 relative) also stops EM and is reported
+  /// (EmStop::kLikelihoodDecreased).
   double tolerance = 1e-6;
   double reg_absolute = 1e-4;  ///< λ of λI added to every covariance after each M-step (> 0)
   double reg_relative = 0.0;   ///< plus this factor × each dimension's data variance (per frame)
@@ -53,10 +54,21 @@ struct LearnOptions {
   std::function<void(int iteration, double log_likelihood)> progress;
 };
 
+/// Why EM stopped.
+enum class EmStop {
+  kMaxIterations,        ///< max_iterations M-steps ran
+  kConverged,            ///< the rise fell below the tolerance
+  kLikelihoodDecreased,  ///< the log-likelihood fell by more than round-off: a problem (e.g. a
+                         ///< regularisation that dominates a state); the model of the last
+                         ///< M-step is returned
+};
+
 struct LearnReport {
   std::vector<double> log_likelihood;  ///< after each E-step, in order
   bool converged = false;              ///< stopped by the tolerance rather than max_iterations
-  int iterations = 0;                  ///< M-steps run
+  EmStop stop = EmStop::kMaxIterations;
+  double likelihood_decrease = 0.0;  ///< by how much, when stop is kLikelihoodDecreased
+  int iterations = 0;                ///< M-steps run
   /// States visited by no Viterbi path (their duration falls back to N/K, σ = max(floor, N/4K)).
   std::vector<int> states_without_segments;
   std::vector<Eigen::VectorXi> viterbi;  ///< most likely state sequence of every demonstration
@@ -64,6 +76,8 @@ struct LearnReport {
 
 /// Learns a TP-HSMM. Deterministic: the same data and options give the identical model.
 /// @param report optional.
+/// @throws core::FileFormatError (bad data, exit 65) naming the demonstration and sample when no
+///         state explains a sample during EM;
 /// @throws std::invalid_argument on bad options (K < 1, reg_absolute ≤ 0, ...) or demonstrations
 ///         (none, fewer samples than K, pose not N×7, non-finite values, time not increasing,
 ///         differing frame counts), naming the demonstration's source.

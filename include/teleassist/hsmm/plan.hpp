@@ -6,11 +6,20 @@
 /// the output part of that state's adapted Gaussian: μ̂_t = μ̃^O_{z_t}, Σ̂_t = Σ̃^O_{z_t} (Eq. 11).
 ///
 /// Propagation runs on the remaining-duration lattice of OccupancyFilter, so z_t is the most likely
-/// state at t (not the most likely state to end a segment at t).
+/// state at t (not the most likely state to end a segment at t). The duration-only forward has
+/// structure the planner uses: the lattice is a ring per state (a step shifts the head instead of
+/// copying K × s_max entries), mass is conserved (no renormalisation), and the occupancy changes
+/// only by the mass that ends a segment and the mass that enters one:
+/// P(i at t+1) = P(i at t) − F_t(i, 1) + u_{t+1}(i), u_{t+1} = aᵀ F_t(·, 1).
+///
+/// Time base: row k of a plan is time t_o + k·Δt on the model grid (Δt = TpHsmm::dt); the control
+/// side resamples it onto its own grid.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
+#include "teleassist/core/status.hpp"
 #include "teleassist/hsmm/forward.hpp"
 #include "teleassist/hsmm/tp_hsmm.hpp"
 
@@ -18,41 +27,53 @@ namespace teleassist::hsmm {
 
 class AdaptedModel;
 
-/// A stepwise reference of T steps; row k is time t_o + k (row 0 the recognised current state).
+/// A stepwise reference of T steps; row k is time t_o + k·dt_s (row 0 the recognised state).
 struct PlanResult {
   Eigen::VectorXi states;                    ///< z_t (T)
   Eigen::MatrixXd occupancy;                 ///< P(i at t) (K × T)
   Eigen::MatrixXd means;                     ///< μ̂_t (T × D_out), quaternion renormalised
   std::vector<Eigen::MatrixXd> covariances;  ///< Σ̂_t (T of D_out × D_out)
+  double dt_s = 0.0;                         ///< grid step of the rows (the model's Δt)
+  /// How long before the call row 0 lies: the filter's time since its last grid point (0 when
+  /// planned from an observation).
+  double start_offset_s = 0.0;
 };
 
-/// Preallocated planner for a fixed horizon.
+/// Preallocated planner for a fixed horizon, a workspace of one adaptation (it reads the adapted
+/// means and covariances at every Step, so a re-adaptation is picked up). Holds a pointer to
+/// `adapted`: @pre it outlives the planner (cannot bind a temporary).
 class Planner {
  public:
-  /// @param horizon T ≥ 1. @pre the model outlives the planner.
-  /// @throws std::invalid_argument on a bad horizon or model.
-  Planner(const TpHsmm& model, int horizon);
+  /// @param horizon T ≥ 1. @throws std::invalid_argument on a bad horizon.
+  Planner(const AdaptedModel& adapted, int horizon);
+  Planner(const AdaptedModel&& adapted, int horizon) = delete;
 
   /// A result of the right sizes.
   PlanResult MakeResult() const;
   /// Plans from one observation ξ_{t_o} (D, see AugmentedObservation): the belief is
   /// π_i N(ξ_{t_o} | μ̃_i, Σ̃_i) normalised (π the mixing weights, as in the paper), and each state
-  /// is taken as just entered (its whole duration ahead). No allocation after MakeResult().
-  void Plan(const AdaptedModel& adapted, const Eigen::Ref<const Eigen::VectorXd>& xi,
-            PlanResult* result);
+  /// is taken as just entered (its whole duration ahead). No allocation, no throw.
+  /// @return kOk; kSizeMismatch; kNotReset (the adapted model is invalid); kNoSupport (no state
+  ///         explains ξ: the plan starts from π alone, a fallback).
+  core::Status Step(const Eigen::Ref<const Eigen::VectorXd>& xi, PlanResult* result);
   /// Plans from the current lattice of an online filter, which knows how long the current state
-  /// has lasted.
-  void Plan(const AdaptedModel& adapted, const OccupancyFilter& filter, PlanResult* result);
+  /// has lasted. @return kOk; kSizeMismatch; kNotReset (filter not reset or adaptation invalid).
+  core::Status Step(const OccupancyFilter& belief, PlanResult* result);
 
   int horizon() const { return horizon_; }
 
  private:
-  void Propagate(const AdaptedModel& adapted, PlanResult* result);
+  bool SizesMatch(const PlanResult& r) const;
+  void Propagate(PlanResult* result);
 
-  const TpHsmm& model_;
+  const AdaptedModel* adapted_;
+  const TpHsmm* model_;
   int horizon_;
-  OccupancyFilter filter_;
-  Eigen::VectorXd log_b_, prior_;
+  int head_ = 0;
+  Eigen::MatrixXd pmf_;                                                          // K × s_max
+  Eigen::MatrixXd transition_;                                                   // effective a_ij
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> ring_;  // K × s_max
+  Eigen::VectorXd occupancy_, ended_, entry_, log_b_;
 };
 
 }  // namespace teleassist::hsmm

@@ -1,0 +1,143 @@
+// The online pieces of the TP-HSMM run without touching the heap: adaptation when frames change,
+// emissions and the filter tick at control rate, GMR per tick (with and without the Jacobian, and
+// the cache refresh after a re-adaptation), the planner per re-plan. This executable replaces
+// malloc & co. by forwarders to glibc's implementations that count calls while a flag is set
+// (as tests/control/no_alloc_test.cpp), so Eigen's allocations and operator new are all caught.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstddef>
+#include <random>
+#include <vector>
+
+#include "random_model.hpp"
+#include "teleassist/hsmm/adapt.hpp"
+#include "teleassist/hsmm/forward.hpp"
+#include "teleassist/hsmm/gmr.hpp"
+#include "teleassist/hsmm/plan.hpp"
+
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* ptr, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+}
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+void Count() {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+}
+}  // namespace
+
+extern "C" {
+void* malloc(std::size_t size) noexcept {
+  Count();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) noexcept {
+  Count();
+  return __libc_calloc(count, size);
+}
+void* realloc(void* ptr, std::size_t size) noexcept {
+  Count();
+  return __libc_realloc(ptr, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
+  Count();
+  return __libc_memalign(alignment, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) noexcept {
+  Count();
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
+  Count();
+  *out = __libc_memalign(alignment, size);
+  return *out != nullptr ? 0 : ENOMEM;
+}
+}
+
+namespace teleassist::hsmm {
+namespace {
+
+// Counts heap allocations made by f().
+template <typename F>
+long CountAllocations(F&& f) {
+  g_allocations = 0;
+  g_counting = true;
+  f();
+  g_counting = false;
+  return g_allocations.load();
+}
+
+TEST(NoAllocTest, TheCounterSeesEigenAndNew) {
+  // the test would pass vacuously if the counter missed allocations
+  EXPECT_GE(CountAllocations([] {
+              Eigen::MatrixXd X(50, 50);
+              X.setZero();
+            }),
+            1);
+  EXPECT_GE(CountAllocations([] {
+              int* volatile p = new int(3);
+              delete p;
+            }),
+            1);
+}
+
+TEST(NoAllocTest, OnlinePieces) {
+  for (const int din : {7, 1}) {
+    std::mt19937 rng(110 + din);
+    TpHsmm m = test::RandomModel(5, 2, din, rng);
+    m.s_max = 40;
+    AdaptedModel adapted(m);
+    OccupancyFilter filter(m);
+    Gmr gmr(adapted);
+    Planner planner(adapted, 50);
+    GmrResult g = gmr.MakeResult();
+    PlanResult plan = planner.MakeResult();
+    FilterInput in = filter.MakeInput();
+    FilterOutput out = filter.MakeOutput();
+    const std::vector<core::Pose> frames = {test::RandomPose(rng), test::RandomPose(rng)};
+    std::vector<core::Pose> flipped = frames;
+    flipped[1].q = -flipped[1].q;
+    Eigen::VectorXd xi(m.dim);
+    const Eigen::VectorXd pose = test::RandomPose(rng).AsVector();
+    const Eigen::VectorXd x = adapted.mean(1).head(din);
+    ASSERT_EQ(AugmentedObservation(m, pose, 0.2, xi), core::Status::kOk);
+    adapted.LogEmission(xi, in.log_emission);
+    ASSERT_EQ(filter.Reset(in.log_emission, m.mixing), core::Status::kOk);
+    core::Status s_adapt = core::Status::kOk, s_gmr = core::Status::kOk;
+    core::Status s_plan = core::Status::kOk, s_plan2 = core::Status::kOk;
+    const long n = CountAllocations([&] {
+      for (int tick = 0; tick < 300; ++tick) {
+        if (tick % 100 == 0) {
+          s_adapt = adapted.Adapt(tick % 200 == 0 ? frames : flipped);  // the frames move
+        }
+        AugmentedObservation(m, pose, 0.2, xi);
+        adapted.LogEmission(xi, in.log_emission);
+        in.elapsed_s = 0.001;
+        filter.Step(in, &out);
+        gmr.set_compute_jacobian(tick % 2 == 0);
+        s_gmr = gmr.Step(x, &g);
+        if (tick % 50 == 0) {
+          s_plan = planner.Step(filter, &plan);
+          s_plan2 = planner.Step(xi, &plan);
+        }
+      }
+      adapted.Adapt(std::vector<core::Pose>{});  // a failing re-plan setter: status, no heap
+      gmr.Step(x, &g);
+    });
+    EXPECT_EQ(n, 0) << "D_in = " << din;
+    EXPECT_EQ(s_adapt, core::Status::kOk);
+    EXPECT_EQ(s_gmr, core::Status::kOk);
+    EXPECT_EQ(s_plan, core::Status::kOk);
+    EXPECT_EQ(s_plan2, core::Status::kOk);
+  }
+}
+
+}  // namespace
+}  // namespace teleassist::hsmm
