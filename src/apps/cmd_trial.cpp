@@ -24,8 +24,10 @@ void RunTrialCommand(const TrialArgs& args) {
     std::cout << experiments::DefaultConfigYaml(TELEASSIST_SOURCE_DIR);
     return;
   }
-  if (args.config.empty()) throw core::UsageError("trial: a config file is required (or --print-defaults)");
-  experiments::TrialOptions options = experiments::LoadTrialConfig(args.config, TELEASSIST_SOURCE_DIR);
+  if (args.config.empty())
+    throw core::UsageError("trial: a config file is required (or --print-defaults)");
+  experiments::TrialOptions options =
+      experiments::LoadTrialConfig(args.config, TELEASSIST_SOURCE_DIR);
   if (!args.seed.empty()) {
     try {
       options.seed = std::stoull(args.seed);
@@ -34,7 +36,8 @@ void RunTrialCommand(const TrialArgs& args) {
     }
   }
   if (args.video && !options.video) options.video = experiments::TrialVideo{};
-  if (options.video && options.video->render.camera.empty()) options.video->render.camera = "overview";
+  if (options.video && options.video->render.camera.empty())
+    options.video->render.camera = "overview";
   options.quiet = args.quiet;
   const std::string out = args.out.empty() ? "results/trials/" + options.name : args.out;
   const experiments::TrialResult r = experiments::RunTrial(options, out);

@@ -63,7 +63,8 @@ void EngageWeld(mjModel* m, const mjData* d, const ObjectIds& ids) {
   m->eq_active[ids.weld] = 1;
 }
 
-std::unique_ptr<operators::Operator> MakeOperator(const TrialOptions& o, const core::Pose& X_start) {
+std::unique_ptr<operators::Operator> MakeOperator(const TrialOptions& o,
+                                                  const core::Pose& X_start) {
   if (o.operator_kind == OperatorKind::kRecorded) {
     auto op = std::make_unique<operators::RecordedOperator>();
     op->Reset(operators::ReadRecording(o.recorded.file), o.recorded);
@@ -201,7 +202,8 @@ void Runner::ResetStages() {
   downlink_.Reset(o_.downlink, o_.seed * 2 + 2);
   const double control_dt = 1.0 / o_.control_rate_hz;
   regulator_.Reset(control_dt, o_.lqr_r);
-  tracker_.Reset(remote_.limits(), o_.remote_q0, o_.remote_tracker, &tracker_out_);
+  tracker_.Reset(remote_.limits(), o_.remote_posture.size() == 7 ? o_.remote_posture : o_.remote_q0,
+                 o_.remote_tracker, &tracker_out_);
   reg_in_.Sigma = DirectCovariance(o_);
   X_ref_ = X_start_;
   mode_ = static_cast<int>(o_.mode);
@@ -225,7 +227,8 @@ void Runner::OperatorSide(double t) {
   in.X_hand = X_hand;
   const core::Status status = operator_->Step(in, &op_out_);
   if (!core::IsUsable(status)) {
-    log_->Event(t, "operator_status", static_cast<double>(status), std::string(core::StatusName(status)));
+    log_->Event(t, "operator_status", static_cast<double>(status),
+                std::string(core::StatusName(status)));
   }
   if (op_out_.mode_request >= 0) pending_mode_request_ = op_out_.mode_request;
   control::ImpedanceInput drive_in;
@@ -360,6 +363,7 @@ void Runner::LogRow(double t) {
   row.remote_qd = remote_state_.qd;
   row.remote_tau = tracker_out_.tau;
   row.valve_angle = objects_.valve_angle;
+  row.contacts = d_->ncon;
   log_->Row(row);
   if (reference_ && t >= reference_start_s_ && t <= reference_->duration_s()) {
     const core::Pose X = reference_->PoseAt(reference_->recording().t.front() +
@@ -428,7 +432,8 @@ TrialResult Runner::Run() {
     result_.divergence = e.what();
     log_->Event(e.time(), "divergence", e.warning(), sim::WarningName(e.warning()));
   }
-  result_.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result_.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   progress.Finish();
   result_.steps = k;
   result_.mujoco_warnings = sim::WarningCount() - warnings_before;
@@ -446,14 +451,16 @@ void Runner::Finish(TrialResult* r) {
   r->end_error_m = o_.task == teleop::TaskKind::kTarget
                        ? (sim::SitePose(d_, tool_site_).p - objects_.X_target.p).norm()
                        : (remote_state_.X_WE.p - objects_.X_handle.p).norm();
-  if (squared_error_count_ > 0) r->trajectory_rmse_m = std::sqrt(squared_error_sum_ / squared_error_count_);
+  if (squared_error_count_ > 0)
+    r->trajectory_rmse_m = std::sqrt(squared_error_sum_ / squared_error_count_);
   r->uplink = uplink_.stats();
   r->downlink = downlink_.stats();
   if (const auto* scripted = dynamic_cast<const operators::ScriptedOperator*>(operator_.get())) {
     r->operator_corrections = scripted->corrections();
     r->operator_failed_attempts = scripted->failed_attempts();
   }
-  for (const auto& [name, s] : {std::pair{"uplink", r->uplink}, std::pair{"downlink", r->downlink}}) {
+  for (const auto& [name, s] :
+       {std::pair{"uplink", r->uplink}, std::pair{"downlink", r->downlink}}) {
     log_->Event(r->sim_time_s, std::string(name) + "_stats", static_cast<double>(s.delivered),
                 fmt::format("sent {} delivered {} lost {} reordered {} mean age {:.4f} s", s.sent,
                             s.delivered, s.lost, s.reordered, s.mean_age_s()));
@@ -473,7 +480,8 @@ TrialResult RunTrial(const TrialOptions& options, const std::filesystem::path& o
   if (ec) throw core::IoError(out_dir.string(), "cannot create folder: " + ec.message());
   Runner runner(options, out_dir);
   const TrialResult result = runner.Run();
-  if (!result.complete) throw core::InternalError(result.divergence + " (outputs marked incomplete)");
+  if (!result.complete)
+    throw core::InternalError(result.divergence + " (outputs marked incomplete)");
   return result;
 }
 

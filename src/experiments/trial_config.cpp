@@ -52,12 +52,14 @@ void ParseTask(const core::ConfigNode& node, TrialOptions* o) {
                    "grasp_tolerance_m"});
   if (node.Has("kind")) {
     const std::optional<teleop::TaskKind> kind = teleop::ParseTask(node.GetString("kind"));
-    if (!kind) node.Child("kind").Fail("unknown task '" + node.GetString("kind") +
-                                       "' (expected one of: target, valve)");
+    if (!kind)
+      node.Child("kind").Fail("unknown task '" + node.GetString("kind") +
+                              "' (expected one of: target, valve)");
     o->task = *kind;
   }
   o->valve_angle_rad = node.GetDouble("valve_angle_deg", o->valve_angle_rad / kDeg) * kDeg;
-  o->success.open_angle_rad = node.GetDouble("open_angle_deg", o->success.open_angle_rad / kDeg) * kDeg;
+  o->success.open_angle_rad =
+      node.GetDouble("open_angle_deg", o->success.open_angle_rad / kDeg) * kDeg;
   robot::WorkcellOptions& w = o->compose.workcell;
   if (node.Has("valve")) {
     const core::ConfigNode valve = node.Child("valve");
@@ -95,9 +97,11 @@ void ParseOperator(const core::ConfigNode& node, const std::filesystem::path& ba
   } else if (kind == "recorded") {
     o->operator_kind = OperatorKind::kRecorded;
   } else {
-    node.Child("kind").Fail("unknown operator '" + kind + "' (expected one of: scripted, recorded)");
+    node.Child("kind").Fail("unknown operator '" + kind +
+                            "' (expected one of: scripted, recorded)");
   }
-  if (node.Has("scripted")) o->scripted = operators::ParseScriptedOptions(node.Child("scripted"), o->task);
+  if (node.Has("scripted"))
+    o->scripted = operators::ParseScriptedOptions(node.Child("scripted"), o->task);
   o->scripted.task = o->task;
   if (node.Has("recorded")) {
     o->recorded = operators::ParseRecordedOptions(node.Child("recorded"));
@@ -110,7 +114,7 @@ void ParseOperator(const core::ConfigNode& node, const std::filesystem::path& ba
 
 void ParseControl(const core::ConfigNode& node, TrialOptions* o) {
   node.ExpectKeys({"rate_hz", "tracking_std_m", "tracking_std_deg", "lqr_r", "master_drive",
-                   "master_q0", "remote_q0"});
+                   "master_q0", "remote_q0", "remote_posture"});
   o->control_rate_hz = Positive(node, "rate_hz", o->control_rate_hz);
   o->tracking_std_m = Positive(node, "tracking_std_m", o->tracking_std_m);
   o->tracking_std_rad = Positive(node, "tracking_std_deg", o->tracking_std_rad / kDeg) * kDeg;
@@ -118,7 +122,8 @@ void ParseControl(const core::ConfigNode& node, TrialOptions* o) {
   if (node.Has("master_drive")) {
     const core::ConfigNode m = node.Child("master_drive");
     m.ExpectKeys({"stiffness", "damping", "joint_damping"});
-    o->master_drive.stiffness = m.GetVector("stiffness", Eigen::VectorXd(o->master_drive.stiffness));
+    o->master_drive.stiffness =
+        m.GetVector("stiffness", Eigen::VectorXd(o->master_drive.stiffness));
     o->master_drive.damping = m.GetVector("damping", Eigen::VectorXd(o->master_drive.damping));
     o->master_drive.joint_damping = NonNegative(m, "joint_damping", o->master_drive.joint_damping);
     for (int i = 0; i < 6; ++i) {
@@ -129,6 +134,7 @@ void ParseControl(const core::ConfigNode& node, TrialOptions* o) {
   }
   o->master_q0 = node.GetVector("master_q0", o->master_q0);
   o->remote_q0 = node.GetVector("remote_q0", o->remote_q0);
+  if (node.Has("remote_posture")) o->remote_posture = node.GetVector("remote_posture", 7);
 }
 
 void ParseVideo(const core::ConfigNode& node, TrialOptions* o) {
@@ -168,6 +174,12 @@ TrialOptions TrialOptions::Defaults(const std::filesystem::path& source_dir) {
   for (robot::ArmPlacement& arm : o.compose.arms) arm.carries_tool = true;
   o.master_q0 = Eigen::Map<const Eigen::VectorXd>(kMasterStart, 7);
   o.remote_q0 = Eigen::Map<const Eigen::VectorXd>(kRemoteStart, 7);
+  // the valve 6 cm nearer the robot than in the stage (which places it like the real recordings):
+  // there the handle's arc lies at the edge of the remote arm's reach with the grasp pointing into
+  // the wheel, and the operational-space tracker, which keeps the start posture in its null space,
+  // stalls mid-turn against the hinge's damping and friction (docs/ARCHITECTURE.md, "Valve
+  // placement")
+  o.compose.workcell.valve_position = Eigen::Vector3d(0.59, -1.085, 0.26);
   o.uplink.send_rate_hz = 100.0;
   o.downlink.send_rate_hz = 100.0;
   return o;
@@ -180,7 +192,8 @@ std::string TrialOptions::master_site() const {
   return task == teleop::TaskKind::kTarget ? "master_tool_tip" : "master_grasp";
 }
 
-TrialOptions ParseTrialConfig(const core::ConfigNode& root, const std::filesystem::path& source_dir) {
+TrialOptions ParseTrialConfig(const core::ConfigNode& root,
+                              const std::filesystem::path& source_dir) {
   root.ExpectKeys({"name", "seed", "scene", "task", "operator", "clutch", "uplink", "downlink",
                    "assistance", "control", "time_limit_s", "linger_s", "log_period_s", "reference",
                    "video"});
@@ -215,7 +228,8 @@ TrialOptions ParseTrialConfig(const core::ConfigNode& root, const std::filesyste
     a.ExpectKeys({"mode"});
     const std::string name = a.GetString("mode", "dc");
     const std::optional<teleop::Mode> mode = teleop::ParseMode(name);
-    if (!mode) a.Child("mode").Fail("unknown mode '" + name + "' (expected one of: dc, sc, ac, vfc)");
+    if (!mode)
+      a.Child("mode").Fail("unknown mode '" + name + "' (expected one of: dc, sc, ac, vfc)");
     if (*mode != teleop::Mode::kDirect) {
       a.Child("mode").Fail("mode '" + name +
                            "' needs the assistance engine, which this build does not have yet");

@@ -75,7 +75,8 @@ void EmitChannel(Writer& w, const char* key, const delay::ChannelOptions& c, con
   w.Number("delay_s", c.delay_s, "fixed one-way latency (s)");
   w.Number("jitter_s", c.jitter_s, "extra latency, uniform in [0, jitter_s] (s)");
   w.Number("loss", c.loss, "mean packet-loss probability [0, 1)");
-  w.Number("burst_length", c.burst_length, "mean run of consecutive losses (packets), 1 = independent");
+  w.Number("burst_length", c.burst_length,
+           "mean run of consecutive losses (packets), 1 = independent");
   w.Number("send_rate_hz", c.send_rate_hz, "packets per second");
   w.Bool("in_order", c.in_order, "FIFO delivery (true) or each packet on its own time");
   w.End();
@@ -90,31 +91,38 @@ void EmitSchedule(Writer& w, const std::vector<operators::ModeSwitch>& schedule)
     if (!s.after_phase.empty()) flow += "after: " + s.after_phase + ", ";
     flow += "mode: " + std::string(teleop::ModeName(s.mode)) + "}";
   }
-  w.Raw("schedule", flow + "]", "mode switches: [{time_s: 2.0, mode: sc}, {after: approach, mode: ac}]");
+  w.Raw("schedule", flow + "]",
+        "mode switches: [{time_s: 2.0, mode: sc}, {after: approach, mode: ac}]");
 }
 
 void EmitScripted(Writer& w, const operators::ScriptedOptions& s) {
   w.Begin("scripted", "a model of a person doing the task from what they perceive");
   w.Begin("perception", "what the operator believes wrongly about the remote scene");
-  w.Number("valve_angle_deg", s.perception.valve_angle_rad / kDeg, "perceived valve angle − true (deg)");
+  w.Number("valve_angle_deg", s.perception.valve_angle_rad / kDeg,
+           "perceived valve angle − true (deg)");
   w.Vector("target_position", s.perception.target_position, "perceived target − true (m)");
-  w.Vector("target_rotation_deg", s.perception.target_rotation, "rotation vector applied to the target (deg)", 1.0 / kDeg);
+  w.Vector("target_rotation_deg", s.perception.target_rotation,
+           "rotation vector applied to the target (deg)", 1.0 / kDeg);
   w.End();
   w.Number("speed_m_s", s.speed_m_s, "mean hand speed of a stroke");
   w.Number("angular_speed_rad_s", s.angular_speed_rad_s, "mean hand rotation speed of a stroke");
   w.Number("min_move_s", s.min_move_s, "shortest stroke (s)");
   w.Number("turn_speed_rad_s", s.turn_speed_rad_s, "valve turning speed");
-  w.Number("approach_distance_m", s.approach_distance_m, "approach pose offset along the grasp / tool axis");
+  w.Number("approach_distance_m", s.approach_distance_m,
+           "approach pose offset along the grasp / tool axis");
   w.Number("tolerance_m", s.tolerance_m, "perceived error that triggers a corrective stroke");
-  w.Number("tolerance_rad", s.tolerance_rad, "same in orientation, and in valve angle after a turn");
+  w.Number("tolerance_rad", s.tolerance_rad,
+           "same in orientation, and in valve angle after a turn");
   w.Number("reaction_s", s.reaction_s, "from the first view of the scene to the first stroke");
   w.Number("settle_s", s.settle_s, "feedback must be this recent past a stroke's end");
   w.Int("max_corrections", s.max_corrections, "corrective strokes per via-point");
   w.Number("grasp_timeout_s", s.grasp_timeout_s, "wait for the grasp to show, past the round trip");
   w.Number("relearn_factor", s.relearn_factor, "perception error × this after a failed attempt");
   w.Begin("imprecision", "human imprecision, seeded");
-  w.Number("endpoint_scatter_m", s.imprecision.endpoint_scatter_m, "std of a stroke's end position per axis");
-  w.Number("endpoint_scatter_rad", s.imprecision.endpoint_scatter_rad, "std of a stroke's end orientation per axis");
+  w.Number("endpoint_scatter_m", s.imprecision.endpoint_scatter_m,
+           "std of a stroke's end position per axis");
+  w.Number("endpoint_scatter_rad", s.imprecision.endpoint_scatter_rad,
+           "std of a stroke's end orientation per axis");
   w.Number("tremor_rms_m", s.imprecision.tremor_rms_m, "RMS tremor displacement");
   w.Number("tremor_frequency_hz", s.imprecision.tremor_frequency_hz, "centre of the tremor band");
   w.Number("speed_variation", s.imprecision.speed_variation, "std of log(stroke duration factor)");
@@ -124,7 +132,8 @@ void EmitScripted(Writer& w, const operators::ScriptedOptions& s) {
 }
 
 void EmitRecorded(Writer& w, const operators::RecordedOptions& r) {
-  w.Begin("recorded", "replays a CSV of hand poses (demonstration format, optional gripper and mode)");
+  w.Begin("recorded",
+          "replays a CSV of hand poses (demonstration format, optional gripper and mode)");
   w.String("file", r.file.string(), "the recording (relative to this file's folder)");
   w.Number("start_s", r.start_s, "hold the first pose this long");
   w.Number("time_scale", r.time_scale, "playback speed (0.5: half speed)");
@@ -145,23 +154,30 @@ void EmitTask(Writer& w, const TrialOptions& o) {
   w.Begin("task", "the task and its ACTUAL configuration (the operator may perceive it wrongly)");
   w.String("kind", std::string(teleop::TaskName(o.task)), "valve or target");
   w.Number("valve_angle_deg", o.valve_angle_rad / kDeg, "initial valve angle (0 = open)");
-  w.Number("open_angle_deg", o.success.open_angle_rad / kDeg, "the valve counts as open at this angle");
+  w.Number("open_angle_deg", o.success.open_angle_rad / kDeg,
+           "the valve counts as open at this angle");
   const robot::WorkcellOptions& wc = o.compose.workcell;
-  EmitPoseOption(w, "valve", wc.valve_position, wc.valve_orientation, "valve axis frame (default: the stage's)");
-  EmitPoseOption(w, "target", wc.target_position, wc.target_orientation, "screwdriver target (default: the stage's)");
+  EmitPoseOption(w, "valve", wc.valve_position, wc.valve_orientation,
+                 "valve axis frame (default: the stage's)");
+  EmitPoseOption(w, "target", wc.target_position, wc.target_orientation,
+                 "screwdriver target (default: the stage's)");
   w.Begin("success");
   w.Number("position_tolerance_m", o.success.position_tolerance_m, "target: tool tip within this");
-  w.Number("axis_tolerance_deg", o.success.axis_tolerance_rad / kDeg, "target: tool axis within this");
+  w.Number("axis_tolerance_deg", o.success.axis_tolerance_rad / kDeg,
+           "target: tool axis within this");
   w.Number("angle_tolerance_deg", o.success.angle_tolerance_rad / kDeg, "valve: open within this");
   w.End();
-  w.Number("grasp_tolerance_m", o.grasp_tolerance_m, "the grasp engages when the gripper closes this near the handle");
+  w.Number("grasp_tolerance_m", o.grasp_tolerance_m,
+           "the grasp engages when the gripper closes this near the handle");
   w.End();
 }
 
 void EmitControl(Writer& w, const TrialOptions& o) {
   w.Begin("control", "rates, tracker and drive");
-  w.Number("rate_hz", o.control_rate_hz, "operator, master drive and remote controller rate (physics: 1 kHz)");
-  w.Number("tracking_std_m", o.tracking_std_m, "direct control: reference σ on position (LQR Q = Σ⁻¹)");
+  w.Number("rate_hz", o.control_rate_hz,
+           "operator, master drive and remote controller rate (physics: 1 kHz)");
+  w.Number("tracking_std_m", o.tracking_std_m,
+           "direct control: reference σ on position (LQR Q = Σ⁻¹)");
   w.Number("tracking_std_deg", o.tracking_std_rad / kDeg, "and on orientation");
   w.Number("lqr_r", o.lqr_r, "R = r·I of the remote LQR");
   w.Begin("master_drive", "impedance that moves the master hand toward the operator's");
@@ -171,6 +187,8 @@ void EmitControl(Writer& w, const TrialOptions& o) {
   w.End();
   w.Vector("master_q0", o.master_q0, "start pose of the master (left) arm (rad)");
   w.Vector("remote_q0", o.remote_q0, "start pose of the remote (right) arm (rad)");
+  w.Vector("remote_posture", o.remote_posture.size() == 7 ? o.remote_posture : o.remote_q0,
+           "null-space posture target of the remote tracker (rad)");
   w.End();
 }
 
@@ -186,7 +204,8 @@ std::string Emit(const TrialOptions& o, bool comments) {
   w.End();
   EmitTask(w, o);
   w.Begin("operator", "who drives the master arm");
-  w.String("kind", o.operator_kind == OperatorKind::kScripted ? "scripted" : "recorded", "scripted or recorded");
+  w.String("kind", o.operator_kind == OperatorKind::kScripted ? "scripted" : "recorded",
+           "scripted or recorded");
   EmitScripted(w, o.scripted);
   if (o.operator_kind == OperatorKind::kRecorded) EmitRecorded(w, o.recorded);
   w.End();
@@ -201,13 +220,15 @@ std::string Emit(const TrialOptions& o, bool comments) {
   EmitChannel(w, "uplink", o.uplink, "operator → remote delay line");
   EmitChannel(w, "downlink", o.downlink, "remote → operator delay line");
   w.Begin("assistance");
-  w.String("mode", std::string(teleop::ModeName(o.mode)), "dc (sc, ac, vfc come with the assistance engine)");
+  w.String("mode", std::string(teleop::ModeName(o.mode)),
+           "dc (sc, ac, vfc come with the assistance engine)");
   w.End();
   EmitControl(w, o);
   w.Number("time_limit_s", o.time_limit_s, "the trial ends here at the latest (s)");
   w.Number("linger_s", o.linger_s, "keep running this long after success (s)");
   w.Number("log_period_s", o.log_period_s, "one trajectory.csv row every this much simulated time");
-  if (!o.reference_path.empty()) w.String("reference", o.reference_path.string(), "path to compare with");
+  if (!o.reference_path.empty())
+    w.String("reference", o.reference_path.string(), "path to compare with");
   w.Begin("video", "offscreen video (opt-in: rendering dominates a trial's cost)");
   const TrialVideo video = o.video.value_or(TrialVideo{});
   w.Bool("enabled", o.video.has_value());
@@ -225,7 +246,8 @@ std::string Emit(const TrialOptions& o, bool comments) {
 std::string ResolvedConfigYaml(const TrialOptions& options) { return Emit(options, false); }
 
 std::string DefaultConfigYaml(const std::filesystem::path& source_dir) {
-  return "# teleassist trial config: every key with its default (teleassist trial --print-defaults).\n"
+  return "# teleassist trial config: every key with its default (teleassist trial "
+         "--print-defaults).\n"
          "# Unknown keys are errors. Paths are relative to this file's folder.\n" +
          Emit(TrialOptions::Defaults(source_dir), true);
 }

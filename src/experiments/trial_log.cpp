@@ -24,7 +24,8 @@ void AddPose(std::vector<std::string>* columns, const std::string& prefix) {
 
 void AddJoints(std::vector<std::string>* columns, const std::string& prefix,
                const std::string& suffix) {
-  for (const std::string& joint : sim::Arm::BaxterJoints()) columns->push_back(prefix + joint + suffix);
+  for (const std::string& joint : sim::Arm::BaxterJoints())
+    columns->push_back(prefix + joint + suffix);
 }
 
 int PutPose(Eigen::VectorXd* row, int at, const core::Pose& X) {
@@ -80,6 +81,7 @@ const std::vector<std::string>& TrajectoryColumns() {
       AddJoints(&c, arm, "_tau");
     }
     c.push_back("valve_angle");
+    c.push_back("contacts");
     return c;
   }();
   return columns;
@@ -107,11 +109,12 @@ void TrialLog::Row(const TrajectoryRow& r) {
   row_(at++) = r.downlink_age_s;
   at = PutPose(&row_, at, r.ref);
   at = PutPose(&row_, at, r.ee);
-  for (const Eigen::VectorXd* v : {&r.master_q, &r.master_qd, &r.master_tau, &r.remote_q,
-                                   &r.remote_qd, &r.remote_tau}) {
+  for (const Eigen::VectorXd* v :
+       {&r.master_q, &r.master_qd, &r.master_tau, &r.remote_q, &r.remote_qd, &r.remote_tau}) {
     at = PutVector(&row_, at, *v);
   }
   row_(at++) = r.valve_angle;
+  row_(at++) = r.contacts;
   core::WriteCsvRow(trajectory_.stream(), row_);
 }
 

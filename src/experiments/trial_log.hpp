@@ -23,10 +23,11 @@ struct TrajectoryRow {
   core::Pose sent;      ///< the master hand through the clutch map, as last sent on the uplink
   core::Pose received;  ///< the newest uplink packet on the remote side
   double uplink_age_s = -1.0, downlink_age_s = -1.0;  ///< -1 before the first packet
-  core::Pose ref;       ///< the reference the remote tracker follows
-  core::Pose ee;        ///< the remote end-effector
+  core::Pose ref;                                     ///< the reference the remote tracker follows
+  core::Pose ee;                                      ///< the remote end-effector
   Eigen::VectorXd master_q, master_qd, master_tau, remote_q, remote_qd, remote_tau;  // 7 each
   double valve_angle = 0.0;
+  int contacts = 0;  ///< active contacts (MuJoCo ncon)
 };
 
 class TrialLog {

@@ -32,7 +32,8 @@ TEST(TrialConfigTest, ResolvedConfigParsesBackToTheSameOptions) {
   // a config that sets something in every section
   const std::string custom =
       "name: busy\nseed: 42\n"
-      "task: {kind: target, target: {position: [0.7, -0.6, -0.1]}, success: {position_tolerance_m: 0.02}}\n"
+      "task: {kind: target, target: {position: [0.7, -0.6, -0.1]}, success: {position_tolerance_m: "
+      "0.02}}\n"
       "operator:\n  kind: scripted\n  scripted:\n    perception: {target_position: [0.05, 0, 0]}\n"
       "    imprecision: {tremor_rms_m: 0.001}\n    schedule: [{time_s: 2, mode: dc}]\n"
       "clutch: {mirror: false}\nuplink: {delay_s: 0.5, jitter_s: 0.05, loss: 0.1}\n"
@@ -74,15 +75,19 @@ TEST(TrialConfigTest, EveryBadKeyAndValueNamesItsPlace) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"dealy_s: 1\n", "trial.yaml:1:1: unknown key 'dealy_s'"},
       {"task: {kind: screw}\n", "trial.yaml:1:14: task.kind: unknown task 'screw'"},
-      {"task:\n  grasp_tolerance_m: -1\n", "trial.yaml:2:22: task.grasp_tolerance_m: -1 must be > 0"},
+      {"task:\n  grasp_tolerance_m: -1\n",
+       "trial.yaml:2:22: task.grasp_tolerance_m: -1 must be > 0"},
       {"operator: {kind: person}\n", "trial.yaml:1:18: operator.kind: unknown operator 'person'"},
-      {"operator: {kind: recorded}\n", "operator.kind is recorded but operator.recorded.file is not given"},
-      {"operator:\n  scripted: {sped_m_s: 1}\n", "trial.yaml:2:14: unknown key 'operator.scripted.sped_m_s'"},
+      {"operator: {kind: recorded}\n",
+       "operator.kind is recorded but operator.recorded.file is not given"},
+      {"operator:\n  scripted: {sped_m_s: 1}\n",
+       "trial.yaml:2:14: unknown key 'operator.scripted.sped_m_s'"},
       {"uplink: {delay_s: -0.1}\n", "trial.yaml:1:19: uplink.delay_s"},
       {"downlink: {loss: 1.5}\n", "downlink.loss"},
       {"assistance: {mode: manual}\n", "trial.yaml:1:20: assistance.mode: unknown mode 'manual'"},
       {"control: {rate_hz: 0}\n", "trial.yaml:1:20: control.rate_hz: 0 must be > 0"},
-      {"control: {remote_q0: [1, 2]}\n", "trial.yaml:1:22: control.remote_q0: expected 7 numbers, got 2"},
+      {"control: {remote_q0: [1, 2]}\n",
+       "trial.yaml:1:22: control.remote_q0: expected 7 numbers, got 2"},
       {"video: {width: 321}\n", "video: width and height must be even"},
       {"clutch: {tool: [0, 0, 0, 0]}\n", "trial.yaml:1:16: clutch.tool: quaternion has zero norm"},
       {"seed: -3\n", "trial.yaml:1:7: seed: seed must be >= 0"},
@@ -91,7 +96,8 @@ TEST(TrialConfigTest, EveryBadKeyAndValueNamesItsPlace) {
   for (const auto& [text, expected] : cases) {
     const std::string message = ErrorOf(text);
     EXPECT_NE(message.find(expected), std::string::npos)
-        << "config:\n" << text << "message: " << message << "\nexpected to contain: " << expected;
+        << "config:\n"
+        << text << "message: " << message << "\nexpected to contain: " << expected;
   }
 }
 

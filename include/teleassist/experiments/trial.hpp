@@ -1,21 +1,20 @@
 #pragma once
 /// @file
-/// One teleoperation trial (`teleassist trial <trial.yaml>`): an operator drives the master arm, its
-/// hand pose crosses the uplink delay line, the remote side turns it into a reference that a
+/// One teleoperation trial (`teleassist trial <trial.yaml>`): an operator drives the master arm,
+/// its hand pose crosses the uplink delay line, the remote side turns it into a reference that a
 /// linear-quadratic tracker follows with joint torques, and the remote arm's state and the task
 /// objects come back through the downlink to the operator. One runner owns the loop (trial.cpp);
 /// every stage keeps the Reset / Step(input, &output) -> core::Status contract.
 ///
 /// Per physics tick (1 ms; the stages run at the control rate, the packets at the stream rate):
 ///
-///   operator.Step(downlink view, own hand)       -> desired remote end-effector pose, gripper, mode
-///   clutch⁻¹ -> master hand target -> ImpedanceDrive -> master torques
-///   master end-effector -> clutch -> uplink.Send (at the stream rate)
-///   uplink.Step -> newest operator packet and its age
+///   operator.Step(downlink view, own hand)       -> desired remote end-effector pose, gripper,
+///   mode clutch⁻¹ -> master hand target -> ImpedanceDrive -> master torques master end-effector ->
+///   clutch -> uplink.Send (at the stream rate) uplink.Step -> newest operator packet and its age
 ///   remote reference (direct control: the packet's pose and twist) -> PoseRegulator (LQR on the
 ///   double integrator) -> OperationalSpaceTracker -> remote torques
-///   grasp: gripper closed within grasp_tolerance of the handle -> weld at the current relative pose
-///   mj_step; remote end-effector + task objects -> downlink.Send (at the stream rate)
+///   grasp: gripper closed within grasp_tolerance of the handle -> weld at the current relative
+///   pose mj_step; remote end-effector + task objects -> downlink.Send (at the stream rate)
 ///
 /// Outputs, one folder per trial, all written atomically (docs/FORMATS.md): trajectory.csv,
 /// events.csv, metrics.json, config.yaml (the resolved config), manifest.json, scene.xml and, on
@@ -47,12 +46,13 @@ enum class OperatorKind { kScripted, kRecorded };
 /// Everything a trial is run from; ParseTrialConfig() fills it from YAML, the defaults are those of
 /// `teleassist trial --print-defaults`.
 struct TrialOptions {
-  std::string name = "trial";        ///< label in logs and the manifest
-  robot::ComposeOptions compose;     ///< stage, arm, tool; compose.workcell is the ACTUAL scene
+  std::string name = "trial";     ///< label in logs and the manifest
+  robot::ComposeOptions compose;  ///< stage, arm, tool; compose.workcell is the ACTUAL scene
   teleop::TaskKind task = teleop::TaskKind::kValve;
   double valve_angle_rad = 1.5707963267948966;  ///< actual initial valve angle
   teleop::SuccessCriteria success;              ///< includes the open angle
-  double grasp_tolerance_m = 0.02;  ///< the weld engages when the gripper closes this near the handle
+  double grasp_tolerance_m =
+      0.02;  ///< the weld engages when the gripper closes this near the handle
 
   OperatorKind operator_kind = OperatorKind::kScripted;
   operators::ScriptedOptions scripted;  ///< scripted.perception: the operator's belief errors
@@ -62,18 +62,20 @@ struct TrialOptions {
 
   teleop::Mode mode = teleop::Mode::kDirect;  ///< mode at the start
 
-  double control_rate_hz = 1000.0;     ///< operator, drive, remote controller (≤ physics rate)
-  double tracking_std_m = 0.01;        ///< direct control: reference σ on position (LQR Q = Σ⁻¹)
-  double tracking_std_rad = 0.02;      ///< and on orientation (rotation vector)
-  double lqr_r = 1.0;                  ///< R = r·I of the remote LQR
+  double control_rate_hz = 1000.0;  ///< operator, drive, remote controller (≤ physics rate)
+  double tracking_std_m = 0.01;     ///< direct control: reference σ on position (LQR Q = Σ⁻¹)
+  double tracking_std_rad = 0.02;   ///< and on orientation (rotation vector)
+  double lqr_r = 1.0;               ///< R = r·I of the remote LQR
   control::OperationalSpaceOptions remote_tracker;
   control::ImpedanceOptions master_drive;
   Eigen::VectorXd master_q0, remote_q0;  ///< start poses (rad)
+  /// Null-space posture target of the remote tracker (rad, 7); empty: remote_q0.
+  Eigen::VectorXd remote_posture;
 
-  double time_limit_s = 40.0;   ///< the trial ends here at the latest
-  double linger_s = 0.5;        ///< keeps running this long after success (0: stop at success)
+  double time_limit_s = 40.0;  ///< the trial ends here at the latest
+  double linger_s = 0.5;       ///< keeps running this long after success (0: stop at success)
   std::uint64_t seed = 1;
-  double log_period_s = 0.01;   ///< one row of trajectory.csv every this much simulated time
+  double log_period_s = 0.01;       ///< one row of trajectory.csv every this much simulated time
   std::optional<TrialVideo> video;  ///< video.mp4 when set
   bool png_frames = false;          ///< also frames/NNNNNN.png (with video)
   /// Optional recording (demonstration format) the remote end-effector path is compared with
@@ -92,8 +94,10 @@ struct TrialOptions {
 /// Reads a trial config over the defaults. Relative file names are resolved against the config's
 /// folder. @throws core::ConfigError naming file:line:col and the key on an unknown key or a bad
 /// value; core::MissingInputError for a missing config.
-TrialOptions ParseTrialConfig(const core::ConfigNode& root, const std::filesystem::path& source_dir);
-TrialOptions LoadTrialConfig(const std::filesystem::path& file, const std::filesystem::path& source_dir);
+TrialOptions ParseTrialConfig(const core::ConfigNode& root,
+                              const std::filesystem::path& source_dir);
+TrialOptions LoadTrialConfig(const std::filesystem::path& file,
+                             const std::filesystem::path& source_dir);
 
 /// The complete config of `options` as YAML (every key, resolved values); ParseTrialConfig() of it
 /// gives `options` back.
@@ -108,11 +112,11 @@ struct TrialResult {
   double completion_time_s = -1.0;  ///< first success time, -1 when never
   double sim_time_s = 0.0;
   long steps = 0;
-  double wall_time_s = 0.0;         ///< loop only (not in metrics.json: it varies)
-  double end_error_m = 0.0;         ///< target: tip–target distance at the end; valve: hand–handle
+  double wall_time_s = 0.0;  ///< loop only (not in metrics.json: it varies)
+  double end_error_m = 0.0;  ///< target: tip–target distance at the end; valve: hand–handle
   double final_valve_angle_rad = 0.0;
-  double trajectory_rmse_m = -1.0;  ///< against reference_path, -1 without one
-  double max_torque_fraction = 0.0; ///< max |τ_i| / τ_max,i over both arms and all steps
+  double trajectory_rmse_m = -1.0;   ///< against reference_path, -1 without one
+  double max_torque_fraction = 0.0;  ///< max |τ_i| / τ_max,i over both arms and all steps
   long saturated_steps = 0;
   long mujoco_warnings = 0;
   int grasps = 0, releases = 0, mode_switches = 0;

@@ -1,0 +1,280 @@
+// Teleoperation trials in the full simulation: scripted and recorded operators, delay, grasp,
+// determinism, video, divergence.
+#include "teleassist/experiments/trial.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <regex>
+
+#include "teleassist/core/atomic_file.hpp"
+#include "teleassist/core/config.hpp"
+#include "teleassist/core/csv.hpp"
+#include "teleassist/core/error.hpp"
+#include "teleassist/operators/recorded_operator.hpp"
+#include "testing.hpp"
+
+namespace teleassist::experiments {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+TrialOptions Config(const std::string& yaml) {
+  TrialOptions o =
+      ParseTrialConfig(core::ConfigNode::Parse(yaml, "trial.yaml"), testing::SourceDir());
+  o.quiet = true;
+  return o;
+}
+
+struct Events {
+  std::vector<double> t, value;
+  std::vector<std::string> name, detail;
+  int Count(const std::string& event) const {
+    return static_cast<int>(std::count(name.begin(), name.end(), event));
+  }
+  int First(const std::string& event) const {
+    for (std::size_t i = 0; i < name.size(); ++i) {
+      if (name[i] == event) return static_cast<int>(i);
+    }
+    return -1;
+  }
+};
+
+Events ReadEvents(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "t,event,value,detail");
+  Events e;
+  while (std::getline(in, line)) {
+    std::stringstream s(line);
+    std::string t, name, value, detail;
+    std::getline(s, t, ',');
+    std::getline(s, name, ',');
+    std::getline(s, value, ',');
+    std::getline(s, detail);
+    e.t.push_back(std::stod(t));
+    e.name.push_back(name);
+    e.value.push_back(std::stod(value));
+    e.detail.push_back(detail);
+  }
+  return e;
+}
+
+nlohmann::json Metrics(const std::filesystem::path& dir) {
+  return nlohmann::json::parse(core::ReadFile(dir / "metrics.json"));
+}
+
+constexpr const char* kValve = "task: {kind: valve, valve_angle_deg: 90}\ntime_limit_s: 40\n";
+constexpr const char* kTarget = "task: {kind: target}\ntime_limit_s: 30\n";
+
+std::string WithDelay(const std::string& base, double delay_s) {
+  return base + "uplink: {delay_s: " + std::to_string(delay_s) +
+         "}\ndownlink: {delay_s: " + std::to_string(delay_s) + "}\n";
+}
+
+TEST(TrialTest, ScriptedOperatorOpensTheValveInDirectControl) {
+  const std::filesystem::path dir = testing::MakeTempDir("trial_valve");
+  TrialOptions o = Config(kValve);
+  o.linger_s = 4.0;  // long enough for the operator to release and retreat
+  const TrialResult r = RunTrial(o, dir);
+  EXPECT_TRUE(r.success);
+  EXPECT_EQ(r.grasps, 1);
+  EXPECT_EQ(r.releases, 1);
+  // human-like pace without delay (the operator model's strokes; issue 8 asks 10–15 s)
+  EXPECT_GT(r.completion_time_s, 8.0);
+  EXPECT_LT(r.completion_time_s, 20.0);
+  EXPECT_LE(r.final_valve_angle_rad, 5 * kDeg);
+  EXPECT_EQ(r.mujoco_warnings, 0);
+  EXPECT_LE(r.max_torque_fraction, 1.0);
+  for (const char* file : {"trajectory.csv", "events.csv", "metrics.json", "config.yaml",
+                           "manifest.json", "scene.xml"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / file)) << file;
+  }
+  const nlohmann::json m = Metrics(dir);
+  EXPECT_TRUE(m["success"].get<bool>());
+  EXPECT_TRUE(m["complete"].get<bool>());
+  EXPECT_DOUBLE_EQ(m["completion_time_s"].get<double>(), r.completion_time_s);
+  // the resolved config reproduces the trial's options
+  const TrialOptions again = LoadTrialConfig(dir / "config.yaml", testing::SourceDir());
+  EXPECT_EQ(ResolvedConfigYaml(again), core::ReadFile(dir / "config.yaml"));
+}
+
+TEST(TrialTest, GraspEngagesWithoutAJumpAndTheValveFollowsTheHand) {
+  const std::filesystem::path dir = testing::MakeTempDir("trial_grasp");
+  TrialOptions o = Config(kValve);
+  o.log_period_s = 0.001;  // every physics step around the grasp
+  RunTrial(o, dir);
+  const Events events = ReadEvents(dir / "events.csv");
+  const int grasp = events.First("grasp");
+  ASSERT_GE(grasp, 0);
+  EXPECT_LE(events.value[grasp], o.grasp_tolerance_m);
+  const core::CsvTable traj = core::ReadCsv(dir / "trajectory.csv");
+  const Eigen::VectorXd t = traj.Column("t");
+  const Eigen::VectorXd grasped = traj.Column("grasped");
+  int k = 0;
+  while (k < t.size() && grasped(k) == 0) ++k;
+  ASSERT_LT(k + 200, t.size());
+  // no jump: the hand moves no more in the 10 steps after the weld engages than before it
+  const auto hand = [&](int row) {
+    return Eigen::Vector3d(traj.Column("ee_x")(row), traj.Column("ee_y")(row),
+                           traj.Column("ee_z")(row));
+  };
+  const double before = (hand(k) - hand(k - 10)).norm();
+  const double after = (hand(k + 10) - hand(k)).norm();
+  constexpr double kNoJumpM = 1e-3;  // 10 ms of a slow reach: well under a millimetre
+  EXPECT_LT(after, kNoJumpM) << "before " << before;
+  // while grasped the hand stays on the handle's circle: the valve turns because the arm does
+  const Eigen::VectorXd angle = traj.Column("valve_angle");
+  int last = k;
+  while (last + 1 < t.size() && grasped(last + 1) == 1) ++last;
+  EXPECT_GT(angle(k) - angle(last), 60 * kDeg);  // turned from 90° toward 0
+}
+
+TEST(TrialTest, ScriptedOperatorReachesTheTarget) {
+  const std::filesystem::path dir = testing::MakeTempDir("trial_target");
+  const TrialResult r = RunTrial(Config(kTarget), dir);
+  EXPECT_TRUE(r.success);
+  EXPECT_GT(r.completion_time_s, 3.0);
+  EXPECT_LT(r.completion_time_s, 12.0);
+  EXPECT_LT(r.end_error_m, 0.01);
+  EXPECT_EQ(r.mujoco_warnings, 0);
+}
+
+TEST(TrialTest, CompletionTimeGrowsWithDelay) {
+  double previous = 0.0;
+  for (const double delay : {0.0, 0.5, 1.0, 2.0}) {
+    const std::filesystem::path dir = testing::MakeTempDir("trial_delay");
+    TrialOptions o = Config(WithDelay(kTarget, delay));
+    o.time_limit_s = 40;
+    const TrialResult r = RunTrial(o, dir);
+    ASSERT_TRUE(r.success) << "delay " << delay;
+    EXPECT_GT(r.completion_time_s, previous + delay) << "delay " << delay;
+    EXPECT_NEAR(r.uplink.mean_age_s(), delay, 0.011) << "age = delay + up to one tick";
+    previous = r.completion_time_s;
+  }
+}
+
+// what a person would see with a 30° wrong belief of the valve angle and no assistance: the first
+// reach aims at the wrong handle position (a chord 2·0.175·sin 15° = 9.1 cm away), the gripper
+// closes on nothing, the operator looks again at the delayed view (its belief error halves:
+// relearn_factor 0.5) and tries again, 4.6 cm, 2.3 cm, until a grasp holds within 2 cm.
+// What follows (measured, not asserted): the operator turns along its still 3.75° wrong arc, the
+// stiff tracker fights the hinge, and the turn stalls before the open angle within the time limit.
+TEST(TrialTest, MisperceivedValveFirstMissesThenCorrectsFromTheDelayedView) {
+  const std::filesystem::path dir = testing::MakeTempDir("trial_misperceived");
+  TrialOptions o = Config(WithDelay(kValve, 0.5) +
+                          "operator: {scripted: {perception: {valve_angle_deg: 30}}}\n");
+  o.time_limit_s = 45;
+  const TrialResult r = RunTrial(o, dir);
+  const Events events = ReadEvents(dir / "events.csv");
+  std::vector<double> misses;
+  for (std::size_t i = 0; i < events.name.size(); ++i) {
+    if (events.name[i] == "grasp_miss") misses.push_back(events.value[i]);
+  }
+  ASSERT_EQ(misses.size(), 3u);
+  constexpr double kReachErrorM = 0.005;  // tracking error of a docked reach (mm) plus the lag
+  double expected = 2 * 0.175 * std::sin(15 * kDeg);
+  for (const double miss : misses) {
+    EXPECT_NEAR(miss, expected, kReachErrorM);
+    expected = 2 * 0.175 * std::sin(std::asin(expected / 0.35) / 2);  // the belief error halves
+  }
+  EXPECT_EQ(r.operator_failed_attempts, 3);
+  const int grasp = events.First("grasp");
+  ASSERT_GE(grasp, 0);
+  EXPECT_LE(events.value[grasp], o.grasp_tolerance_m);
+  EXPECT_GT(events.t[grasp], events.t[events.First("grasp_miss")]);
+  std::printf(
+      "misperceived valve, DC, 0.5 s delay: misses at %.1f, %.1f, %.1f cm, grasp at %.1f s "
+      "(%.1f cm), %s, final valve angle %.1f deg\n",
+      100 * misses[0], 100 * misses[1], 100 * misses[2], events.t[grasp], 100 * events.value[grasp],
+      r.success ? "opened" : "not opened", r.final_valve_angle_rad / kDeg);
+}
+
+TEST(TrialTest, SameConfigAndSeedGiveByteIdenticalFiles) {
+  const std::string text = std::string(kTarget) +
+                           "uplink: {delay_s: 0.3, jitter_s: 0.05, loss: 0.1}\n"
+                           "downlink: {delay_s: 0.3, jitter_s: 0.05, in_order: false}\n"
+                           "operator: {scripted: {imprecision: {tremor_rms_m: 0.001, "
+                           "endpoint_scatter_m: 0.003, speed_variation: 0.2}}}\n";
+  const std::filesystem::path a = testing::MakeTempDir("trial_det_a");
+  const std::filesystem::path b = testing::MakeTempDir("trial_det_b");
+  const std::filesystem::path c = testing::MakeTempDir("trial_det_c");
+  TrialOptions o = Config(text);
+  o.time_limit_s = 8;
+  RunTrial(o, a);
+  RunTrial(o, b);
+  for (const char* file :
+       {"trajectory.csv", "events.csv", "metrics.json", "config.yaml", "manifest.json"}) {
+    EXPECT_EQ(core::ReadFile(a / file), core::ReadFile(b / file)) << file;
+  }
+  o.seed = 2;
+  RunTrial(o, c);
+  EXPECT_NE(core::ReadFile(a / "trajectory.csv"), core::ReadFile(c / "trajectory.csv"));
+}
+
+TEST(TrialTest, VideoHasOneFramePerPeriod) {
+  const std::filesystem::path dir = testing::MakeTempDir("trial_video");
+  TrialOptions o =
+      Config(std::string(kTarget) +
+             "video: {enabled: true, width: 160, height: 120, fps: 10, png_frames: true}\n");
+  o.time_limit_s = 1.0;
+  const TrialResult r = RunTrial(o, dir);
+  EXPECT_EQ(r.video_frames, 11);  // t = 0, 0.1, ..., 1.0
+  const std::string command =
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=nb_read_frames -of csv=p=0 '" +
+      (dir / "video.mp4").string() + "' > '" + (dir / "count").string() + "'";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  EXPECT_EQ(std::stoi(core::ReadFile(dir / "count")), 11);
+  EXPECT_TRUE(std::filesystem::exists(dir / "frames" / "000010.png"));
+}
+
+// the real Baxter recordings replay through the master arm: the inverse clutch map drives the left
+// arm, the uplink carries it, and the remote grasp point follows the recorded path
+TEST(TrialTest, RealRecordingReplaysThroughTheMasterArm) {
+  TELEASSIST_REQUIRE_VALVE_DATA();
+  const std::filesystem::path file = testing::ValveDataDir() / "demo_1.csv";
+  const std::filesystem::path dir = testing::MakeTempDir("trial_replay");
+  TrialOptions o = Config(
+      "task: {kind: valve, valve_angle_deg: 180}\noperator: {kind: recorded, "
+      "recorded: {file: '" +
+      file.string() +
+      "', start_s: 1.0}}\n"
+      "time_limit_s: 21\nreference: '" +
+      file.string() + "'\n");
+  const TrialResult r = RunTrial(o, dir);
+  // master impedance lag + remote LQR lag on a hand moving up to ~0.3 m/s
+  constexpr double kReplayRmseM = 0.03;
+  EXPECT_GE(r.trajectory_rmse_m, 0.0);
+  EXPECT_LT(r.trajectory_rmse_m, kReplayRmseM);
+  EXPECT_EQ(r.mujoco_warnings, 0);
+}
+
+TEST(TrialTest, DivergedSimulationEndsWithExit70AndIncompleteOutputs) {
+  // a stage whose 0.2 s explicit step cannot integrate the arms
+  const std::filesystem::path dir = testing::MakeTempDir("trial_diverge");
+  std::string stage = core::ReadFile(testing::SourceDir() / "scenes" / "workcell.xml");
+  stage = std::regex_replace(stage, std::regex("timestep=\"0.001\""), "timestep=\"0.2\"");
+  core::WriteFileAtomically(dir / "stage.xml", stage);
+  TrialOptions o =
+      Config(std::string(kTarget) + "scene: {stage: '" + (dir / "stage.xml").string() + "'}\n");
+  o.time_limit_s = 200;
+  try {
+    RunTrial(o, dir / "out");
+    FAIL() << "expected a divergence";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.code(), core::ExitCode::kInternal);
+    EXPECT_NE(std::string(e.what()).find("diverged"), std::string::npos) << e.what();
+  }
+  const nlohmann::json m = Metrics(dir / "out");
+  EXPECT_FALSE(m["complete"].get<bool>());
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "trajectory.csv"));
+  EXPECT_GE(ReadEvents(dir / "out" / "events.csv").First("divergence"), 0);
+}
+
+}  // namespace
+}  // namespace teleassist::experiments
