@@ -9,6 +9,7 @@
 
 #include "teleassist/control/pose_regulator.hpp"
 #include "teleassist/core/atomic_file.hpp"
+#include "teleassist/core/csv.hpp"
 #include "teleassist/core/error.hpp"
 #include "teleassist/core/log.hpp"
 #include "teleassist/render/image.hpp"
@@ -145,6 +146,7 @@ class Runner {
   void SendDownlink(double t);
   void LogRow(double t);
   void Finish(TrialResult* result);
+  void WriteDemonstration() const;
 
   const TrialOptions& o_;
   std::filesystem::path out_dir_;
@@ -191,6 +193,14 @@ class Runner {
   std::optional<operators::RecordedOperator> reference_;
   double reference_start_s_ = 0.0, squared_error_sum_ = 0.0;
   long squared_error_count_ = 0;
+  // demonstration samples (demonstration_period_s > 0), preallocated in ResetStages
+  struct DemoSample {
+    double t;
+    core::Pose X;
+    bool gripper;
+  };
+  std::vector<DemoSample> demo_;
+  double next_demo_t_ = 0.0;
   TrialResult result_;
   std::unique_ptr<internal::TrialLog> log_;
 };
@@ -207,6 +217,9 @@ void Runner::ResetStages() {
   reg_in_.Sigma = DirectCovariance(o_);
   X_ref_ = X_start_;
   mode_ = static_cast<int>(o_.mode);
+  if (o_.demonstration_period_s > 0) {
+    demo_.reserve(static_cast<std::size_t>(o_.time_limit_s / o_.demonstration_period_s) + 2);
+  }
   if (!o_.reference_path.empty()) {
     // the reference is played like a recording: with the recorded operator's start delay
     operators::RecordedOptions timing;
@@ -339,6 +352,12 @@ void Runner::ControlTick(double t) {
     log_->Event(t, "operator_done", 1);
   }
   SendDownlink(t);
+  // the demonstration is sampled on its own grid (1 µs slack for the accumulated clock)
+  if (o_.demonstration_period_s > 0 && t >= next_demo_t_ - 1e-6 &&
+      demo_.size() < demo_.capacity()) {
+    demo_.push_back({t, remote_state_.X_WE, gripper_cmd_});
+    next_demo_t_ += o_.demonstration_period_s;
+  }
 }
 
 void Runner::LogRow(double t) {
@@ -466,10 +485,35 @@ void Runner::Finish(TrialResult* r) {
                             s.delivered, s.lost, s.reordered, s.mean_age_s()));
   }
   log_->Commit();
+  if (o_.demonstration_period_s > 0) WriteDemonstration();
   const std::string resolved = ResolvedConfigYaml(o_);
   core::WriteFileAtomically(out_dir_ / "config.yaml", resolved);
   core::WriteFileAtomically(out_dir_ / "manifest.json", internal::ManifestJson(o_, resolved));
   core::WriteFileAtomically(out_dir_ / "metrics.json", internal::MetricsJson(o_, *r));
+}
+
+// demonstration.csv (t, pose, gripper; times from the first sample) and frames.csv of this trial
+void Runner::WriteDemonstration() const {
+  core::AtomicFile demo(out_dir_ / "demonstration.csv");
+  core::WriteCsvHeader(demo.stream(), {"t", "x", "y", "z", "qw", "qx", "qy", "qz", "gripper"});
+  Eigen::VectorXd row(9);
+  core::Quat4 previous = demo_.empty() ? core::Quat4(1, 0, 0, 0) : demo_.front().X.q;
+  for (const DemoSample& s : demo_) {
+    previous = core::QuatSameHemisphere(s.X.q, previous);
+    row << s.t - demo_.front().t + o_.demonstration_period_s, s.X.p, previous, s.gripper ? 1 : 0;
+    core::WriteCsvRow(demo.stream(), row);
+  }
+  demo.Commit();
+  core::AtomicFile frames(out_dir_ / "frames.csv");
+  core::WriteCsvHeader(frames.stream(), {"demo", "frame", "x", "y", "z", "qw", "qx", "qy", "qz"});
+  const std::vector<core::Pose> poses =
+      teleop::TaskFrames(o_.task, objects_, o_.valve_angle_rad, o_.success.open_angle_rad);
+  for (std::size_t j = 0; j < poses.size(); ++j) {
+    Eigen::VectorXd f(9);
+    f << 1, static_cast<double>(j + 1), poses[j].p, poses[j].q;
+    core::WriteCsvRow(frames.stream(), f);
+  }
+  frames.Commit();
 }
 
 }  // namespace

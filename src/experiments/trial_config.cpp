@@ -196,7 +196,7 @@ TrialOptions ParseTrialConfig(const core::ConfigNode& root,
                               const std::filesystem::path& source_dir) {
   root.ExpectKeys({"name", "seed", "scene", "task", "operator", "clutch", "uplink", "downlink",
                    "assistance", "control", "time_limit_s", "linger_s", "log_period_s", "reference",
-                   "video"});
+                   "video", "demonstration_period_s"});
   const std::filesystem::path folder = std::filesystem::path(root.file()).parent_path();
   const std::filesystem::path base =
       folder.empty() ? std::filesystem::current_path() : std::filesystem::absolute(folder);
@@ -215,10 +215,8 @@ TrialOptions ParseTrialConfig(const core::ConfigNode& root,
     if (scene.Has("torso")) o.compose.torso_urdf = Resolve(base, scene.GetString("torso"));
     if (scene.Has("tool")) o.compose.tool_mjcf = Resolve(base, scene.GetString("tool"));
   }
-  if (root.Has("task")) ParseTask(root.Child("task"), &o);
   o.compose.workcell.valve_angle = o.valve_angle_rad;
-  o.scripted.task = o.task;
-  o.scripted.open_angle_rad = o.success.open_angle_rad;
+  if (root.Has("task")) ApplyTaskConfig(root.Child("task"), &o);
   if (root.Has("operator")) ParseOperator(root.Child("operator"), base, &o);
   if (root.Has("clutch")) o.clutch = teleop::ParseClutchOptions(root.Child("clutch"));
   if (root.Has("uplink")) o.uplink = delay::ParseChannelOptions(root.Child("uplink"));
@@ -244,7 +242,15 @@ TrialOptions ParseTrialConfig(const core::ConfigNode& root,
   o.log_period_s = Positive(root, "log_period_s", o.log_period_s);
   if (root.Has("reference")) o.reference_path = Resolve(base, root.GetString("reference"));
   if (root.Has("video")) ParseVideo(root.Child("video"), &o);
+  o.demonstration_period_s = NonNegative(root, "demonstration_period_s", o.demonstration_period_s);
   return o;
+}
+
+void ApplyTaskConfig(const core::ConfigNode& task, TrialOptions* o) {
+  ParseTask(task, o);
+  o->compose.workcell.valve_angle = o->valve_angle_rad;
+  o->scripted.task = o->task;
+  o->scripted.open_angle_rad = o->success.open_angle_rad;
 }
 
 TrialOptions LoadTrialConfig(const std::filesystem::path& file,

@@ -227,8 +227,11 @@ std::string Emit(const TrialOptions& o, bool comments) {
   w.Number("time_limit_s", o.time_limit_s, "the trial ends here at the latest (s)");
   w.Number("linger_s", o.linger_s, "keep running this long after success (s)");
   w.Number("log_period_s", o.log_period_s, "one trajectory.csv row every this much simulated time");
-  if (!o.reference_path.empty())
+  if (!o.reference_path.empty()) {
     w.String("reference", o.reference_path.string(), "path to compare with");
+  }
+  w.Number("demonstration_period_s", o.demonstration_period_s,
+           "> 0: also write demonstration.csv and frames.csv at this period");
   w.Begin("video", "offscreen video (opt-in: rendering dominates a trial's cost)");
   const TrialVideo video = o.video.value_or(TrialVideo{});
   w.Bool("enabled", o.video.has_value());

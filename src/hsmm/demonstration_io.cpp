@@ -16,6 +16,7 @@
 namespace teleassist::hsmm {
 
 const std::vector<std::string> kDemoPoseColumns = {"t", "x", "y", "z", "qw", "qx", "qy", "qz"};
+const std::vector<std::string> kDemoAnnotationColumns = {"gripper", "mode"};
 const std::vector<std::string> kDemoVelocityColumns = {"dx",  "dy",  "dz", "dqw",
                                                        "dqx", "dqy", "dqz"};
 const std::vector<std::string> kFramesColumns = {"demo", "frame", "x",  "y", "z",
@@ -145,13 +146,16 @@ Demonstration ParseDemonstrationCsv(const std::string& text, const std::string& 
   const core::CsvTable table = core::ParseCsv(text, file);
   const std::string header_line = std::to_string(HeaderLine(text));
 
-  // columns: the pose ones are required, the velocity ones all or none, nothing else
+  // columns: the pose ones are required, the velocity ones all or none, the annotations (what a
+  // recording also carries, ignored by the learner) optional, nothing else
   for (const std::string& column : table.columns) {
-    if (!Contains(kDemoPoseColumns, column) && !Contains(kDemoVelocityColumns, column)) {
+    if (!Contains(kDemoPoseColumns, column) && !Contains(kDemoVelocityColumns, column) &&
+        !Contains(kDemoAnnotationColumns, column)) {
       throw FileFormatError(file, header_line,
                             "unknown column '" + column + "' (a demonstration has " +
                                 Join(kDemoPoseColumns, ",") + " and optionally " +
-                                Join(kDemoVelocityColumns, ","));
+                                Join(kDemoVelocityColumns, ",") + " and " +
+                                Join(kDemoAnnotationColumns, ","));
     }
   }
   for (const std::string& column : kDemoPoseColumns) {

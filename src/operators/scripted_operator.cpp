@@ -239,6 +239,7 @@ void ScriptedOperator::Reset(const ScriptedOptions& options, const core::Pose& X
     }
   }
   scheduler_.Reset(options.schedule, after);
+  flip_grip_ = false;
   reset_ = true;
 }
 
@@ -271,11 +272,27 @@ core::Pose ScriptedOperator::Goal(double t) const {
   const Eigen::Vector3d z = AxisZ(objects_.X_valve.q);
   switch (phase_) {
     case kApproach:
-    case kReach:
-      // hand z along the axis frame's z, the rotation about it as the handle frame gives it
-      goal.q = AlignZ(objects_.X_handle.q, z);
+    case kReach: {
+      // hand z along the axis frame's z; about it, of the two grips of the knob (the handle
+      // frame's rotation, or that turned by π) the one whose orientation halfway through the turn
+      // is nearer the hand's now: what a person does before a long turn, so that the wrist has
+      // range left for it
+      const core::Quat4 grip = AlignZ(objects_.X_handle.q, z);
+      const core::Quat4 flipped = core::QuatMultiply(grip, core::Quat4(0, 0, 0, 1));
+      const double half_turn = 0.5 * (options_.open_angle_rad - objects_.valve_angle);
+      const auto mid_turn_similarity = [&](const core::Quat4& q) {
+        core::Pose X;
+        X.q = q;
+        const core::Quat4 mid = teleop::RotateAboutValveAxis(objects_.X_valve, X, half_turn).q;
+        return std::abs(mid.dot(now.q));  // |cos| of half the angle between them
+      };
+      // chosen on the way to the approach pose, kept for the reach
+      if (phase_ == kApproach)
+        flip_grip_ = mid_turn_similarity(flipped) > mid_turn_similarity(grip);
+      goal.q = flip_grip_ ? flipped : grip;
       goal.p = objects_.X_handle.p - (phase_ == kApproach ? d : 0.0) * z;
       break;
+    }
     case kRetreat:
       goal.p = now.p - d * z;
       break;

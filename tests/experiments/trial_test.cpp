@@ -14,6 +14,7 @@
 #include "teleassist/core/config.hpp"
 #include "teleassist/core/csv.hpp"
 #include "teleassist/core/error.hpp"
+#include "teleassist/hsmm/demonstration_io.hpp"
 #include "teleassist/operators/recorded_operator.hpp"
 #include "testing.hpp"
 
@@ -162,8 +163,8 @@ TEST(TrialTest, CompletionTimeGrowsWithDelay) {
 // reach aims at the wrong handle position (a chord 2·0.175·sin 15° = 9.1 cm away), the gripper
 // closes on nothing, the operator looks again at the delayed view (its belief error halves:
 // relearn_factor 0.5) and tries again, 4.6 cm, 2.3 cm, until a grasp holds within 2 cm.
-// What follows (measured, not asserted): the operator turns along its still 3.75° wrong arc, the
-// stiff tracker fights the hinge, and the turn stalls before the open angle within the time limit.
+// Then it turns along its still 3.75° wrong arc; the grasp weld keeps the hand on the real one, and
+// the operator, seeing the valve short of open, turns on until it is.
 TEST(TrialTest, MisperceivedValveFirstMissesThenCorrectsFromTheDelayedView) {
   const std::filesystem::path dir = testing::MakeTempDir("trial_misperceived");
   TrialOptions o = Config(WithDelay(kValve, 0.5) +
@@ -187,6 +188,7 @@ TEST(TrialTest, MisperceivedValveFirstMissesThenCorrectsFromTheDelayedView) {
   ASSERT_GE(grasp, 0);
   EXPECT_LE(events.value[grasp], o.grasp_tolerance_m);
   EXPECT_GT(events.t[grasp], events.t[events.First("grasp_miss")]);
+  EXPECT_TRUE(r.success);
   std::printf(
       "misperceived valve, DC, 0.5 s delay: misses at %.1f, %.1f, %.1f cm, grasp at %.1f s "
       "(%.1f cm), %s, final valve angle %.1f deg\n",
@@ -274,6 +276,50 @@ TEST(TrialTest, DivergedSimulationEndsWithExit70AndIncompleteOutputs) {
   EXPECT_FALSE(m["complete"].get<bool>());
   EXPECT_TRUE(std::filesystem::exists(dir / "out" / "trajectory.csv"));
   EXPECT_GE(ReadEvents(dir / "out" / "events.csv").First("divergence"), 0);
+}
+
+}  // namespace
+}  // namespace teleassist::experiments
+
+namespace teleassist::experiments {
+namespace {
+
+// `teleassist demos`: scripted demonstrations in the learner's format, loaded by the production
+// loader with their frames
+TEST(DemosTest, ScriptedDemonstrationsLoadWithTheirFrames) {
+  const std::filesystem::path dir = testing::MakeTempDir("demos");
+  const std::filesystem::path config = dir / "demos.yaml";
+  core::WriteFileAtomically(config,
+                            "sample_period_s: 0.1\ntrial: {time_limit_s: 20}\nconfigurations:\n"
+                            "  - {kind: target, target: {position: [0.72, -0.62, -0.1]}}\n"
+                            "  - {kind: target, target: {position: [0.78, -0.55, -0.1]}}\n");
+  const DemosResult r = RecordDemonstrations(config, testing::SourceDir(), dir / "out", true);
+  ASSERT_EQ(r.demonstrations, 2);
+  const std::vector<hsmm::Demonstration> demos = hsmm::LoadDemonstrationFolder(dir / "out");
+  ASSERT_EQ(demos.size(), 2u);
+  const Eigen::Vector3d targets[2] = {{0.72, -0.62, -0.1}, {0.78, -0.55, -0.1}};
+  for (int i = 0; i < 2; ++i) {
+    const hsmm::Demonstration& d = demos[i];
+    ASSERT_EQ(d.frames.size(), 1u);
+    EXPECT_TRUE(testing::CompareMatrices(d.frames[0].p, targets[i], 1e-12));
+    EXPECT_NEAR(d.t(1) - d.t(0), 0.1, 1e-9);
+    // the tool tip ends on the target (success tolerance 1 cm)
+    const Eigen::Vector3d end = d.pose.bottomRows<1>().leftCols<3>().transpose();
+    EXPECT_LT((end - targets[i]).norm(), 0.01) << "demo " << i + 1;
+    EXPECT_NEAR(d.t(d.size() - 1), r.completion_time_s[i] + 3.0, 0.2);  // + the linger
+  }
+}
+
+TEST(DemosTest, BadDemosConfigNamesItsPlace) {
+  const std::filesystem::path dir = testing::MakeTempDir("demos_bad");
+  core::WriteFileAtomically(dir / "demos.yaml", "configurations:\n  - {kind: valve, angle: 3}\n");
+  try {
+    RecordDemonstrations(dir / "demos.yaml", testing::SourceDir(), dir / "out", true);
+    FAIL() << "expected a ConfigError";
+  } catch (const core::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("demos.yaml:2:19: unknown key"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

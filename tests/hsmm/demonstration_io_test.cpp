@@ -223,7 +223,17 @@ TEST(DemonstrationIoErrorTest, ExtraColumnNamesTheHeaderLine) {
   // the header is on line 2, after a comment
   ExpectDemoError("# note\nt,x,y,z,qw,qx,qy,qz,force\n0,0,0,0,1,0,0,0,3\n",
                   "demo_3.csv:2: unknown column 'force' (a demonstration has t,x,y,z,qw,qx,qy,qz "
-                  "and optionally dx,dy,dz,dqw,dqx,dqy,dqz");
+                  "and optionally dx,dy,dz,dqw,dqx,dqy,dqz and gripper,mode");
+}
+
+TEST(DemonstrationIoTest, AnnotationColumnsOfRecordingsAreReadPast) {
+  // what `teleassist demos` writes: the pose and a gripper column
+  const Demonstration d = ParseDemonstrationCsv(
+      "t,x,y,z,qw,qx,qy,qz,gripper\n0.1,1,2,3,1,0,0,0,0\n0.2,1,2,4,1,0,0,0,1\n", "demo_1.csv");
+  ASSERT_EQ(d.size(), 2);
+  EXPECT_EQ(d.pose.cols(), 7);
+  EXPECT_DOUBLE_EQ(d.pose(1, 2), 4.0);
+  EXPECT_EQ(d.velocity.size(), 0);
 }
 
 TEST(DemonstrationIoErrorTest, PartialVelocityColumns) {

@@ -24,6 +24,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "teleassist/control/impedance_drive.hpp"
 #include "teleassist/control/operational_space_tracker.hpp"
@@ -81,6 +82,10 @@ struct TrialOptions {
   /// Optional recording (demonstration format) the remote end-effector path is compared with
   /// (metrics: trajectory_rmse_m, time-aligned).
   std::filesystem::path reference_path;
+  /// When > 0, the trial also writes demonstration.csv (the remote end-effector every this much
+  /// simulated time, in the demonstration format plus a gripper column) and frames.csv (its task
+  /// frames): what `teleassist demos` collects.
+  double demonstration_period_s = 0.0;
   bool quiet = false;  ///< no progress on stderr
 
   /// The defaults with the project's files under `source_dir`.
@@ -98,6 +103,10 @@ TrialOptions ParseTrialConfig(const core::ConfigNode& root,
                               const std::filesystem::path& source_dir);
 TrialOptions LoadTrialConfig(const std::filesystem::path& file,
                              const std::filesystem::path& source_dir);
+/// Applies a `task:` section (kind, valve_angle_deg, open_angle_deg, valve, target, success,
+/// grasp_tolerance_m) to `options`, keeping the operator and composer in step with it.
+/// @throws core::ConfigError as ParseTrialConfig.
+void ApplyTaskConfig(const core::ConfigNode& task, TrialOptions* options);
 
 /// The complete config of `options` as YAML (every key, resolved values); ParseTrialConfig() of it
 /// gives `options` back.
@@ -125,6 +134,28 @@ struct TrialResult {
   int video_frames = 0;
   std::string divergence;  ///< the divergence message when !complete
 };
+
+/// `teleassist demos <demos.yaml>`: demonstrations recorded with the scripted operator (no delay,
+/// no assistance, no perception error), one per task configuration, in the format `teleassist
+/// learn` reads (docs/FORMATS.md):
+///
+///   trial: {...}                      # optional: any trial keys (operator imprecision, seed, ...)
+///   sample_period_s: 0.1              # the demonstrations' sample period
+///   configurations:                   # one demonstration each: a task section
+///     - {kind: valve, valve_angle_deg: 180}
+///     - {kind: valve, valve_angle_deg: 135}
+///
+/// Writes out_dir/demo_<i>.csv and out_dir/frames.csv (frame 1 the handle at the initial angle,
+/// frame 2 at the open angle; or the target), and each trial's folder under out_dir/trials/.
+/// Demonstration i uses seed + i. @throws core::ConfigError; core::InternalError naming every
+/// configuration whose trial did not complete its task (the others are written first).
+struct DemosResult {
+  int demonstrations = 0;
+  std::vector<double> completion_time_s;
+};
+DemosResult RecordDemonstrations(const std::filesystem::path& config,
+                                 const std::filesystem::path& source_dir,
+                                 const std::filesystem::path& out_dir, bool quiet);
 
 /// Runs the trial and writes its folder `out_dir` (created if missing).
 /// @throws the composer's errors (bad inputs: 65/66), operator file errors (65/66), IoError (74);

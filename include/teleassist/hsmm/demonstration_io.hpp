@@ -39,6 +39,9 @@ core::Quat4 RenormaliseQuaternion(const core::Quat4& q);
 /// Column names of a demonstration file: the 8 required ones and the 7 optional velocity ones.
 extern const std::vector<std::string> kDemoPoseColumns;      // t x y z qw qx qy qz
 extern const std::vector<std::string> kDemoVelocityColumns;  // dx dy dz dqw dqx dqy dqz
+/// Optional annotation columns of recordings (teleassist demos writes `gripper`): read past, not
+/// learned from.
+extern const std::vector<std::string> kDemoAnnotationColumns;  // gripper mode
 /// Column names of a frames file, in the order they are written.
 extern const std::vector<std::string> kFramesColumns;  // demo frame x y z qw qx qy qz
 

@@ -143,6 +143,7 @@ class ScriptedOperator final : public Operator {
   std::normal_distribution<double> normal_{0.0, 1.0};
   int failed_attempts_ = 0;
   int corrections_ = 0;
+  mutable bool flip_grip_ = false;  // valve: the knob grip turned by π about the hand axis
   // the state machine (fixed-size members only: no allocation in Step)
   bool reset_ = false;
   int phase_ = 0;

@@ -1,0 +1,90 @@
+// `teleassist demos`: demonstrations recorded with the scripted operator, in the learner's format.
+#include <fmt/format.h>
+
+#include "teleassist/core/atomic_file.hpp"
+#include "teleassist/core/config.hpp"
+#include "teleassist/core/csv.hpp"
+#include "teleassist/core/error.hpp"
+#include "teleassist/experiments/trial.hpp"
+
+namespace teleassist::experiments {
+namespace {
+
+// a demonstration is the skill without the conditions the assistance is for: no delay, no
+// perception error, direct control, no mode switches
+void Idealise(TrialOptions* o) {
+  o->uplink = delay::ChannelOptions{};
+  o->downlink = delay::ChannelOptions{};
+  o->scripted.perception = teleop::PerceptionError{};
+  o->scripted.schedule.clear();
+  o->operator_kind = OperatorKind::kScripted;
+  o->mode = teleop::Mode::kDirect;
+  o->video.reset();
+  o->linger_s = std::max(o->linger_s, 3.0);  // release and retreat after the valve is open
+}
+
+}  // namespace
+
+DemosResult RecordDemonstrations(const std::filesystem::path& config,
+                                 const std::filesystem::path& source_dir,
+                                 const std::filesystem::path& out_dir, bool quiet) {
+  const core::ConfigNode root = core::ConfigNode::LoadFile(config);
+  root.ExpectKeys({"trial", "sample_period_s", "configurations"});
+  const double period = root.GetDouble("sample_period_s", 0.1);
+  if (!(period > 0)) root.Child("sample_period_s").Fail("must be > 0");
+  const std::vector<core::ConfigNode> configurations = root.Child("configurations").Elements();
+  if (configurations.empty()) root.Child("configurations").Fail("no configuration given");
+  TrialOptions base = TrialOptions::Defaults(source_dir);
+  if (root.Has("trial")) {
+    // the trial section is read like a trial config of its own (same file, same places)
+    base = ParseTrialConfig(root.Child("trial"), source_dir);
+  }
+  std::filesystem::create_directories(out_dir);
+  core::AtomicFile frames(out_dir / "frames.csv");
+  core::WriteCsvHeader(frames.stream(), {"demo", "frame", "x", "y", "z", "qw", "qx", "qy", "qz"});
+  DemosResult result;
+  std::string failures;
+  for (std::size_t i = 0; i < configurations.size(); ++i) {
+    const int id = static_cast<int>(i) + 1;
+    TrialOptions o = base;
+    ApplyTaskConfig(configurations[i], &o);
+    Idealise(&o);
+    o.name = fmt::format("demo_{}", id);
+    o.seed = base.seed + i;
+    o.demonstration_period_s = period;
+    o.quiet = true;
+    const std::filesystem::path trial_dir = out_dir / "trials" / o.name;
+    const TrialResult r = RunTrial(o, trial_dir);
+    if (!r.success) {
+      // no demonstration from a failed trial; the others are still written
+      failures += fmt::format("\n  {}:{}: configuration {} not completed within {} s (see {})",
+                              config.string(), configurations[i].Place(), id, o.time_limit_s,
+                              trial_dir.string());
+      if (!quiet) std::fprintf(stderr, "demos: %d/%zu FAILED\n", id, configurations.size());
+      continue;
+    }
+    core::WriteFileAtomically(out_dir / fmt::format("demo_{}.csv", id),
+                              core::ReadFile(trial_dir / "demonstration.csv"));
+    const core::CsvTable f = core::ReadCsv(trial_dir / "frames.csv");
+    for (Eigen::Index k = 0; k < f.values.rows(); ++k) {
+      Eigen::VectorXd row = f.values.row(k).transpose();
+      row(0) = id;
+      core::WriteCsvRow(frames.stream(), row);
+    }
+    result.completion_time_s.push_back(r.completion_time_s);
+    ++result.demonstrations;
+    if (!quiet) {
+      std::fprintf(stderr, "demos: %d/%zu done (%s, completed at %.2f s)\n", id,
+                   configurations.size(), std::string(teleop::TaskName(o.task)).c_str(),
+                   r.completion_time_s);
+    }
+  }
+  frames.Commit();
+  if (!failures.empty()) {
+    throw core::InternalError(fmt::format("demos: {} of {} demonstrations written; failed:{}",
+                                          result.demonstrations, configurations.size(), failures));
+  }
+  return result;
+}
+
+}  // namespace teleassist::experiments

@@ -1,0 +1,95 @@
+// A direct-control teleoperation trial without video against bare mj_step of the same composed
+// model for the same number of steps (issue 8: aim >= 0.8x), and the cost of video per frame
+// against a bare render loop of the same scene (aim >= 0.9x). Counters: steps_per_s (or frames).
+// Compare the figures of one run only (the machine's speed varies several-fold between days).
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+#include "teleassist/experiments/trial.hpp"
+#include "teleassist/render/renderer.hpp"
+#include "teleassist/sim/model.hpp"
+#include "teleassist/sim/simulation.hpp"
+
+namespace teleassist::experiments {
+namespace {
+
+constexpr double kTrialSeconds = 6.0;  // the target task completes at ~5.5 s without delay
+
+TrialOptions Options() {
+  TrialOptions o = TrialOptions::Defaults(TELEASSIST_SOURCE_DIR);
+  o.task = teleop::TaskKind::kTarget;
+  o.scripted.task = o.task;
+  o.time_limit_s = kTrialSeconds;
+  o.linger_s = kTrialSeconds;  // run the whole time, success or not
+  o.uplink.delay_s = o.downlink.delay_s = 0.5;
+  o.quiet = true;
+  return o;
+}
+
+std::filesystem::path OutDir(const char* name) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "teleassist_bench" / name;
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+// the same composed model, stepped bare from the same start pose
+void BM_BareStep(benchmark::State& state) {
+  const TrialOptions o = Options();
+  const sim::Model model = sim::Model::FromString(robot::ComposeWorkcell(o.compose), "bench.xml");
+  sim::Data data(model);
+  const long steps = static_cast<long>(kTrialSeconds / model.get()->opt.timestep) + 1;
+  for (auto _ : state) {
+    mj_resetData(model.get(), data.get());
+    for (long k = 0; k < steps; ++k) mj_step(model.get(), data.get());
+    benchmark::DoNotOptimize(data.get()->qpos[0]);
+  }
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_BareStep)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// the whole trial: composition, operator, delay lines, drive, tracker, logging at 100 Hz, files
+void BM_DirectControlTrial(benchmark::State& state) {
+  const TrialOptions o = Options();
+  const std::filesystem::path dir = OutDir("dc");
+  long steps = 0;
+  for (auto _ : state) steps = RunTrial(o, dir).steps;
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_DirectControlTrial)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// bare render loop of the composed scene at the trial's video settings (640x480, fast defaults)
+void BM_BareRender(benchmark::State& state) {
+  const TrialOptions o = Options();
+  const sim::Model model = sim::Model::FromString(robot::ComposeWorkcell(o.compose), "bench.xml");
+  sim::Data data(model);
+  sim::Forward(model.get(), data.get());
+  render::RenderOptions options;
+  options.camera = "overview";
+  render::Renderer renderer(model.get(), options);
+  std::vector<std::uint8_t> rgb;
+  for (auto _ : state) renderer.Render(data.get(), &rgb);
+  state.counters["frames_per_s"] =
+      benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_BareRender)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// a trial with video: its extra time over the trial without video, per frame, is the video cost
+void BM_DirectControlTrialWithVideo(benchmark::State& state) {
+  TrialOptions o = Options();
+  o.video = TrialVideo{};
+  o.video->render.camera = "overview";
+  const std::filesystem::path dir = OutDir("dc_video");
+  int frames = 0;
+  for (auto _ : state) frames = RunTrial(o, dir).video_frames;
+  state.counters["frames"] = frames;
+}
+BENCHMARK(BM_DirectControlTrialWithVideo)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+}  // namespace
+}  // namespace teleassist::experiments
+
+BENCHMARK_MAIN();
