@@ -1,5 +1,6 @@
 # Replays a real Baxter valve demonstration (../shared/data/baxter_valve, not part of this
-# repository) as the operator's hand path, through the master arm and a lossy, jittery link.
+# repository) as the operator's hand path, through the master arm and a lossy, jittery link. The
+# recordings have no gripper column, so the hand passes the handle without grasping it.
 name: replay_real_demo
 task: {kind: valve, valve_angle_deg: 180}
 operator:

@@ -88,8 +88,7 @@ void ParseTask(const core::ConfigNode& node, TrialOptions* o) {
   o->grasp_tolerance_m = Positive(node, "grasp_tolerance_m", o->grasp_tolerance_m);
 }
 
-void ParseOperator(const core::ConfigNode& node, const std::filesystem::path& base,
-                   TrialOptions* o) {
+void ParseOperator(const core::ConfigNode& node, TrialOptions* o) {
   node.ExpectKeys({"kind", "scripted", "recorded"});
   const std::string kind = node.GetString("kind", "scripted");
   if (kind == "scripted") {
@@ -105,7 +104,11 @@ void ParseOperator(const core::ConfigNode& node, const std::filesystem::path& ba
   o->scripted.task = o->task;
   if (node.Has("recorded")) {
     o->recorded = operators::ParseRecordedOptions(node.Child("recorded"));
-    if (!o->recorded.file.empty()) o->recorded.file = Resolve(base, o->recorded.file.string());
+    // ParseRecordedOptions resolves against the config's folder already; made absolute here so
+    // that the resolved config reruns from anywhere
+    if (!o->recorded.file.empty()) {
+      o->recorded.file = std::filesystem::absolute(o->recorded.file).lexically_normal();
+    }
   }
   if (o->operator_kind == OperatorKind::kRecorded && o->recorded.file.empty()) {
     node.Fail("operator.kind is recorded but operator.recorded.file is not given");
@@ -217,7 +220,7 @@ TrialOptions ParseTrialConfig(const core::ConfigNode& root,
   }
   o.compose.workcell.valve_angle = o.valve_angle_rad;
   if (root.Has("task")) ApplyTaskConfig(root.Child("task"), &o);
-  if (root.Has("operator")) ParseOperator(root.Child("operator"), base, &o);
+  if (root.Has("operator")) ParseOperator(root.Child("operator"), &o);
   if (root.Has("clutch")) o.clutch = teleop::ParseClutchOptions(root.Child("clutch"));
   if (root.Has("uplink")) o.uplink = delay::ParseChannelOptions(root.Child("uplink"));
   if (root.Has("downlink")) o.downlink = delay::ParseChannelOptions(root.Child("downlink"));

@@ -3,6 +3,7 @@
 #include <functional>
 #include <numbers>
 
+#include "teleassist/core/atomic_file.hpp"
 #include "teleassist/core/config.hpp"
 #include "teleassist/core/error.hpp"
 #include "teleassist/experiments/trial.hpp"
@@ -99,6 +100,18 @@ TEST(TrialConfigTest, EveryBadKeyAndValueNamesItsPlace) {
         << "config:\n"
         << text << "message: " << message << "\nexpected to contain: " << expected;
   }
+}
+
+TEST(TrialConfigTest, RelativePathsAreRelativeToTheConfigsFolder) {
+  const std::filesystem::path dir = testing::MakeTempDir("trial_paths");
+  std::filesystem::create_directories(dir / "configs");
+  core::WriteFileAtomically(dir / "configs" / "t.yaml",
+                            "operator: {kind: recorded, recorded: {file: ../rec/demo.csv}}\n"
+                            "scene: {stage: stage.xml}\nreference: ../rec/demo.csv\n");
+  const TrialOptions o = LoadTrialConfig(dir / "configs" / "t.yaml", testing::SourceDir());
+  EXPECT_EQ(o.recorded.file, (dir / "rec" / "demo.csv").lexically_normal());
+  EXPECT_EQ(o.reference_path, (dir / "rec" / "demo.csv").lexically_normal());
+  EXPECT_EQ(o.compose.stage, (dir / "configs" / "stage.xml").lexically_normal());
 }
 
 TEST(TrialConfigTest, MissingConfigFileIsMissingInput) {
