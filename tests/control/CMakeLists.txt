@@ -7,5 +7,5 @@ teleassist_add_test(control_test
 # Allocation check of every Step(): replaces malloc in this executable by a counting forwarder to
 # glibc, which a sanitizer's own allocator would conflict with.
 if(NOT TELEASSIST_SANITIZE)
-  teleassist_add_test(control_noalloc_test SOURCES no_alloc_test.cpp LIBS teleassist::control)
+  teleassist_add_test(control_noalloc_test SOURCES no_alloc_test.cpp LIBS teleassist::control teleassist::malloc_counter)
 endif()

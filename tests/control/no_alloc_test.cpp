@@ -1,14 +1,12 @@
-// Every Step() (and the LQT's re-plan) runs without touching the heap. This executable replaces
-// malloc & co. by forwarders to glibc's implementations that count calls while a flag is set, so
-// that Eigen's allocations (std::malloc), operator new and std containers are all caught.
+// Every Step() (and the LQT's re-plan) runs without touching the heap. Heap allocations are counted
+// by tests/testing/malloc_counter.hpp (malloc & co. replaced in this executable).
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cerrno>
 #include <cstddef>
 #include <random>
 
+#include "malloc_counter.hpp"
 #include "synthetic_arm.hpp"
 #include "teleassist/control/double_integrator_lqr.hpp"
 #include "teleassist/control/finite_horizon_lqt.hpp"
@@ -17,75 +15,10 @@
 #include "teleassist/control/pose_regulator.hpp"
 #include "teleassist/control/receding_horizon_tracker.hpp"
 
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* ptr, std::size_t size);
-void* __libc_memalign(std::size_t alignment, std::size_t size);
-}
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-void Count() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-}
-}  // namespace
-
-extern "C" {
-void* malloc(std::size_t size) noexcept {
-  Count();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  Count();
-  return __libc_calloc(count, size);
-}
-void* realloc(void* ptr, std::size_t size) noexcept {
-  Count();
-  return __libc_realloc(ptr, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
-  Count();
-  return __libc_memalign(alignment, size);
-}
-void* memalign(std::size_t alignment, std::size_t size) noexcept {
-  Count();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
-  Count();
-  *out = __libc_memalign(alignment, size);
-  return *out != nullptr ? 0 : ENOMEM;
-}
-}
-
 namespace teleassist::control {
 namespace {
 
-// Counts heap allocations made by f().
-template <typename F>
-long CountAllocations(F&& f) {
-  g_allocations = 0;
-  g_counting = true;
-  f();
-  g_counting = false;
-  return g_allocations.load();
-}
-
-TEST(NoAllocTest, TheCounterSeesEigenAndNew) {
-  // the test would pass vacuously if the counter missed allocations
-  EXPECT_GE(CountAllocations([] {
-              Eigen::MatrixXd X(50, 50);
-              X.setZero();
-            }),
-            1);
-  EXPECT_GE(CountAllocations([] {
-              int* volatile p = new int(3);
-              delete p;
-            }),
-            1);
-}
+using ::teleassist::testing::CountAllocations;
 
 TEST(NoAllocTest, OperationalSpaceTrackerStep) {
   std::mt19937 rng(101);

@@ -7,5 +7,5 @@ teleassist_add_test(delay_test
 # Allocation check of Send()/Step(): replaces malloc in this executable by a counting forwarder to
 # glibc, which a sanitizer's own allocator would conflict with.
 if(NOT TELEASSIST_SANITIZE)
-  teleassist_add_test(delay_noalloc_test SOURCES no_alloc_test.cpp LIBS teleassist::delay)
+  teleassist_add_test(delay_noalloc_test SOURCES no_alloc_test.cpp LIBS teleassist::delay teleassist::malloc_counter)
 endif()

@@ -8,5 +8,5 @@ teleassist_add_test(hsmm_test
 # malloc in this executable by a counting forwarder to glibc, which a sanitizer's allocator would
 # conflict with.
 if(NOT TELEASSIST_SANITIZE)
-  teleassist_add_test(hsmm_noalloc_test SOURCES no_alloc_test.cpp LIBS teleassist::hsmm)
+  teleassist_add_test(hsmm_noalloc_test SOURCES no_alloc_test.cpp LIBS teleassist::hsmm teleassist::malloc_counter)
 endif()

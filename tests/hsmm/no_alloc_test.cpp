@@ -1,92 +1,25 @@
 // The online pieces of the TP-HSMM run without touching the heap: adaptation when frames change,
 // emissions and the filter tick at control rate, GMR per tick (with and without the Jacobian, and
-// the cache refresh after a re-adaptation), the planner per re-plan. This executable replaces
-// malloc & co. by forwarders to glibc's implementations that count calls while a flag is set
-// (as tests/control/no_alloc_test.cpp), so Eigen's allocations and operator new are all caught.
+// the cache refresh after a re-adaptation), the planner per re-plan. Allocations are counted
+// by tests/testing/malloc_counter.hpp.
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cerrno>
 #include <cstddef>
 #include <random>
 #include <vector>
 
+#include "malloc_counter.hpp"
 #include "random_model.hpp"
 #include "teleassist/hsmm/adapt.hpp"
 #include "teleassist/hsmm/forward.hpp"
 #include "teleassist/hsmm/gmr.hpp"
 #include "teleassist/hsmm/plan.hpp"
 
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* ptr, std::size_t size);
-void* __libc_memalign(std::size_t alignment, std::size_t size);
-}
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-void Count() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-}
-}  // namespace
-
-extern "C" {
-void* malloc(std::size_t size) noexcept {
-  Count();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  Count();
-  return __libc_calloc(count, size);
-}
-void* realloc(void* ptr, std::size_t size) noexcept {
-  Count();
-  return __libc_realloc(ptr, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
-  Count();
-  return __libc_memalign(alignment, size);
-}
-void* memalign(std::size_t alignment, std::size_t size) noexcept {
-  Count();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
-  Count();
-  *out = __libc_memalign(alignment, size);
-  return *out != nullptr ? 0 : ENOMEM;
-}
-}
-
 namespace teleassist::hsmm {
 namespace {
 
-// Counts heap allocations made by f().
-template <typename F>
-long CountAllocations(F&& f) {
-  g_allocations = 0;
-  g_counting = true;
-  f();
-  g_counting = false;
-  return g_allocations.load();
-}
-
-TEST(NoAllocTest, TheCounterSeesEigenAndNew) {
-  // the test would pass vacuously if the counter missed allocations
-  EXPECT_GE(CountAllocations([] {
-              Eigen::MatrixXd X(50, 50);
-              X.setZero();
-            }),
-            1);
-  EXPECT_GE(CountAllocations([] {
-              int* volatile p = new int(3);
-              delete p;
-            }),
-            1);
-}
+using ::teleassist::testing::CountAllocations;
 
 TEST(NoAllocTest, OnlinePieces) {
   for (const int din : {7, 1}) {

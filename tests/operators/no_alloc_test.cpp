@@ -1,60 +1,15 @@
 // Every operator Step() runs without touching the heap, through whole trials in the test loop
-// (strokes, corrections, failed grasps, turns, mode switches, tremor and scatter). This executable
-// replaces malloc & co. by forwarders to glibc's implementations that count calls while a flag is
-// set (as tests/control/no_alloc_test.cpp), and counts only inside Step().
+// (strokes, corrections, failed grasps, turns, mode switches, tremor and scatter). Allocations are
+// counted by tests/testing/malloc_counter.hpp, only inside Step().
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cerrno>
 #include <cstddef>
 
+#include "malloc_counter.hpp"
 #include "remote_loop.hpp"
 #include "teleassist/operators/recorded_operator.hpp"
 #include "teleassist/operators/scripted_operator.hpp"
-
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* ptr, std::size_t size);
-void* __libc_memalign(std::size_t alignment, std::size_t size);
-}
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-void Count() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-}
-}  // namespace
-
-extern "C" {
-void* malloc(std::size_t size) noexcept {
-  Count();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  Count();
-  return __libc_calloc(count, size);
-}
-void* realloc(void* ptr, std::size_t size) noexcept {
-  Count();
-  return __libc_realloc(ptr, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
-  Count();
-  return __libc_memalign(alignment, size);
-}
-void* memalign(std::size_t alignment, std::size_t size) noexcept {
-  Count();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
-  Count();
-  *out = __libc_memalign(alignment, size);
-  return *out != nullptr ? 0 : ENOMEM;
-}
-}
 
 namespace teleassist::operators {
 namespace {
@@ -64,9 +19,9 @@ class CountingOperator final : public Operator {
  public:
   explicit CountingOperator(Operator* inner) : inner_(inner) {}
   core::Status Step(const OperatorInput& input, OperatorOutput* output) override {
-    g_counting = true;
+    ::teleassist::testing::SetAllocationCounting(true);
     const core::Status s = inner_->Step(input, output);
-    g_counting = false;
+    ::teleassist::testing::SetAllocationCounting(false);
     ++steps_;
     return s;
   }
@@ -78,15 +33,6 @@ class CountingOperator final : public Operator {
   Operator* inner_;
   long steps_ = 0;
 };
-
-TEST(OperatorsNoAllocTest, TheCounterSeesNew) {
-  g_allocations = 0;
-  g_counting = true;
-  int* volatile p = new int(3);
-  g_counting = false;
-  delete p;
-  EXPECT_GE(g_allocations.load(), 1);
-}
 
 TEST(OperatorsNoAllocTest, ScriptedStepThroughWholeTrials) {
   for (const teleop::TaskKind task : {teleop::TaskKind::kTarget, teleop::TaskKind::kValve}) {
@@ -108,9 +54,10 @@ TEST(OperatorsNoAllocTest, ScriptedStepThroughWholeTrials) {
     testloop::LoopOptions loop;
     loop.task = task;
     loop.delay_s = 0.3;
-    g_allocations = 0;
+    ::teleassist::testing::ResetAllocationCount();
     const testloop::LoopResult r = testloop::RunLoop(&counting, loop);
-    EXPECT_EQ(g_allocations.load(), 0) << "over " << counting.steps() << " steps";
+    EXPECT_EQ(::teleassist::testing::CountedAllocations(), 0)
+        << "over " << counting.steps() << " steps";
     EXPECT_TRUE(r.success);
     EXPECT_GT(op.failed_attempts(), 0);
   }
@@ -136,9 +83,10 @@ TEST(OperatorsNoAllocTest, RecordedStep) {
   CountingOperator counting(&op);
   testloop::LoopOptions loop;
   loop.time_limit_s = 6.0;
-  g_allocations = 0;
+  ::teleassist::testing::ResetAllocationCount();
   const testloop::LoopResult r = testloop::RunLoop(&counting, loop);
-  EXPECT_EQ(g_allocations.load(), 0) << "over " << counting.steps() << " steps";
+  EXPECT_EQ(::teleassist::testing::CountedAllocations(), 0)
+      << "over " << counting.steps() << " steps";
   EXPECT_TRUE(r.done);
 }
 

@@ -53,8 +53,9 @@ std::vector<core::Pose> TaskFrames(TaskKind kind, const TaskObjects& objects, do
 /// Success criteria (configured per trial).
 struct SuccessCriteria {
   double position_tolerance_m = 0.01;  ///< target: tool tip within this of the target site
-  double axis_tolerance_rad = 0.2617993877991494;    ///< target: angle between tool z and target z (15°)
-  double open_angle_rad = 0.0;         ///< valve: success once θ <= this (+ tolerance)
+  double axis_tolerance_rad =
+      0.2617993877991494;       ///< target: angle between tool z and target z (15°)
+  double open_angle_rad = 0.0;  ///< valve: success once θ <= this (+ tolerance)
   double angle_tolerance_rad = 0.08726646259971647;  ///< valve: 5°
 };
 
