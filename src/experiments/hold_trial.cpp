@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "start_pose.hpp"
 #include "teleassist/control/saturation.hpp"
 #include "teleassist/core/atomic_file.hpp"
 #include "teleassist/core/csv.hpp"
@@ -30,17 +31,8 @@ Eigen::VectorXd FromArray(const double (&values)[7]) {
 }
 
 void CheckStartPose(const std::string& name, const Eigen::VectorXd& q0, const sim::Arm& arm) {
-  if (q0.size() != arm.dof()) {
-    throw core::UsageError(
-        fmt::format("{}: {} joint positions given, the arm has {}", name, q0.size(), arm.dof()));
-  }
-  for (int i = 0; i < arm.dof(); ++i) {
-    if (q0(i) < arm.limits().q_min(i) || q0(i) > arm.limits().q_max(i)) {
-      throw core::UsageError(fmt::format("{}: joint {} = {} rad is outside its limits [{}, {}]",
-                                         name, i + 1, q0(i), arm.limits().q_min(i),
-                                         arm.limits().q_max(i)));
-    }
-  }
+  const std::string problem = internal::StartPoseProblem(q0, arm);
+  if (!problem.empty()) throw core::UsageError(name + ": " + problem);
 }
 
 // gravity compensation: the arm's share of qfrc_bias, clamped to the torque limits;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 
+#include "start_pose.hpp"
 #include "teleassist/control/pose_regulator.hpp"
 #include "teleassist/core/atomic_file.hpp"
 #include "teleassist/core/csv.hpp"
@@ -90,14 +91,11 @@ double TorqueFraction(const Eigen::VectorXd& tau, const core::ArmLimits& limits)
   return (tau.array().abs() / limits.tau_max.array()).maxCoeff();
 }
 
-void CheckStartPose(const std::string& name, const Eigen::VectorXd& q0, const sim::Arm& arm) {
-  for (int i = 0; i < arm.dof(); ++i) {
-    if (q0(i) < arm.limits().q_min(i) || q0(i) > arm.limits().q_max(i)) {
-      throw core::UsageError(fmt::format("{}: joint {} = {} rad is outside its limits [{}, {}]",
-                                         name, i + 1, q0(i), arm.limits().q_min(i),
-                                         arm.limits().q_max(i)));
-    }
-  }
+// a start pose outside the arm's limits is a config error (the limits come from the model)
+void CheckStartPose(const TrialOptions& o, const char* key, const Eigen::VectorXd& q0,
+                    const sim::Arm& arm) {
+  const std::string problem = internal::StartPoseProblem(q0, arm);
+  if (!problem.empty()) throw core::ConfigError(o.config_file, key, problem);
 }
 
 // Everything one trial holds: model, data, stages, their inputs and outputs (preallocated).
@@ -116,8 +114,8 @@ class Runner {
         tool_site_(sim::ObjectId(m_, mjOBJ_SITE, "remote_tool_tip")),
         ids_(m_),
         clutch_(options.clutch) {
-    CheckStartPose("control.master_q0", o_.master_q0, master_);
-    CheckStartPose("control.remote_q0", o_.remote_q0, remote_);
+    CheckStartPose(o_, "control.master_q0", o_.master_q0, master_);
+    CheckStartPose(o_, "control.remote_q0", o_.remote_q0, remote_);
     master_.SetPositions(m_, d_, o_.master_q0);
     remote_.SetPositions(m_, d_, o_.remote_q0);
     sim::Forward(m_, d_);

@@ -204,6 +204,7 @@ TrialOptions ParseTrialConfig(const core::ConfigNode& root,
   const std::filesystem::path base =
       folder.empty() ? std::filesystem::current_path() : std::filesystem::absolute(folder);
   TrialOptions o = TrialOptions::Defaults(source_dir);
+  o.config_file = root.file();
   o.name = root.GetString("name", o.name);
   if (root.Has("seed")) {
     const int seed = root.GetInt("seed");

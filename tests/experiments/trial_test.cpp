@@ -256,6 +256,19 @@ TEST(TrialTest, RealRecordingReplaysThroughTheMasterArm) {
   EXPECT_EQ(r.mujoco_warnings, 0);
 }
 
+TEST(TrialTest, StartPoseOutsideTheJointLimitsIsAConfigError) {
+  TrialOptions o =
+      Config(std::string(kTarget) + "control: {remote_q0: [0.4, -0.6, 0.1, 1.4, 0.7, 1.2, 3.5]}\n");
+  try {
+    RunTrial(o, testing::MakeTempDir("trial_limits"));
+    FAIL() << "expected a ConfigError";
+  } catch (const core::ConfigError& e) {
+    EXPECT_EQ(
+        std::string(e.what()),
+        "trial.yaml:control.remote_q0: joint 7 = 3.5 rad is outside its limits [-3.059, 3.059]");
+  }
+}
+
 TEST(TrialTest, DivergedSimulationEndsWithExit70AndIncompleteOutputs) {
   // a stage whose 0.2 s explicit step cannot integrate the arms
   const std::filesystem::path dir = testing::MakeTempDir("trial_diverge");

@@ -47,8 +47,9 @@ enum class OperatorKind { kScripted, kRecorded };
 /// Everything a trial is run from; ParseTrialConfig() fills it from YAML, the defaults are those of
 /// `teleassist trial --print-defaults`.
 struct TrialOptions {
-  std::string name = "trial";     ///< label in logs and the manifest
-  robot::ComposeOptions compose;  ///< stage, arm, tool; compose.workcell is the ACTUAL scene
+  std::string name = "trial";         ///< label in logs and the manifest
+  std::string config_file = "trial";  ///< the config it was read from (for messages)
+  robot::ComposeOptions compose;      ///< stage, arm, tool; compose.workcell is the ACTUAL scene
   teleop::TaskKind task = teleop::TaskKind::kValve;
   double valve_angle_rad = 1.5707963267948966;  ///< actual initial valve angle
   teleop::SuccessCriteria success;              ///< includes the open angle
