@@ -30,12 +30,14 @@ Progress::Progress(std::string label, long total, bool quiet, std::chrono::milli
       last_(start_) {}
 
 void Progress::Update(long done) {
+  done_ = done;
   if (quiet_) return;
   const std::chrono::steady_clock::time_point now = std::chrono::steady_clock::now();
   if (now - last_ < interval_) return;
   last_ = now;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
-  const double fraction = total_ > 0 ? static_cast<double>(done) / static_cast<double>(total_) : 0.0;
+  const double fraction =
+      total_ > 0 ? static_cast<double>(done) / static_cast<double>(total_) : 0.0;
   const double eta = fraction > 0.0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
   std::fprintf(stderr, "%s: %ld/%ld (%.0f%%), %.1f s elapsed, ~%.1f s left\n", label_.c_str(), done,
                total_, 100.0 * fraction, elapsed, eta);
@@ -46,7 +48,7 @@ void Progress::Finish() {
   finished_ = true;
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  std::fprintf(stderr, "%s: %ld/%ld done in %.2f s\n", label_.c_str(), total_, total_, elapsed);
+  std::fprintf(stderr, "%s: %ld/%ld done in %.2f s\n", label_.c_str(), done_, total_, elapsed);
 }
 
 }  // namespace teleassist::core

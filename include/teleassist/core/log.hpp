@@ -12,7 +12,8 @@ namespace teleassist::core {
 void InitLogging(const std::string& level);
 
 /// Prints `label: done/total (percent), elapsed, eta` to stderr at most every `interval`,
-/// and a final line on Finish(). Silent when stderr is not wanted (quiet = true).
+/// and a final line on Finish() with the last `done` given (work may end early, e.g. a trial at
+/// success). Silent when stderr is not wanted (quiet = true).
 class Progress {
  public:
   Progress(std::string label, long total, bool quiet = false,
@@ -23,6 +24,7 @@ class Progress {
  private:
   std::string label_;
   long total_;
+  long done_ = 0;
   bool quiet_;
   std::chrono::milliseconds interval_;
   std::chrono::steady_clock::time_point start_, last_;
