@@ -159,8 +159,9 @@ DemosResult RecordDemonstrations(const std::filesystem::path& config,
                                  const std::filesystem::path& out_dir, bool quiet);
 
 /// Runs the trial and writes its folder `out_dir` (created if missing).
-/// @throws the composer's errors (bad inputs: 65/66), operator file errors (65/66), IoError (74);
-///         sim::DivergenceError (70) after writing what the trial has, marked incomplete.
+/// @throws the composer's errors (bad inputs: 65/66), operator file errors (65/66), a start pose
+///         outside the joint limits (core::ConfigError, 65), IoError (74); core::InternalError (70)
+///         naming the divergence after writing what the trial has, marked incomplete.
 TrialResult RunTrial(const TrialOptions& options, const std::filesystem::path& out_dir);
 
 }  // namespace teleassist::experiments
