@@ -273,23 +273,9 @@ core::Pose ScriptedOperator::Goal(double t) const {
   switch (phase_) {
     case kApproach:
     case kReach: {
-      // hand z along the axis frame's z; about it, of the two grips of the knob (the handle
-      // frame's rotation, or that turned by π) the one whose orientation halfway through the turn
-      // is nearer the hand's now: what a person does before a long turn, so that the wrist has
-      // range left for it
+      // hand z along the axis frame's z; about it, the grip BeginPhase chose (ChooseGrip)
       const core::Quat4 grip = AlignZ(objects_.X_handle.q, z);
-      const core::Quat4 flipped = core::QuatMultiply(grip, core::Quat4(0, 0, 0, 1));
-      const double half_turn = 0.5 * (options_.open_angle_rad - objects_.valve_angle);
-      const auto mid_turn_similarity = [&](const core::Quat4& q) {
-        core::Pose X;
-        X.q = q;
-        const core::Quat4 mid = teleop::RotateAboutValveAxis(objects_.X_valve, X, half_turn).q;
-        return std::abs(mid.dot(now.q));  // |cos| of half the angle between them
-      };
-      // chosen on the way to the approach pose, kept for the reach
-      if (phase_ == kApproach)
-        flip_grip_ = mid_turn_similarity(flipped) > mid_turn_similarity(grip);
-      goal.q = flip_grip_ ? flipped : grip;
+      goal.q = flip_grip_ ? core::QuatMultiply(grip, core::Quat4(0, 0, 0, 1)) : grip;
       goal.p = objects_.X_handle.p - (phase_ == kApproach ? d : 0.0) * z;
       break;
     }
@@ -324,6 +310,23 @@ void ScriptedOperator::StartStroke(const core::Pose& goal, double t) {
   stage_ = Stage::kMove;
 }
 
+// Of the two grips of the knob (the handle frame's rotation about the valve axis, or that turned
+// by π), the one whose orientation halfway through the turn is nearer the hand's now: what a person
+// does before a long turn, so that the wrist has range left for it. Chosen at the approach, kept
+// for the reach.
+bool ScriptedOperator::ChooseFlippedGrip(const core::Quat4& q_now) const {
+  const core::Quat4 grip = AlignZ(objects_.X_handle.q, AxisZ(objects_.X_valve.q));
+  const core::Quat4 flipped = core::QuatMultiply(grip, core::Quat4(0, 0, 0, 1));
+  const double half_turn = 0.5 * (options_.open_angle_rad - objects_.valve_angle);
+  const auto mid_turn_similarity = [&](const core::Quat4& q) {
+    core::Pose X;
+    X.q = q;
+    const core::Quat4 mid = teleop::RotateAboutValveAxis(objects_.X_valve, X, half_turn).q;
+    return std::abs(mid.dot(q_now));  // |cos| of half the angle between them
+  };
+  return mid_turn_similarity(flipped) > mid_turn_similarity(grip);
+}
+
 void ScriptedOperator::BeginPhase(double t) {
   via_corrections_ = 0;
   const bool target = options_.task == teleop::TaskKind::kTarget;
@@ -332,6 +335,7 @@ void ScriptedOperator::BeginPhase(double t) {
     return;
   }
   if (target || phase_ == kApproach || phase_ == kReach || phase_ == kRetreat) {
+    if (!target && phase_ == kApproach) flip_grip_ = ChooseFlippedGrip(Plan(t).q);
     StartStroke(Goal(t), t);
     return;
   }

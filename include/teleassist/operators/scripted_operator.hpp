@@ -127,6 +127,7 @@ class ScriptedOperator final : public Operator {
   core::Pose Plan(double t) const;
   /// The via-point of the current phase in the perceived frames.
   core::Pose Goal(double t) const;
+  bool ChooseFlippedGrip(const core::Quat4& q_now) const;
   /// Stroke from the current command to `goal` (+ scatter), starting at t.
   void StartStroke(const core::Pose& goal, double t);
   void BeginPhase(double t);
@@ -143,7 +144,7 @@ class ScriptedOperator final : public Operator {
   std::normal_distribution<double> normal_{0.0, 1.0};
   int failed_attempts_ = 0;
   int corrections_ = 0;
-  mutable bool flip_grip_ = false;  // valve: the knob grip turned by π about the hand axis
+  bool flip_grip_ = false;  // valve: the knob grip turned by π about the hand axis
   // the state machine (fixed-size members only: no allocation in Step)
   bool reset_ = false;
   int phase_ = 0;
