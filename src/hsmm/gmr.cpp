@@ -1,5 +1,6 @@
 #include "teleassist/hsmm/gmr.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <array>
 #include <cmath>
 #include <stdexcept>
@@ -26,6 +27,11 @@ Gmr::Gmr(const AdaptedModel& adapted, const GmrOptions& options)
         "conditions on the input");
   }
   if (dout_ < 1) throw std::invalid_argument("Gmr(): the model has no output part");
+  if (!(options_.copy_floor_factor >= 0.0) || !std::isfinite(options_.copy_floor_factor) ||
+      !(options_.copy_regularization >= 0.0) || !std::isfinite(options_.copy_regularization)) {
+    throw std::invalid_argument(
+        "Gmr(): copy_floor_factor and copy_regularization must be finite and >= 0");
+  }
   const int n = K_ * P_;
   llt_in_.assign(n, Eigen::LLT<Eigen::MatrixXd>(din_));
   log_norm_.assign(n, 0.0);
@@ -50,6 +56,27 @@ Gmr::Gmr(const AdaptedModel& adapted, const GmrOptions& options)
   tmp_oo_.resize(dout_, dout_);
   tmp_oi_.resize(dout_, din_);
   llt_sum_ = Eigen::LLT<Eigen::MatrixXd>(dout_);
+  // copy frames (class comment): λ_max(Σ^{O|I}) of the local parameters against the floor
+  copy_.assign(n, 0);
+  cond_max_eig_.assign(n, 0.0);
+  const double floor = options_.copy_regularization > 0.0 ? options_.copy_regularization
+                                                          : model_->training.reg_absolute;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(dout_);
+  for (int j = 0; j < P_; ++j) {
+    for (int k = 0; k < K_; ++k) {
+      const Eigen::MatrixXd& S = model_->sigma[j][k];
+      const Eigen::LLT<Eigen::MatrixXd> llt(S.topLeftCorner(din_, din_));
+      if (llt.info() != Eigen::Success) continue;  // Refresh() reports it
+      const Eigen::MatrixXd gain_t = llt.solve(S.topRightCorner(din_, dout_));
+      Eigen::MatrixXd cond = S.bottomRightCorner(dout_, dout_);
+      cond.noalias() -= gain_t.transpose() * S.topRightCorner(din_, dout_);
+      gauss::Symmetrize(cond);
+      eig.compute(cond, Eigen::EigenvaluesOnly);
+      const int idx = j * K_ + k;
+      cond_max_eig_[idx] = eig.eigenvalues().maxCoeff();
+      copy_[idx] = floor > 0.0 && cond_max_eig_[idx] <= options_.copy_floor_factor * floor;
+    }
+  }
 }
 
 core::Status Gmr::Refresh() {
@@ -71,6 +98,13 @@ core::Status Gmr::Refresh() {
       }
       log_norm_[n] =
           gauss::SafeLog(model_->mixing(k) / mix_sum) + gauss::LogNormalizer(din_) - 0.5 * log_det;
+      if (options_.marginal_in_copy_frames && copy_[n]) {
+        // a copy frame's regression carries no evidence: the output marginal (A_k = 0)
+        gain_[n].setZero();
+        cond_cov_[n] = S.bottomRightCorner(dout_, dout_);
+        gauss::Symmetrize(cond_cov_[n]);
+        continue;
+      }
       // A_k = Σ^OI Σ^II⁻¹, i.e. A_kᵀ = Σ^II⁻¹ Σ^IO
       tmp_oi_.transpose() = S.topRightCorner(din_, dout_);
       gain_[n] = tmp_oi_;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <stdexcept>
 
 #include "random_model.hpp"
 #include "teleassist/gauss/gaussian.hpp"
@@ -55,6 +56,55 @@ TEST(GmrTest, OneStateEqualsConditioning) {
   const Eigen::MatrixXd gain =
       S.topLeftCorner(7, 7).llt().solve(S.topRightCorner(7, 7)).transpose();
   EXPECT_TRUE(testing::CompareMatrices(r.jacobian, gain, kTol));
+}
+
+// A copy (frame, state) uses the output marginal: with one state, the result is N(μ^O, Σ^OO) and
+// the Jacobian is zero; a model without a recorded regularisation has no copy frames, and a
+// learned affine copy (o = R x + c, regularised by λ) is detected at λ ≤ eig(Σ^{O|I}) ≤ 2λ.
+TEST(GmrTest, CopyFrameUsesTheOutputMarginal) {
+  std::mt19937 rng(52);
+  const TpHsmm m = test::RandomModel(1, 1, 7, rng);
+  AdaptedModel adapted(m);
+  GmrOptions options;
+  options.normalize_quaternion = false;
+  options.align_input_quaternion = false;
+  Gmr plain(adapted, options);
+  EXPECT_FALSE(plain.is_copy(0, 0));  // training.reg_absolute = 0: no floor known
+  options.copy_regularization = 1e3;  // every (frame, state) below 4 · 1e3
+  Gmr gmr(adapted, options);
+  ASSERT_TRUE(gmr.is_copy(0, 0));
+  GmrResult r = gmr.MakeResult();
+  const Eigen::VectorXd x = m.mu[0][0].head(7) + 0.05 * Eigen::VectorXd::Ones(7);
+  ASSERT_EQ(gmr.Step(x, &r), core::Status::kOk);
+  EXPECT_TRUE(testing::CompareMatrices(r.mean, m.mu[0][0].tail(7), kTol));
+  EXPECT_TRUE(testing::CompareMatrices(r.covariance, m.sigma[0][0].bottomRightCorner(7, 7), kTol));
+  EXPECT_TRUE(testing::CompareMatrices(r.jacobian, Eigen::MatrixXd::Zero(7, 7), 0.0));
+  options.marginal_in_copy_frames = false;  // detected, not used
+  Gmr off(adapted, options);
+  EXPECT_TRUE(off.is_copy(0, 0));
+  GmrResult ro = off.MakeResult(), rp = plain.MakeResult();
+  ASSERT_EQ(off.Step(x, &ro), core::Status::kOk);
+  ASSERT_EQ(plain.Step(x, &rp), core::Status::kOk);
+  EXPECT_TRUE(testing::CompareMatrices(ro.mean, rp.mean, 0.0));
+
+  // an exact affine copy regularised by λ: Σ = [[S + λI, S Mᵀ], [M S, M S Mᵀ + λI]]
+  const double lambda = 1e-4;
+  TpHsmm c = m;
+  const Eigen::MatrixXd S = m.sigma[0][0].topLeftCorner(7, 7);
+  const Eigen::MatrixXd M = Eigen::MatrixXd::Identity(7, 7);
+  c.sigma[0][0].topLeftCorner(7, 7) = S + lambda * Eigen::MatrixXd::Identity(7, 7);
+  c.sigma[0][0].topRightCorner(7, 7) = S * M.transpose();
+  c.sigma[0][0].bottomLeftCorner(7, 7) = M * S;
+  c.sigma[0][0].bottomRightCorner(7, 7) = M * S * M.transpose() + lambda * M * M.transpose();
+  c.training.reg_absolute = lambda;
+  AdaptedModel ca(c);
+  Gmr detect(ca);
+  EXPECT_TRUE(detect.is_copy(0, 0));
+  EXPECT_GE(detect.conditional_max_eigenvalue(0, 0), lambda * (1.0 - 1e-9));
+  EXPECT_LE(detect.conditional_max_eigenvalue(0, 0), 2.0 * lambda * (1.0 + 1e-9));
+  GmrOptions bad;
+  bad.copy_floor_factor = -1.0;
+  EXPECT_THROW(Gmr(adapted, bad), std::invalid_argument);
 }
 
 TEST(GmrTest, OneStateTwoFramesIsProductOfConditionals) {

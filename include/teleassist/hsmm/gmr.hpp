@@ -39,6 +39,20 @@ struct GmrOptions {
   bool align_input_quaternion = true;
   /// Compute the Jacobian (costs about as much as the prediction).
   bool compute_jacobian = true;
+  /// Copy frames (see Gmr): a (frame j, state k) whose regression only copies the input uses the
+  /// state's output marginal in that frame, N(μ_k^O, Σ_k^OO) (A_k = 0), instead of Eq. (8)–(9).
+  /// On by default: without it a frame that never moved across the demonstrations (the valve's
+  /// open pose) returns the operator's own pose at the regularisation floor and that expert
+  /// dominates the product, so shared control barely corrects (valve_test.cpp measures it).
+  bool marginal_in_copy_frames = true;
+  /// A (frame, state) is a copy when λ_max(Σ_k^{O|I}) ≤ copy_floor_factor · λ_reg, with λ_reg
+  /// copy_regularization when > 0, else the model's TrainingInfo::reg_absolute (a model without
+  /// a recorded regularisation, reg_absolute = 0, has no copy frames). Exact affine data
+  /// o = M x + c (M orthonormal, Eq. 1) regularised by λI gives λ ≤ eig(Σ^{O|I}) ≤ 2λ; 4 leaves
+  /// room for a residual spread below λ (e.g. frames rounded to 9 digits). With
+  /// LearnOptions::reg_relative > 0 the floor differs per dimension: pass it here.
+  double copy_floor_factor = 4.0;
+  double copy_regularization = 0.0;
 };
 
 /// Output of one GMR query; MakeResult() sizes it, Step() then writes without allocating.
@@ -57,9 +71,25 @@ struct GmrResult {
 /// input-block Cholesky, A_k and Eq. (9), refreshed whenever the AdaptedModel's generation changes,
 /// so a query after a re-adaptation never uses a stale cache. One per trial; many may share a
 /// TpHsmm. Holds a pointer to `adapted`: @pre it outlives this object (cannot bind a temporary).
+///
+/// Copy frames. The input part of ξ is the global pose and the output part the same pose seen
+/// from frame j (Eq. 1), so within one demonstration o^(j) = A_j⁻¹(x − b_j) exactly; the
+/// regression of frame j learns anything beyond that map only from how frame j varied across the
+/// demonstrations. A frame that never varied (or a state seen in one demonstration only) has
+/// Σ_k^{O|I} at the learner's regularisation floor and a conditional mean that is the input
+/// itself mapped into the frame: the expert says "the output is where the operator is" with the
+/// tightest variance of all frames and dominates the product, although it carries no evidence of
+/// input-output coupling beyond the copy. What such a frame does know is where the pose was,
+/// relative to it, while state k was active: the output marginal N(μ_k^O, Σ_k^OO), tight where
+/// the demonstrations agreed in that frame (the end of the valve's turn) and wide where they did
+/// not (the approach, whose end varies with the handle). With GmrOptions::marginal_in_copy_frames
+/// that marginal replaces the regression of a copy (frame, state); the responsibilities (Eq. 7)
+/// are unchanged. The test is on the model's local parameters, so it does not depend on the
+/// frames (Σ^{O|I} maps by an orthonormal Ã, its eigenvalues do not change) and is made once.
 class Gmr {
  public:
-  /// @throws std::invalid_argument when the model has no input (D_in = 0) or no output part.
+  /// @throws std::invalid_argument when the model has no input (D_in = 0) or no output part, or
+  ///         copy_floor_factor / copy_regularization is negative or not finite.
   explicit Gmr(const AdaptedModel& adapted, const GmrOptions& options = {});
   explicit Gmr(const AdaptedModel&& adapted, const GmrOptions& options = {}) = delete;
 
@@ -79,6 +109,12 @@ class Gmr {
   void set_compute_jacobian(bool on) { options_.compute_jacobian = on; }
   const GmrOptions& options() const { return options_; }
   const AdaptedModel& adapted() const { return *adapted_; }
+  /// Whether (frame j, state k) is a copy (see the class comment), whatever the option says.
+  bool is_copy(int j, int k) const { return copy_[static_cast<size_t>(j * K_ + k)] != 0; }
+  /// λ_max(Σ_k^{O|I}) of (frame j, state k) in the model's local parameters.
+  double conditional_max_eigenvalue(int j, int k) const {
+    return cond_max_eig_[static_cast<size_t>(j * K_ + k)];
+  }
 
  private:
   core::Status Refresh();
@@ -101,7 +137,9 @@ class Gmr {
   std::vector<double> log_norm_;  // log π_k − ½(D_in log 2π + log|Σ^II|)
   std::vector<Eigen::VectorXd> mu_in_, mu_out_;
   std::vector<Eigen::MatrixXd> gain_;      // A_k = Σ^OI Σ^II⁻¹ (D_out × D_in)
-  std::vector<Eigen::MatrixXd> cond_cov_;  // Eq. (9)
+  std::vector<Eigen::MatrixXd> cond_cov_;  // Eq. (9), or Σ^OO of a copy (frame, state)
+  std::vector<char> copy_;                 // per (frame, state): regression is a copy
+  std::vector<double> cond_max_eig_;
   std::vector<Eigen::VectorXd> m_, g_;  // per query: conditional mean, −Σ^II⁻¹ (x − μ^I)
   std::vector<Eigen::LLT<Eigen::MatrixXd>> llt_frame_;  // of Σ̃_t^{O j}
   Eigen::VectorXd x_, r_, logw_, gbar_, v_, tmp_out_, eta_, phase_;
