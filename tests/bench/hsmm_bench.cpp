@@ -14,6 +14,7 @@
 #include "teleassist/hsmm/gmr.hpp"
 #include "teleassist/hsmm/learn.hpp"
 #include "teleassist/hsmm/plan.hpp"
+#include "teleassist/hsmm/support.hpp"
 
 namespace {
 
@@ -106,6 +107,24 @@ void BM_GmrQuery(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_GmrQuery)->Arg(0)->Arg(1)->ArgName("jacobian");
+
+// the support check of one input (hsmm/support.hpp) next to the GMR query above (same model,
+// frames and input); range 1 also refreshes the factors after a re-adaptation each time
+void BM_SupportCheck(benchmark::State& state) {
+  const hsmm::TpHsmm& m = BenchModel();
+  hsmm::AdaptedModel adapted(m);
+  const std::vector<core::Pose> frames = BenchFrames();
+  adapted.Adapt(frames);
+  hsmm::SupportChecker support(adapted);
+  hsmm::SupportCheck check;
+  const Eigen::VectorXd x = adapted.frame_mean(0, 3).head(7);
+  for (auto _ : state) {
+    if (state.range(0) != 0) adapted.Adapt(frames);
+    support.Step(x, &check);
+    benchmark::DoNotOptimize(check.min_mahalanobis);
+  }
+}
+BENCHMARK(BM_SupportCheck)->Arg(0)->Arg(1)->ArgName("readapt");
 
 void BM_Adapt(benchmark::State& state) {
   const hsmm::TpHsmm& m = BenchModel();

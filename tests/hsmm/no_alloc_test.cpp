@@ -15,6 +15,7 @@
 #include "teleassist/hsmm/forward.hpp"
 #include "teleassist/hsmm/gmr.hpp"
 #include "teleassist/hsmm/plan.hpp"
+#include "teleassist/hsmm/support.hpp"
 
 namespace teleassist::hsmm {
 namespace {
@@ -29,6 +30,13 @@ TEST(NoAllocTest, OnlinePieces) {
     AdaptedModel adapted(m);
     OccupancyFilter filter(m);
     Gmr gmr(adapted);
+    GmrOptions copies;  // every (frame, state) a copy frame: the output-marginal path
+    copies.copy_regularization = 1e3;
+    Gmr gmr_copy(adapted, copies);
+    GmrResult g_copy = gmr_copy.MakeResult();
+    SupportChecker support(adapted);
+    SupportCheck check;
+    core::Status s_support = core::Status::kOk, s_copy = core::Status::kOk;
     Planner planner(adapted, 50);
     GmrResult g = gmr.MakeResult();
     PlanResult plan = planner.MakeResult();
@@ -56,6 +64,8 @@ TEST(NoAllocTest, OnlinePieces) {
         filter.Step(in, &out);
         gmr.set_compute_jacobian(tick % 2 == 0);
         s_gmr = gmr.Step(x, &g);
+        s_copy = gmr_copy.Step(x, &g_copy);
+        s_support = support.Step(x, &check);
         if (tick % 50 == 0) {
           s_plan = planner.Step(filter, &plan);
           s_plan2 = planner.Step(xi, &plan);
@@ -63,10 +73,13 @@ TEST(NoAllocTest, OnlinePieces) {
       }
       adapted.Adapt(std::vector<core::Pose>{});  // a failing re-plan setter: status, no heap
       gmr.Step(x, &g);
+      support.Step(x, &check);
     });
     EXPECT_EQ(n, 0) << "D_in = " << din;
     EXPECT_EQ(s_adapt, core::Status::kOk);
     EXPECT_EQ(s_gmr, core::Status::kOk);
+    EXPECT_EQ(s_copy, core::Status::kOk);
+    EXPECT_EQ(s_support, core::Status::kOk);
     EXPECT_EQ(s_plan, core::Status::kOk);
     EXPECT_EQ(s_plan2, core::Status::kOk);
   }
