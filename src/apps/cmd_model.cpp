@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "command.hpp"
@@ -25,6 +26,7 @@
 #include "teleassist/hsmm/gmr.hpp"
 #include "teleassist/hsmm/model_file.hpp"
 #include "teleassist/hsmm/plan.hpp"
+#include "teleassist/hsmm/support.hpp"
 
 namespace teleassist::apps {
 namespace {
@@ -188,6 +190,44 @@ std::string Short(double value) {
   return buffer;
 }
 
+/// Counts the inputs outside the model's support (hsmm/support.hpp) and warns once per run on
+/// stderr, naming the first such row: GMR and the planner extrapolate there. The exit code is
+/// not changed (the outputs are computed as asked).
+class SupportWarning {
+ public:
+  SupportWarning(const hsmm::AdaptedModel& adapted, std::string source)
+      : support_(adapted), source_(std::move(source)) {}
+  /// Checks input row `row` (1-based).
+  void Check(const Eigen::Ref<const Eigen::VectorXd>& input, long row) {
+    ++rows_;
+    hsmm::SupportCheck check;
+    if (support_.Step(input, &check) != core::Status::kOk || check.inside) return;
+    if (outside_++ == 0) {
+      first_row_ = row;
+      first_distance_ = check.min_mahalanobis;
+    }
+  }
+  void Report() const {
+    if (outside_ == 0) return;
+    std::string counts;
+    if (rows_ > 1) {
+      counts = " (" + std::to_string(outside_) + " of " + std::to_string(rows_) +
+               " input rows are outside)";
+    }
+    std::fprintf(stderr,
+                 "warning: %s: input row %ld is outside the model's support (Mahalanobis "
+                 "distance %s > bound %s)%s\n",
+                 source_.c_str(), first_row_, Short(first_distance_).c_str(),
+                 Short(support_.bound()).c_str(), counts.c_str());
+  }
+
+ private:
+  hsmm::SupportChecker support_;
+  std::string source_;
+  long rows_ = 0, outside_ = 0, first_row_ = 0;
+  double first_distance_ = 0.0;
+};
+
 // ------------------------------------------------------------------------------------------------
 // inspect
 
@@ -312,6 +352,7 @@ void RunCondition(const ConditionArgs& args) {
   options.compute_jacobian = false;
   hsmm::Gmr gmr(adapted, options);
   hsmm::GmrResult result = gmr.MakeResult();
+  SupportWarning support(adapted, args.input_csv.empty() ? "--input" : args.input_csv);
 
   std::vector<std::string> columns;
   if (time) columns.emplace_back("t");
@@ -332,6 +373,7 @@ void RunCondition(const ConditionArgs& args) {
                                   "GMR gives no result for input row " + std::to_string(r + 1) +
                                       " (" + std::string(core::StatusName(status)) + ")");
     }
+    support.Check(inputs.row(r).transpose(), r + 1);
     int c = 0;
     if (time) row(c++) = (*time)(r);
     row.segment(c, din) = inputs.row(r).transpose();
@@ -342,6 +384,7 @@ void RunCondition(const ConditionArgs& args) {
     core::WriteCsvRow(out.stream(), row);
   }
   out.Finish();
+  support.Report();
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -368,6 +411,11 @@ void RunPlan(const PlanArgs& args) {
     throw core::FileFormatError(args.model, "/dims",
                                 "input_dim " + std::to_string(m.input_dim) +
                                     " is neither 7 (pose), 1 (phase) nor 0: cannot plan");
+  }
+  if (m.input_dim > 0) {
+    SupportWarning support(adapted, "--start");
+    support.Check(xi.head(m.input_dim), 1);
+    support.Report();
   }
   hsmm::Planner planner(adapted, args.steps);
   hsmm::PlanResult plan = planner.MakeResult();

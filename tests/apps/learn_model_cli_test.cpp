@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -390,6 +391,70 @@ TEST_F(CliTest, BadDataExit65) {
       65,
       "error: " + (folder / "frames.csv").string() + ": no frames for demo 3 (" +
           (folder / "demo_3.csv").string() + ")\n");
+}
+
+}  // namespace
+}  // namespace teleassist
+
+namespace teleassist {
+namespace {
+
+// ------------------------------------------------------------------------------------------------
+// support warnings: an input far from every state's input marginal (hsmm/support.hpp) is answered
+// (GMR and the planner extrapolate), with one warning per run on stderr, exit code unchanged
+
+TEST_F(CliTest, ConditionWarnsOnceAboutInputsOutsideTheSupport) {
+  ASSERT_EQ(learn_->code, 0) << learn_->err;
+  std::vector<std::string> args = {"model",
+                                   "condition",
+                                   ModelPath().string(),
+                                   "--input",
+                                   "0.3 -0.4 0.4 1 0 0 0",
+                                   "--input",
+                                   "1e6 0 0 1 0 0 0",
+                                   "--input",
+                                   "0 40 0 1 0 0 0"};
+  for (const std::string& a : FrameOptions(1)) args.push_back(a);
+  const RunResult r = RunCli(args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(core::ParseCsv(r.out, "stdout").values.rows(), 3);
+  EXPECT_TRUE(Contains(r.err,
+                       "warning: --input: input row 2 is outside the model's support (Mahalanobis "
+                       "distance "))
+      << r.err;
+  EXPECT_TRUE(Contains(r.err, " > bound 4.93173) (2 of 3 input rows are outside)\n")) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;  // once per run
+}
+
+TEST_F(CliTest, ConditionOnTheDemonstrationsIsSilent) {
+  ASSERT_EQ(learn_->code, 0) << learn_->err;
+  const fs::path input = ReachDir() / "demo_2.csv";
+  std::vector<std::string> args = {"model", "condition", ModelPath().string(), "--input-csv",
+                                   input.string()};
+  for (const std::string& a : FrameOptions(2)) args.push_back(a);
+  const RunResult r = RunCli(args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+}
+
+TEST_F(CliTest, PlanWarnsAboutAStartOutsideTheSupport) {
+  ASSERT_EQ(learn_->code, 0) << learn_->err;
+  std::vector<std::string> args = {
+      "model", "plan", ModelPath().string(), "--start", "40 -0.35 0.4 1 0 0 0", "--steps", "3"};
+  for (const std::string& a : FrameOptions(2)) args.push_back(a);
+  const RunResult r = RunCli(args);
+  EXPECT_TRUE(Contains(r.err,
+                       "warning: --start: input row 1 is outside the model's support (Mahalanobis "
+                       "distance "))
+      << r.err;
+  EXPECT_TRUE(Contains(r.err, " > bound 4.93173)\n")) << r.err;
+  // the planner itself may find no state that explains it (exit 65) or plan from π: either way
+  // the exit code is the planner's, not the warning's
+  const RunResult inside =
+      RunCli({"model", "plan", ModelPath().string(), "--start", "0.3 -0.35 0.4 1 0 0 0", "--steps",
+              "3", "--frame", args[args.size() - 3], "--frame", args.back()});
+  EXPECT_EQ(inside.code, 0) << inside.err;
+  EXPECT_EQ(inside.err, "");
 }
 
 }  // namespace
