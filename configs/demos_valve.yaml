@@ -1,5 +1,6 @@
 # Valve demonstrations like the paper's: 8 initial valve angles (the first 6 for training, the last 2
-# for testing). Run: teleassist demos configs/demos_valve.yaml --out results/demos/valve
+# for testing); the scripted operator opens the valve from all 8 (tests/experiments/trial_test.cpp).
+# Run: teleassist demos configs/demos_valve.yaml --out results/demos/valve
 sample_period_s: 0.1
 trial:
   seed: 1

@@ -240,6 +240,7 @@ void ScriptedOperator::Reset(const ScriptedOptions& options, const core::Pose& X
   }
   scheduler_.Reset(options.schedule, after);
   flip_grip_ = false;
+  q_rest_ = start.q;
   reset_ = true;
 }
 
@@ -273,9 +274,14 @@ core::Pose ScriptedOperator::Goal(double t) const {
   switch (phase_) {
     case kApproach:
     case kReach: {
-      // hand z along the axis frame's z; about it, the grip BeginPhase chose (ChooseGrip)
-      const core::Quat4 grip = AlignZ(objects_.X_handle.q, z);
-      goal.q = flip_grip_ ? core::QuatMultiply(grip, core::Quat4(0, 0, 0, 1)) : grip;
+      // reach: the grip BeginPhase chose (ChooseFlippedGrip); approach: that grip as it will be
+      // halfway through the turn, so that the reach rolls the hand about the axis into the grip
+      // (wind-up, against the turn) and the turn brings it back through the approach orientation
+      core::Pose grip;
+      grip.q = Grip(flip_grip_);
+      goal.q = phase_ == kApproach
+                   ? teleop::RotateAboutValveAxis(objects_.X_valve, grip, 0.5 * TurnAngle()).q
+                   : grip.q;
       goal.p = objects_.X_handle.p - (phase_ == kApproach ? d : 0.0) * z;
       break;
     }
@@ -310,21 +316,39 @@ void ScriptedOperator::StartStroke(const core::Pose& goal, double t) {
   stage_ = Stage::kMove;
 }
 
-// Of the two grips of the knob (the handle frame's rotation about the valve axis, or that turned
-// by π), the one whose orientation halfway through the turn is nearer the hand's now: what a person
-// does before a long turn, so that the wrist has range left for it. Chosen at the approach, kept
-// for the reach.
-bool ScriptedOperator::ChooseFlippedGrip(const core::Quat4& q_now) const {
+core::Quat4 ScriptedOperator::Grip(bool flipped) const {
+  // hand z along the valve axis frame's z; about it, the perceived handle frame's rotation
   const core::Quat4 grip = AlignZ(objects_.X_handle.q, AxisZ(objects_.X_valve.q));
-  const core::Quat4 flipped = core::QuatMultiply(grip, core::Quat4(0, 0, 0, 1));
-  const double half_turn = 0.5 * (options_.open_angle_rad - objects_.valve_angle);
-  const auto mid_turn_similarity = [&](const core::Quat4& q) {
+  return flipped ? core::QuatMultiply(grip, core::Quat4(0, 0, 0, 1)) : grip;
+}
+
+double ScriptedOperator::TurnAngle() const {
+  return options_.open_angle_rad - objects_.valve_angle;
+}
+
+// End-state comfort (Rosenbaum et al. 1990: people take an awkward grasp so that the movement
+// ends in a comfortable posture): of the two grips of the knob, the handle frame's rotation about
+// the valve axis or that turned by π, the one whose orientation at the end of the turn, at the
+// open angle, is nearer the hand's rest orientation (its orientation at the start, where the
+// trial's start posture has every wrist joint well inside its range). The end of the turn does not
+// depend on the initial angle, so every initial angle gets the same grip, and the turn ends with
+// the wrist near rest; from the paper's initial angles (22.5° to 180°) the remote wrist stays
+// within w0 ∈ [−2.3, 0.8], w2 ∈ [−1.5, 0.7] rad (limits ±3.059). The approach through the
+// mid-turn orientation (Goal) keeps each stroke's rotation well below π: a single stroke from
+// rest straight into the grip at 157.5° or 180° is a rotation of nearly π, whose direction flips
+// with small changes and which the arm took with the forearm roll w0 into its limit. The rule it
+// replaces (the grip nearest the hand at mid-turn) picked, from 135° to 180°, the other grip, which
+// starts the turn with remote w2 at +1.6 to +2.3 rad and winds it, with w0, into the limits.
+// Chosen once where the approach begins, kept for the reach.
+bool ScriptedOperator::ChooseFlippedGrip() const {
+  const double turn = TurnAngle();
+  const auto end_similarity = [&](bool flipped) {
     core::Pose X;
-    X.q = q;
-    const core::Quat4 mid = teleop::RotateAboutValveAxis(objects_.X_valve, X, half_turn).q;
-    return std::abs(mid.dot(q_now));  // |cos| of half the angle between them
+    X.q = Grip(flipped);
+    const core::Quat4 end = teleop::RotateAboutValveAxis(objects_.X_valve, X, turn).q;
+    return std::abs(end.dot(q_rest_));  // |cos| of half the angle between them
   };
-  return mid_turn_similarity(flipped) > mid_turn_similarity(grip);
+  return end_similarity(true) > end_similarity(false);
 }
 
 void ScriptedOperator::BeginPhase(double t) {
@@ -335,7 +359,7 @@ void ScriptedOperator::BeginPhase(double t) {
     return;
   }
   if (target || phase_ == kApproach || phase_ == kReach || phase_ == kRetreat) {
-    if (!target && phase_ == kApproach) flip_grip_ = ChooseFlippedGrip(Plan(t).q);
+    if (!target && phase_ == kApproach) flip_grip_ = ChooseFlippedGrip();
     StartStroke(Goal(t), t);
     return;
   }
@@ -349,7 +373,7 @@ void ScriptedOperator::BeginPhase(double t) {
     // along the handle's arc about the perceived axis (the hinge turns about −z of the axis frame)
     const core::Pose from = Plan(t);
     const Eigen::Vector3d axis = -AxisZ(objects_.X_valve.q);
-    const double angle = options_.open_angle_rad - objects_.valve_angle;
+    const double angle = TurnAngle();
     const double duration =
         std::exp(options_.imprecision.speed_variation * Normal()) *
         std::max(options_.min_move_s, std::abs(angle) / options_.turn_speed_rad_s);
@@ -418,7 +442,7 @@ void ScriptedOperator::Evaluate(double t, const teleop::DownlinkPacket& seen) {
     }
     ++via_corrections_;
     ++corrections_;
-    const double angle = options_.open_angle_rad - objects_.valve_angle;
+    const double angle = TurnAngle();
     const core::Pose from = Plan(t);
     const double duration =
         std::exp(options_.imprecision.speed_variation * Normal()) *

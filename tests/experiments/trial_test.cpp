@@ -323,6 +323,55 @@ TEST(DemosTest, ScriptedDemonstrationsLoadWithTheirFrames) {
   }
 }
 
+// The paper's eight initial valve angles (Sec. IV: six for training, two for testing), as in
+// configs/demos_valve.yaml: the scripted operator opens the valve from every one. The grip it takes
+// for the end-state comfort (ScriptedOperator::ChooseFlippedGrip) and the approach through the
+// mid-turn orientation keep the wrists away from their limits; the earlier grip choice drove the
+// remote w0 and w2 into them from 135°, 157.5° and 180° and the valve stalled at about 0.5 rad.
+TEST(DemosTest, ScriptedOperatorOpensTheValveFromThePapersEightAngles) {
+  const std::filesystem::path dir = testing::MakeTempDir("demos_valve");
+  const std::filesystem::path config = dir / "demos.yaml";
+  const double angles_deg[] = {180, 135, 90, 45, 157.5, 112.5, 67.5, 22.5};
+  std::string yaml =
+      "sample_period_s: 0.1\n"
+      "trial:\n  seed: 1\n  time_limit_s: 50\n  operator:\n    scripted:\n"
+      "      imprecision: {endpoint_scatter_m: 0.002, tremor_rms_m: 0.0005, "
+      "speed_variation: 0.1}\nconfigurations:\n";
+  for (const double a : angles_deg) {
+    yaml += "  - {kind: valve, valve_angle_deg: " + core::FormatNumber(a) + "}\n";
+  }
+  core::WriteFileAtomically(config, yaml);
+  DemosResult r;
+  ASSERT_NO_THROW(r = RecordDemonstrations(config, testing::SourceDir(), dir / "out", true));
+  ASSERT_EQ(r.demonstrations, 8);
+  ASSERT_EQ(r.completion_time_s.size(), 8u);
+  // the wrist roll joints' limits (models/baxter/baxter_arm.urdf: w0, w2 at ±3.059 rad)
+  constexpr double kWristLimit = 3.059;
+  // at least this much range left at every logged instant, on both arms (the mirrored master
+  // moves its wrist as much as the remote); the turn takes about 0.5 rad of w2 per rad of valve
+  constexpr double kWristMargin = 0.5;
+  for (int i = 0; i < 8; ++i) {
+    const std::string name = "demo_" + std::to_string(i + 1);
+    SCOPED_TRACE(name + ": " + core::FormatNumber(angles_deg[i]) + " deg");
+    EXPECT_GT(r.completion_time_s[i], 0.0);
+    EXPECT_LT(r.completion_time_s[i], 50.0);
+    const std::filesystem::path trial = dir / "out" / "trials" / name;
+    const nlohmann::json m = Metrics(trial);
+    EXPECT_TRUE(m["success"].get<bool>());
+    EXPECT_EQ(m["operator_failed_attempts"].get<int>(), 0);
+    EXPECT_EQ(m["saturated_steps"].get<int>(), 0);
+    EXPECT_LE(std::abs(m["final_valve_angle_rad"].get<double>()), 5 * kDeg);
+    const core::CsvTable traj = core::ReadCsv(trial / "trajectory.csv");
+    for (const char* joint : {"remote_w0_q", "remote_w2_q", "master_w0_q", "master_w2_q"}) {
+      EXPECT_LT(traj.Column(joint).cwiseAbs().maxCoeff(), kWristLimit - kWristMargin) << joint;
+    }
+  }
+  // every demonstration loads with the two valve frames (initial and open handle)
+  const std::vector<hsmm::Demonstration> demos = hsmm::LoadDemonstrationFolder(dir / "out");
+  ASSERT_EQ(demos.size(), 8u);
+  for (const hsmm::Demonstration& d : demos) EXPECT_EQ(d.frames.size(), 2u);
+}
+
 TEST(DemosTest, BadDemosConfigNamesItsPlace) {
   const std::filesystem::path dir = testing::MakeTempDir("demos_bad");
   core::WriteFileAtomically(dir / "demos.yaml", "configurations:\n  - {kind: valve, angle: 3}\n");

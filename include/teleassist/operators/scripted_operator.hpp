@@ -31,8 +31,13 @@
 /// wrong belief is corrected from the delayed view or the trial runs out of time.
 ///
 /// Grasp orientation (valve): the hand frame's z along the valve axis frame's z (pointing away from
-/// the robot into the wheel), the rotation about that axis as the perceived handle frame gives it;
-/// during the turn the hand rotates with the handle along the arc. Target task: the end-effector
+/// the robot into the wheel), the rotation about that axis as the perceived handle frame gives it
+/// or that turned by π (the knob's two grips), chosen for end-state comfort: the one whose
+/// orientation at the end of the turn is nearer the hand's rest orientation (X_start), the same
+/// grip for every initial angle. The approach takes the hand to the grip's mid-turn orientation,
+/// the reach rolls it about the axis into the grip (against the turn, at most half of it), and
+/// during the turn the hand rotates with the handle along the arc, back through the approach
+/// orientation to the end one. Target task: the end-effector
 /// frame is the screwdriver tip (z along the shaft); the command is the tip pose with z along the
 /// perceived target's z, the roll about it kept from the current command (the smallest rotation).
 ///
@@ -127,7 +132,14 @@ class ScriptedOperator final : public Operator {
   core::Pose Plan(double t) const;
   /// The via-point of the current phase in the perceived frames.
   core::Pose Goal(double t) const;
-  bool ChooseFlippedGrip(const core::Quat4& q_now) const;
+  /// Valve: the grasp orientation on the perceived handle (hand z along the axis), `flipped`: that
+  /// turned by π about the hand axis (the other grip of the knob).
+  core::Quat4 Grip(bool flipped) const;
+  /// Valve: the perceived turn still to make, open angle − perceived angle (rad).
+  double TurnAngle() const;
+  /// Valve: whether to take the flipped grip (end-state comfort: the grip nearer the rest
+  /// orientation at the end of the turn).
+  bool ChooseFlippedGrip() const;
   /// Stroke from the current command to `goal` (+ scatter), starting at t.
   void StartStroke(const core::Pose& goal, double t);
   void BeginPhase(double t);
@@ -145,6 +157,7 @@ class ScriptedOperator final : public Operator {
   int failed_attempts_ = 0;
   int corrections_ = 0;
   bool flip_grip_ = false;  // valve: the knob grip turned by π about the hand axis
+  core::Quat4 q_rest_ = core::Quat4(1, 0, 0, 0);  // the hand's rest orientation (X_start)
   // the state machine (fixed-size members only: no allocation in Step)
   bool reset_ = false;
   int phase_ = 0;
