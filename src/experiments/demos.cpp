@@ -18,9 +18,13 @@ void Idealise(TrialOptions* o) {
   o->scripted.perception = teleop::PerceptionError{};
   o->scripted.schedule.clear();
   o->operator_kind = OperatorKind::kScripted;
-  o->mode = teleop::Mode::kDirect;
+  o->assistance.mode = "dc";
+  o->assistance.schedule.clear();
   o->video.reset();
-  o->linger_s = std::max(o->linger_s, 3.0);  // release and retreat after the valve is open
+  // a demonstration of the task ends when the task is done, after a short hold: the release and
+  // retreat that follow are not the skill, and a model that learned them would pull a grasped hand
+  // away from the open valve (autonomous control follows the model's last state)
+  o->linger_s = 1.0;
 }
 
 }  // namespace

@@ -8,7 +8,7 @@
 #include <memory>
 
 #include "start_pose.hpp"
-#include "teleassist/control/pose_regulator.hpp"
+#include "teleassist/assist/remote_controller.hpp"
 #include "teleassist/core/atomic_file.hpp"
 #include "teleassist/core/csv.hpp"
 #include "teleassist/core/error.hpp"
@@ -140,6 +140,8 @@ class Runner {
   void ControlTick(double t);
   void OperatorSide(double t);
   void RemoteSide(double t);
+  void LogEngineEvents(double t);
+  assist::EngineSetup EngineSetupOf(double control_dt) const;
   void Grasp(double t);
   void SendDownlink(double t);
   void LogRow(double t);
@@ -164,7 +166,8 @@ class Runner {
   control::ImpedanceDrive drive_;
   delay::DelayLine<teleop::UplinkPacket> uplink_;
   delay::DelayLine<teleop::DownlinkPacket> downlink_;
-  control::PoseRegulator regulator_;
+  std::unique_ptr<assist::Engine> engine_;
+  assist::RemoteController controller_;
   control::OperationalSpaceTracker tracker_;
 
   // per-tick inputs and outputs
@@ -176,11 +179,11 @@ class Runner {
   delay::Received<teleop::DownlinkPacket> down_rx_;
   teleop::UplinkPacket up_tx_;
   int pending_mode_request_ = -1;
-  control::PoseRegulatorInput reg_in_;
-  control::PoseRegulatorOutput reg_out_;
+  assist::EngineOutput engine_out_;
+  assist::RemoteControllerOutput controller_out_;
   control::TrackerOutput tracker_out_;
+  Eigen::VectorXd previous_tau_;
   core::Pose X_ref_;
-  teleop::Vector6d V_ref_ = teleop::Vector6d::Zero();
 
   // task state
   int mode_ = 0;
@@ -203,18 +206,55 @@ class Runner {
   std::unique_ptr<internal::TrialLog> log_;
 };
 
+// what the engine needs from the scene: the task, the rates, and where the two task sites sit on
+// the remote hand relative to the tracked one
+assist::EngineSetup Runner::EngineSetupOf(double control_dt) const {
+  assist::EngineSetup s;
+  s.control_dt = control_dt;
+  s.task = o_.task;
+  s.open_angle_rad = o_.success.open_angle_rad;
+  s.angle_tolerance_rad = o_.success.angle_tolerance_rad;
+  s.direct_covariance = DirectCovariance(o_);
+  const core::Pose X_tracked = remote_state_.X_WE;
+  const auto relative = [&](const char* site) {
+    const core::Pose X = sim::SitePose(d_, sim::ObjectId(m_, mjOBJ_SITE, site));
+    core::Pose r;
+    r.p = core::QuatToRotation(X_tracked.q).transpose() * (X.p - X_tracked.p);
+    r.q = core::QuatMultiply(core::QuatConjugate(X_tracked.q), X.q);
+    return r;
+  };
+  s.tool_tip_offset =
+      o_.task == teleop::TaskKind::kTarget ? core::Pose{} : relative("remote_tool_tip");
+  s.grasp_offset = o_.task == teleop::TaskKind::kValve ? core::Pose{} : relative("remote_grasp");
+  return s;
+}
+
 void Runner::ResetStages() {
   operator_ = MakeOperator(o_, X_start_);
   drive_.Reset(master_.limits(), o_.master_drive, &drive_out_);
   uplink_.Reset(o_.uplink, o_.seed * 2 + 1);
   downlink_.Reset(o_.downlink, o_.seed * 2 + 2);
   const double control_dt = 1.0 / o_.control_rate_hz;
-  regulator_.Reset(control_dt, o_.lqr_r);
+  engine_ =
+      std::make_unique<assist::Engine>(o_.assistance, EngineSetupOf(control_dt), o_.config_file);
+  engine_out_ = engine_->MakeOutput();
+  assist::RemoteControllerOptions controller;
+  controller.control_dt = control_dt;
+  controller.lqr_r = o_.lqr_r;
+  controller.plan.r = o_.assistance.lqt_r;
+  controller.plan.horizon =
+      std::max(2, static_cast<int>(std::lround(o_.assistance.lqt_horizon_s / control_dt)));
+  controller.plan.replan_ticks =
+      std::min(o_.assistance.lqt_resolve_ticks, controller.plan.horizon - 1);
+  if (engine_->num_tasks() > 0 && engine_->task(0).model) {
+    controller.plan.model_dt = engine_->task(0).model->dt;
+  }
+  controller_.Reset(controller);
   tracker_.Reset(remote_.limits(), o_.remote_posture.size() == 7 ? o_.remote_posture : o_.remote_q0,
                  o_.remote_tracker, &tracker_out_);
-  reg_in_.Sigma = DirectCovariance(o_);
+  previous_tau_ = tracker_out_.tau;
   X_ref_ = X_start_;
-  mode_ = static_cast<int>(o_.mode);
+  mode_ = assist::FindPolicy(o_.assistance.mode);
   if (o_.demonstration_period_s > 0) {
     demo_.reserve(static_cast<std::size_t>(o_.time_limit_s / o_.demonstration_period_s) + 2);
   }
@@ -258,32 +298,75 @@ void Runner::OperatorSide(double t) {
   }
 }
 
-// newest operator packet → reference → LQR → operational-space torques
+// newest operator packet → assistance engine → reference → LQR / LQT → operational-space torques
 void Runner::RemoteSide(double t) {
   uplink_.Step(t, &up_rx_);
-  if (up_rx_.has_packet) {
-    const teleop::UplinkPacket& p = up_rx_.packet;
-    if (up_rx_.fresh && p.mode_request >= 0 && p.mode_request != mode_) {
-      log_->Event(t, "mode", p.mode_request,
-                  std::string(teleop::ModeName(static_cast<teleop::Mode>(p.mode_request))) +
-                      " requested (direct control only in this build)");
-      ++result_.mode_switches;
-    }
-    X_ref_ = p.X_cmd;
-    V_ref_ = p.V_cmd;
-    gripper_cmd_ = p.gripper_closed;
+  assist::EngineInput in;
+  in.time = t;
+  in.uplink = &up_rx_;
+  in.arm = &remote_state_;
+  in.objects = &objects_;
+  const core::Status status = engine_->Step(in, &engine_out_);
+  if (!core::IsUsable(status)) {
+    log_->Event(t, "engine_status", static_cast<double>(status),
+                std::string(core::StatusName(status)));
   }
-  reg_in_.mu << X_ref_.p, core::QuatSameHemisphere(X_ref_.q, remote_state_.X_WE.q);
-  reg_in_.X_WE = remote_state_.X_WE;
-  reg_in_.V_WE = remote_state_.V_WE;
+  LogEngineEvents(t);
+  mode_ = engine_out_.mode;
+  gripper_cmd_ = engine_out_.gripper_closed;
+  if (engine_out_.fallback) ++result_.fallback_ticks;
   control::TrackerInput tracker_in;
   tracker_in.arm = &remote_state_;
-  if (core::IsUsable(regulator_.Step(reg_in_, &reg_out_))) {
-    // the operator's twist as feed-forward: a_d = −K_p e − K_v (V − V_ref)
-    tracker_in.a_d = reg_out_.a_d;
-    tracker_in.a_d.noalias() += reg_out_.K.rightCols<6>() * V_ref_;
+  if (core::IsUsable(controller_.Step(engine_out_, remote_state_, &controller_out_))) {
+    tracker_in.a_d = controller_out_.a_d;
   }
+  X_ref_ = controller_out_.X_ref;
   tracker_.Step(tracker_in, &tracker_out_);
+  // the largest torque change between two control ticks (a switch must not jump)
+  for (int i = 0; i < remote_.dof(); ++i) {
+    const double step =
+        std::abs(tracker_out_.tau(i) - previous_tau_(i)) / remote_.limits().tau_max(i);
+    result_.max_torque_step_fraction = std::max(result_.max_torque_step_fraction, step);
+  }
+  previous_tau_ = tracker_out_.tau;
+}
+
+void Runner::LogEngineEvents(double t) {
+  using Kind = assist::EngineEvent::Kind;
+  for (int k = 0; k < engine_out_.num_events; ++k) {
+    const assist::EngineEvent& e = engine_out_.events[static_cast<std::size_t>(k)];
+    switch (e.kind) {
+      case Kind::kModeSwitch:
+        ++result_.mode_switches;
+        log_->Event(
+            t, "mode", e.value,
+            fmt::format("{} ({}; from {})", assist::Engine::ModeName(static_cast<int>(e.value)),
+                        e.requested ? "operator request" : "schedule",
+                        assist::Engine::ModeName(e.mode)));
+        break;
+      case Kind::kSupportLost:
+        log_->Event(t, "support_lost", e.value,
+                    "command outside the model's support (Mahalanobis distance): direct control");
+        break;
+      case Kind::kSupportRegained:
+        log_->Event(t, "support_regained", e.value, "Mahalanobis distance");
+        break;
+      case Kind::kTaskChange:
+        log_->Event(t, "task", e.value,
+                    std::string(teleop::TaskName(engine_->task(static_cast<int>(e.value)).kind)));
+        break;
+      case Kind::kGripper:
+        log_->Event(t, "assist_gripper", e.value,
+                    e.value > 0 ? "closed by the engine" : "opened by the engine");
+        break;
+      case Kind::kPolicyStatus:
+        log_->Event(
+            t, "policy_status", e.value,
+            std::string(core::StatusName(static_cast<core::Status>(static_cast<int>(e.value)))) +
+                ": direct control for the tick");
+        break;
+    }
+  }
 }
 
 // gripper closed near the handle → weld at the current relative pose; opened → release
@@ -381,6 +464,15 @@ void Runner::LogRow(double t) {
   row.remote_tau = tracker_out_.tau;
   row.valve_angle = objects_.valve_angle;
   row.contacts = d_->ncon;
+  row.task = engine_out_.task;
+  row.state = engine_out_.state;
+  row.fallback = engine_out_.fallback;
+  row.support_distance = engine_out_.support_distance;
+  row.vf_phase = std::isfinite(engine_out_.reference.phase) ? engine_out_.reference.phase : 0.0;
+  row.alpha = std::isfinite(engine_out_.reference.alpha) ? engine_out_.reference.alpha : 0.0;
+  row.ref_std_m = std::sqrt(engine_out_.reference.Sigma.topLeftCorner<3, 3>().trace() / 3.0);
+  row.occupancy = &engine_out_.occupancy;
+  row.task_probability = &engine_out_.task_probability;
   log_->Row(row);
   if (reference_ && t >= reference_start_s_ && t <= reference_->duration_s()) {
     const core::Pose X = reference_->PoseAt(reference_->recording().t.front() +
@@ -391,13 +483,14 @@ void Runner::LogRow(double t) {
 }
 
 TrialResult Runner::Run() {
-  log_ = std::make_unique<internal::TrialLog>(out_dir_);
+  int states = static_cast<int>(engine_out_.occupancy.size());
+  log_ = std::make_unique<internal::TrialLog>(out_dir_, states, engine_->num_tasks());
   const double dt = m_->opt.timestep;
   const long control_every = std::max(1L, std::lround(1.0 / (o_.control_rate_hz * dt)));
   const long log_every = std::max(1L, std::lround(o_.log_period_s / dt));
   const long max_steps = std::lround(o_.time_limit_s / dt);
   const long linger_steps = std::lround(o_.linger_s / dt);
-  log_->Event(0.0, "mode", mode_, std::string(teleop::ModeName(o_.mode)));
+  log_->Event(0.0, "mode", mode_, o_.assistance.mode);
 
   std::optional<render::Renderer> renderer;
   std::optional<render::VideoWriter> video;

@@ -226,17 +226,7 @@ TrialOptions ParseTrialConfig(const core::ConfigNode& root,
   if (root.Has("uplink")) o.uplink = delay::ParseChannelOptions(root.Child("uplink"));
   if (root.Has("downlink")) o.downlink = delay::ParseChannelOptions(root.Child("downlink"));
   if (root.Has("assistance")) {
-    const core::ConfigNode a = root.Child("assistance");
-    a.ExpectKeys({"mode"});
-    const std::string name = a.GetString("mode", "dc");
-    const std::optional<teleop::Mode> mode = teleop::ParseMode(name);
-    if (!mode)
-      a.Child("mode").Fail("unknown mode '" + name + "' (expected one of: dc, sc, ac, vfc)");
-    if (*mode != teleop::Mode::kDirect) {
-      a.Child("mode").Fail("mode '" + name +
-                           "' needs the assistance engine, which this build does not have yet");
-    }
-    o.mode = *mode;
+    assist::ParseAssistOptions(root.Child("assistance"), base, &o.assistance);
   }
   if (root.Has("control")) ParseControl(root.Child("control"), &o);
   CheckStartPose(root, "master_q0", o.master_q0);

@@ -4,73 +4,17 @@
 #include <sstream>
 
 #include "teleassist/core/csv.hpp"
+#include "teleassist/core/yaml_writer.hpp"
 #include "teleassist/experiments/trial.hpp"
 
 namespace teleassist::experiments {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
+using core::YamlWriter;
 
-// Writes block-style YAML: nested maps, numbers in shortest round-trip form, flow sequences of
-// numbers, double-quoted strings, and (for --print-defaults) a comment line above a key.
-class Writer {
- public:
-  explicit Writer(bool comments) : comments_(comments) {}
-  void Begin(const char* key, const char* comment = nullptr) {
-    Key(key, comment);
-    out_ << '\n';
-    ++depth_;
-  }
-  void End() { --depth_; }
-  void Number(const char* key, double v, const char* comment = nullptr) {
-    Key(key, comment);
-    out_ << ' ' << core::FormatNumber(v) << '\n';
-  }
-  void Int(const char* key, long v, const char* comment = nullptr) {
-    Key(key, comment);
-    out_ << ' ' << v << '\n';
-  }
-  void Bool(const char* key, bool v, const char* comment = nullptr) {
-    Key(key, comment);
-    out_ << ' ' << (v ? "true" : "false") << '\n';
-  }
-  void String(const char* key, const std::string& v, const char* comment = nullptr) {
-    Key(key, comment);
-    out_ << " \"";
-    for (const char c : v) {
-      if (c == '"' || c == '\\') out_ << '\\';
-      out_ << c;
-    }
-    out_ << "\"\n";
-  }
-  void Vector(const char* key, const Eigen::Ref<const Eigen::VectorXd>& v,
-              const char* comment = nullptr, double scale = 1.0) {
-    Key(key, comment);
-    out_ << " [";
-    for (Eigen::Index i = 0; i < v.size(); ++i) {
-      out_ << (i ? ", " : "") << core::FormatNumber(v(i) * scale);
-    }
-    out_ << "]\n";
-  }
-  /// A key whose value the caller writes as flow text (ending the line).
-  void Raw(const char* key, const std::string& flow, const char* comment = nullptr) {
-    Key(key, comment);
-    out_ << ' ' << flow << '\n';
-  }
-  std::string Text() const { return out_.str(); }
-
- private:
-  void Key(const char* key, const char* comment) {
-    const std::string indent(static_cast<std::size_t>(2 * depth_), ' ');
-    if (comments_ && comment != nullptr) out_ << indent << "# " << comment << '\n';
-    out_ << indent << key << ':';
-  }
-  std::ostringstream out_;
-  bool comments_;
-  int depth_ = 0;
-};
-
-void EmitChannel(Writer& w, const char* key, const delay::ChannelOptions& c, const char* comment) {
+void EmitChannel(YamlWriter& w, const char* key, const delay::ChannelOptions& c,
+                 const char* comment) {
   w.Begin(key, comment);
   w.Number("delay_s", c.delay_s, "fixed one-way latency (s)");
   w.Number("jitter_s", c.jitter_s, "extra latency, uniform in [0, jitter_s] (s)");
@@ -82,7 +26,7 @@ void EmitChannel(Writer& w, const char* key, const delay::ChannelOptions& c, con
   w.End();
 }
 
-void EmitSchedule(Writer& w, const std::vector<operators::ModeSwitch>& schedule) {
+void EmitSchedule(YamlWriter& w, const std::vector<operators::ModeSwitch>& schedule) {
   std::string flow = "[";
   for (const operators::ModeSwitch& s : schedule) {
     if (flow.size() > 1) flow += ", ";
@@ -95,7 +39,7 @@ void EmitSchedule(Writer& w, const std::vector<operators::ModeSwitch>& schedule)
         "mode switches: [{time_s: 2.0, mode: sc}, {after: approach, mode: ac}]");
 }
 
-void EmitScripted(Writer& w, const operators::ScriptedOptions& s) {
+void EmitScripted(YamlWriter& w, const operators::ScriptedOptions& s) {
   w.Begin("scripted", "a model of a person doing the task from what they perceive");
   w.Begin("perception", "what the operator believes wrongly about the remote scene");
   w.Number("valve_angle_deg", s.perception.valve_angle_rad / kDeg,
@@ -131,7 +75,7 @@ void EmitScripted(Writer& w, const operators::ScriptedOptions& s) {
   w.End();
 }
 
-void EmitRecorded(Writer& w, const operators::RecordedOptions& r) {
+void EmitRecorded(YamlWriter& w, const operators::RecordedOptions& r) {
   w.Begin("recorded",
           "replays a CSV of hand poses (demonstration format, optional gripper and mode)");
   w.String("file", r.file.string(), "the recording (relative to this file's folder)");
@@ -141,7 +85,7 @@ void EmitRecorded(Writer& w, const operators::RecordedOptions& r) {
   w.End();
 }
 
-void EmitPoseOption(Writer& w, const char* key, const std::optional<Eigen::Vector3d>& p,
+void EmitPoseOption(YamlWriter& w, const char* key, const std::optional<Eigen::Vector3d>& p,
                     const std::optional<Eigen::Vector4d>& q, const char* comment) {
   if (!p && !q) return;
   w.Begin(key, comment);
@@ -150,7 +94,7 @@ void EmitPoseOption(Writer& w, const char* key, const std::optional<Eigen::Vecto
   w.End();
 }
 
-void EmitTask(Writer& w, const TrialOptions& o) {
+void EmitTask(YamlWriter& w, const TrialOptions& o) {
   w.Begin("task", "the task and its ACTUAL configuration (the operator may perceive it wrongly)");
   w.String("kind", std::string(teleop::TaskName(o.task)), "valve or target");
   w.Number("valve_angle_deg", o.valve_angle_rad / kDeg, "initial valve angle (0 = open)");
@@ -172,7 +116,7 @@ void EmitTask(Writer& w, const TrialOptions& o) {
   w.End();
 }
 
-void EmitControl(Writer& w, const TrialOptions& o) {
+void EmitControl(YamlWriter& w, const TrialOptions& o) {
   w.Begin("control", "rates, tracker and drive");
   w.Number("rate_hz", o.control_rate_hz,
            "operator, master drive and remote controller rate (physics: 1 kHz)");
@@ -193,7 +137,7 @@ void EmitControl(Writer& w, const TrialOptions& o) {
 }
 
 std::string Emit(const TrialOptions& o, bool comments) {
-  Writer w(comments);
+  YamlWriter w(comments);
   w.String("name", o.name, "label of the trial");
   w.Int("seed", static_cast<long>(o.seed), "seed of every random choice (operator, delay lines)");
   w.Begin("scene", "composition of the workcell (paths relative to this file's folder)");
@@ -219,10 +163,7 @@ std::string Emit(const TrialOptions& o, bool comments) {
   w.End();
   EmitChannel(w, "uplink", o.uplink, "operator → remote delay line");
   EmitChannel(w, "downlink", o.downlink, "remote → operator delay line");
-  w.Begin("assistance");
-  w.String("mode", std::string(teleop::ModeName(o.mode)),
-           "dc (sc, ac, vfc come with the assistance engine)");
-  w.End();
+  assist::EmitAssistOptions(w, o.assistance);
   EmitControl(w, o);
   w.Number("time_limit_s", o.time_limit_s, "the trial ends here at the latest (s)");
   w.Number("linger_s", o.linger_s, "keep running this long after success (s)");

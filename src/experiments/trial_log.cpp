@@ -65,33 +65,42 @@ nlohmann::ordered_json ChannelJson(const delay::ChannelStats& s) {
 
 }  // namespace
 
-const std::vector<std::string>& TrajectoryColumns() {
-  static const std::vector<std::string> columns = [] {
-    std::vector<std::string> c = {"t", "mode", "phase", "gripper", "grasped", "success"};
-    AddPose(&c, "cmd_");
-    AddPose(&c, "sent_");
-    AddPose(&c, "recv_");
-    c.push_back("uplink_age");
-    c.push_back("downlink_age");
-    AddPose(&c, "ref_");
-    AddPose(&c, "ee_");
-    for (const char* arm : {"master_", "remote_"}) {
-      AddJoints(&c, arm, "_q");
-      AddJoints(&c, arm, "_qd");
-      AddJoints(&c, arm, "_tau");
-    }
-    c.push_back("valve_angle");
-    c.push_back("contacts");
-    return c;
-  }();
-  return columns;
+std::vector<std::string> TrajectoryColumns(int states, int tasks) {
+  std::vector<std::string> c = {"t", "mode", "phase", "gripper", "grasped", "success"};
+  AddPose(&c, "cmd_");
+  AddPose(&c, "sent_");
+  AddPose(&c, "recv_");
+  c.push_back("uplink_age");
+  c.push_back("downlink_age");
+  AddPose(&c, "ref_");
+  AddPose(&c, "ee_");
+  for (const char* arm : {"master_", "remote_"}) {
+    AddJoints(&c, arm, "_q");
+    AddJoints(&c, arm, "_qd");
+    AddJoints(&c, arm, "_tau");
+  }
+  c.push_back("valve_angle");
+  c.push_back("contacts");
+  for (const char* e :
+       {"task", "state", "fallback", "support_distance", "vf_phase", "alpha", "ref_std_m"}) {
+    c.push_back(e);
+  }
+  for (int i = 0; i < states; ++i) c.push_back("p_state_" + std::to_string(i));
+  if (tasks > 1) {
+    for (int m = 0; m < tasks; ++m) c.push_back("p_task_" + std::to_string(m));
+  }
+  return c;
 }
 
-TrialLog::TrialLog(const std::filesystem::path& out_dir)
-    : trajectory_(out_dir / "trajectory.csv"), events_(out_dir / "events.csv") {
-  core::WriteCsvHeader(trajectory_.stream(), TrajectoryColumns());
+TrialLog::TrialLog(const std::filesystem::path& out_dir, int states, int tasks)
+    : trajectory_(out_dir / "trajectory.csv"),
+      events_(out_dir / "events.csv"),
+      states_(states),
+      tasks_(tasks > 1 ? tasks : 0) {
+  const std::vector<std::string> columns = TrajectoryColumns(states, tasks);
+  core::WriteCsvHeader(trajectory_.stream(), columns);
   events_.stream() << "t,event,value,detail\n";
-  row_.resize(static_cast<Eigen::Index>(TrajectoryColumns().size()));
+  row_.resize(static_cast<Eigen::Index>(columns.size()));
 }
 
 void TrialLog::Row(const TrajectoryRow& r) {
@@ -115,6 +124,29 @@ void TrialLog::Row(const TrajectoryRow& r) {
   }
   row_(at++) = r.valve_angle;
   row_(at++) = r.contacts;
+  row_(at++) = r.task;
+  row_(at++) = r.state;
+  row_(at++) = r.fallback ? 1 : 0;
+  row_(at++) = r.support_distance;
+  row_(at++) = r.vf_phase;
+  row_(at++) = r.alpha;
+  row_(at++) = r.ref_std_m;
+  if (states_ > 0) {
+    if (r.occupancy != nullptr && r.occupancy->size() == states_) {
+      row_.segment(at, states_) = *r.occupancy;
+    } else {
+      row_.segment(at, states_).setZero();
+    }
+    at += states_;
+  }
+  if (tasks_ > 0) {
+    if (r.task_probability != nullptr && r.task_probability->size() == tasks_) {
+      row_.segment(at, tasks_) = *r.task_probability;
+    } else {
+      row_.segment(at, tasks_).setZero();
+    }
+    at += tasks_;
+  }
   core::WriteCsvRow(trajectory_.stream(), row_);
 }
 
@@ -132,7 +164,7 @@ std::string MetricsJson(const TrialOptions& options, const TrialResult& r) {
   nlohmann::ordered_json m;
   m["trial"] = options.name;
   m["task"] = std::string(teleop::TaskName(options.task));
-  m["mode"] = std::string(teleop::ModeName(options.mode));
+  m["mode"] = options.assistance.mode;
   m["complete"] = r.complete;
   if (!r.complete) m["divergence"] = r.divergence;
   m["success"] = r.success;
@@ -148,6 +180,8 @@ std::string MetricsJson(const TrialOptions& options, const TrialResult& r) {
   m["grasps"] = r.grasps;
   m["releases"] = r.releases;
   m["mode_switches"] = r.mode_switches;
+  m["fallback_ticks"] = r.fallback_ticks;
+  m["max_torque_step_fraction"] = r.max_torque_step_fraction;
   m["operator_corrections"] = r.operator_corrections;
   m["operator_failed_attempts"] = r.operator_failed_attempts;
   m["uplink"] = ChannelJson(r.uplink);

@@ -28,11 +28,19 @@ struct TrajectoryRow {
   Eigen::VectorXd master_q, master_qd, master_tau, remote_q, remote_qd, remote_tau;  // 7 each
   double valve_angle = 0.0;
   int contacts = 0;  ///< active contacts (MuJoCo ncon)
+  // the assistance engine
+  int task = 0, state = -1;  ///< current task, most likely state (−1 without a model)
+  bool fallback = false;     ///< out-of-support fallback this tick
+  double support_distance = 0.0, vf_phase = 0.0, alpha = 0.0;  ///< NaN-free: 0 when absent
+  double ref_std_m = 0.0;  ///< √(mean position variance) of the pose reference (LQR Q = Σ⁻¹)
+  const Eigen::VectorXd* occupancy = nullptr;         ///< P(state i), `states` entries
+  const Eigen::VectorXd* task_probability = nullptr;  ///< P(task m), `tasks` entries when > 1
 };
 
 class TrialLog {
  public:
-  explicit TrialLog(const std::filesystem::path& out_dir);
+  /// `states`: the columns p_state_<i> (the engine's largest model); `tasks`: p_task_<m> when > 1.
+  TrialLog(const std::filesystem::path& out_dir, int states, int tasks);
   void Row(const TrajectoryRow& row);
   /// An event: `t,event,value,detail` (value numeric, detail free text without commas).
   void Event(double t, const std::string& event, double value, const std::string& detail = "");
@@ -42,10 +50,11 @@ class TrialLog {
  private:
   core::AtomicFile trajectory_, events_;
   Eigen::VectorXd row_;
+  int states_ = 0, tasks_ = 0;
 };
 
 /// The column names of trajectory.csv, in order.
-const std::vector<std::string>& TrajectoryColumns();
+std::vector<std::string> TrajectoryColumns(int states, int tasks);
 
 /// metrics.json of a result.
 std::string MetricsJson(const TrialOptions& options, const TrialResult& result);

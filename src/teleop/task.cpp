@@ -40,10 +40,23 @@ TaskObjects Perceive(const TaskObjects& truth, const PerceptionError& error) {
 
 std::vector<core::Pose> TaskFrames(TaskKind kind, const TaskObjects& objects, double initial_angle,
                                    double open_angle) {
-  if (kind == TaskKind::kTarget) return {objects.X_target};
-  return {
-      RotateAboutValveAxis(objects.X_valve, objects.X_handle, initial_angle - objects.valve_angle),
-      RotateAboutValveAxis(objects.X_valve, objects.X_handle, open_angle - objects.valve_angle)};
+  std::vector<core::Pose> frames;
+  TaskFrames(kind, objects, initial_angle, open_angle, &frames);
+  return frames;
+}
+
+void TaskFrames(TaskKind kind, const TaskObjects& objects, double initial_angle, double open_angle,
+                std::vector<core::Pose>* frames) {
+  if (kind == TaskKind::kTarget) {
+    frames->resize(1);
+    (*frames)[0] = objects.X_target;
+    return;
+  }
+  frames->resize(2);
+  (*frames)[0] =
+      RotateAboutValveAxis(objects.X_valve, objects.X_handle, initial_angle - objects.valve_angle);
+  (*frames)[1] =
+      RotateAboutValveAxis(objects.X_valve, objects.X_handle, open_angle - objects.valve_angle);
 }
 
 bool TaskSucceeded(TaskKind kind, const core::Pose& X_tool, const TaskObjects& objects,

@@ -319,7 +319,7 @@ TEST(DemosTest, ScriptedDemonstrationsLoadWithTheirFrames) {
     // the tool tip ends on the target (success tolerance 1 cm)
     const Eigen::Vector3d end = d.pose.bottomRows<1>().leftCols<3>().transpose();
     EXPECT_LT((end - targets[i]).norm(), 0.01) << "demo " << i + 1;
-    EXPECT_NEAR(d.t(d.size() - 1), r.completion_time_s[i] + 3.0, 0.2);  // + the linger
+    EXPECT_NEAR(d.t(d.size() - 1), r.completion_time_s[i] + 1.0, 0.2);  // + the linger
   }
 }
 

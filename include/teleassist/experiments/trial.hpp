@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "teleassist/assist/engine.hpp"
 #include "teleassist/control/impedance_drive.hpp"
 #include "teleassist/control/operational_space_tracker.hpp"
 #include "teleassist/delay/delay_line.hpp"
@@ -62,7 +63,7 @@ struct TrialOptions {
   teleop::ClutchOptions clutch;
   delay::ChannelOptions uplink, downlink;
 
-  teleop::Mode mode = teleop::Mode::kDirect;  ///< mode at the start
+  assist::AssistOptions assistance = assist::AssistOptions::Defaults();  ///< the engine, its modes
 
   double control_rate_hz = 1000.0;  ///< operator, drive, remote controller (≤ physics rate)
   double tracking_std_m = 0.01;     ///< direct control: reference σ on position (LQR Q = Σ⁻¹)
@@ -130,6 +131,9 @@ struct TrialResult {
   long saturated_steps = 0;
   long mujoco_warnings = 0;
   int grasps = 0, releases = 0, mode_switches = 0;
+  long fallback_ticks = 0;  ///< control ticks in the out-of-support fallback
+  /// Largest change of a remote joint torque between two control ticks, relative to its limit.
+  double max_torque_step_fraction = 0.0;
   int operator_corrections = 0, operator_failed_attempts = 0;
   delay::ChannelStats uplink, downlink;
   int video_frames = 0;

@@ -49,6 +49,9 @@ TaskObjects Perceive(const TaskObjects& truth, const PerceptionError& error);
 /// `objects` gives the current valve state; θ0 is the angle at the start of the trial.
 std::vector<core::Pose> TaskFrames(TaskKind kind, const TaskObjects& objects, double initial_angle,
                                    double open_angle);
+/// Same into `frames` (resized to the frame count: no allocation once it has the capacity).
+void TaskFrames(TaskKind kind, const TaskObjects& objects, double initial_angle, double open_angle,
+                std::vector<core::Pose>* frames);
 
 /// Success criteria (configured per trial).
 struct SuccessCriteria {

@@ -1,0 +1,161 @@
+#pragma once
+/// @file
+/// The extension point of the assistance engine: one assistance mode is one Policy, a per-tick
+/// stage with the project's Step(input, &output) -> core::Status contract, its own options
+/// section in the trial config (`assistance.<name>:`) and one registration line
+/// (src/assist/policies/policies.def; docs/EXTENDING.md walks through adding one).
+///
+/// A policy sees what the remote side knows in a tick (PolicyInput): the operator's newest
+/// command and its age, the remote arm, the task objects it senses itself, and the task model the
+/// engine holds for the most likely task, already adapted to the sensed frames, with the online
+/// filter's belief over its states. It answers with a reference for the remote tracker
+/// (PolicyOutput): a pose Gaussian N(μ, Σ) tracked by the infinite-horizon LQR with Q = Σ⁻¹ (plus a
+/// twist feed-forward), or a stepwise plan tracked by the finite-horizon LQT; and, optionally, a
+/// gripper command of its own.
+///
+/// Contract: a policy is built once per trial (the factory may allocate and throw on bad options
+/// or an unusable model); Activate() and Step() never allocate and never throw. A policy may be
+/// stepped while it is not the active mode (during a blend out of it).
+#include <Eigen/Core>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include "teleassist/core/arm_state.hpp"
+#include "teleassist/core/quaternion.hpp"
+#include "teleassist/core/status.hpp"
+#include "teleassist/hsmm/adapt.hpp"
+#include "teleassist/hsmm/forward.hpp"
+#include "teleassist/hsmm/plan.hpp"
+#include "teleassist/hsmm/support.hpp"
+#include "teleassist/hsmm/tp_hsmm.hpp"
+#include "teleassist/teleop/packets.hpp"
+#include "teleassist/teleop/task.hpp"
+
+namespace teleassist::core {
+class ConfigNode;
+class YamlWriter;
+}  // namespace teleassist::core
+
+namespace teleassist::assist {
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+using Vector7d = Eigen::Matrix<double, 7, 1>;
+using Matrix7d = Eigen::Matrix<double, 7, 7>;
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
+/// One task the engine can assist, as a per-trial workspace of const models: the pose-input model
+/// (D_in = 7: shared control, autonomous control, recognition) and optionally the phase-input model
+/// (D_in = 1: virtual fixtures), both adapted to the frames the remote side senses, and the online
+/// occupancy filter that runs on the observation stream all along. Owned by the engine; policies
+/// read it.
+struct TaskModel {
+  teleop::TaskKind kind = teleop::TaskKind::kValve;
+  std::shared_ptr<const hsmm::TpHsmm> model;        ///< pose input (may be null: DC only)
+  std::shared_ptr<const hsmm::TpHsmm> phase_model;  ///< phase input (may be null)
+  std::unique_ptr<hsmm::AdaptedModel> adapted, adapted_phase;
+  std::unique_ptr<hsmm::OccupancyFilter> filter;
+  std::unique_ptr<hsmm::SupportChecker> support;  ///< the out-of-support test of the pose model
+  hsmm::FilterOutput belief;                      ///< the filter's output of the last tick
+  bool filter_started = false;
+  /// Pose of this model's end-effector site in the tracked site's frame (identity when the trial
+  /// tracks the site the model was learned on; the grasp point vs the tool tip otherwise).
+  core::Pose site_offset;
+  /// Recent log-likelihood of the observations (exponential forgetting; task recognition).
+  double recent_log_likelihood = 0.0;
+};
+
+/// The operator's command as the remote side has it: the newest uplink packet.
+struct OperatorCommand {
+  bool valid = false;  ///< false until the first packet arrives
+  core::Pose X;        ///< commanded pose of the tracked site (W)
+  Vector6d V = Vector6d::Zero();
+  bool gripper_closed = false;
+  double age_s = 0.0;  ///< how old the packet is (s)
+};
+
+/// What a policy sees in one tick.
+struct PolicyInput {
+  double time = 0.0;                    ///< s
+  double dt = 1e-3;                     ///< control period (s)
+  OperatorCommand command;              ///< as received (or predicted to the present, when enabled)
+  const core::ArmState* arm = nullptr;  ///< remote arm, measured
+  const teleop::TaskObjects* objects = nullptr;  ///< sensed by the remote side (no delay)
+  const TaskModel* task = nullptr;               ///< the model of the most likely task
+  int task_index = 0;                            ///< its index in the engine's list
+  double open_angle_rad = 0.0;                   ///< valve: the angle at which it is open
+  double angle_tolerance_rad = 0.0873;           ///< valve: open within this
+};
+
+enum class ReferenceKind {
+  kPose,  ///< N(mu, Sigma) + V_ff, tracked by the infinite-horizon LQR (Q = Σ⁻¹)
+  kPlan,  ///< stepwise plan (plan), tracked by the finite-horizon LQT
+};
+
+/// What a policy answers in one tick.
+struct PolicyOutput {
+  ReferenceKind kind = ReferenceKind::kPose;
+  Vector7d mu = (Vector7d() << 0, 0, 0, 1, 0, 0, 0).finished();  ///< reference pose [p; q]
+  Matrix7d Sigma = Matrix7d::Identity() * 1e-4;                  ///< its covariance (7×7)
+  Vector6d V_ff = Vector6d::Zero();  ///< reference twist [v; ω] (feed-forward)
+  /// kPlan: the plan (owned by the policy) and whether this tick made a new one (the tracker
+  /// then takes it, starting at plan_start_s).
+  const hsmm::PlanResult* plan = nullptr;
+  bool plan_new = false;
+  double plan_start_s = 0.0;
+  int gripper = -1;  ///< -1: the operator's command; 0: open; 1: close
+  double phase =
+      std::numeric_limits<double>::quiet_NaN();  ///< phase variable, when the policy has one
+  double alpha = std::numeric_limits<double>::quiet_NaN();  ///< arbitration weight, when it has one
+};
+
+/// One assistance mode.
+class Policy {
+ public:
+  virtual ~Policy() = default;
+  /// Called when the engine switches into this mode (and at the start when it is the first),
+  /// before the first Step() of the stint: e.g. autonomous control takes the filter's belief here.
+  virtual core::Status Activate(const PolicyInput& input) {
+    (void)input;
+    return core::Status::kOk;
+  }
+  /// One control tick. No allocation, no throw. On a status that is not usable the engine falls
+  /// back to direct control for the tick.
+  virtual core::Status Step(const PolicyInput& input, PolicyOutput* output) = 0;
+  /// True when, while this mode is active, the task filter should observe the remote arm rather
+  /// than the operator's command (autonomous control: the arm, not the operator, does the task).
+  virtual bool observes_arm() const { return false; }
+};
+
+/// Base of every policy's options (its `assistance.<name>:` section), so that the trial's resolved
+/// config can write them back.
+class PolicyOptions {
+ public:
+  virtual ~PolicyOptions() = default;
+  /// Every key of the section with its value (and a comment when the writer wants them).
+  virtual void Emit(core::YamlWriter& writer) const = 0;
+};
+
+/// What a policy factory gets besides its options.
+struct PolicyContext {
+  std::vector<TaskModel*>
+      tasks;  ///< every task model of the engine (a policy may keep per-task workspaces)
+  double control_dt = 1e-3;  ///< control period (s)
+  /// Direct control's reference covariance (the trial's tracking σ), for policies that pass the
+  /// operator through.
+  Matrix7d direct_covariance = Matrix7d::Identity() * 1e-4;
+};
+
+/// `X ⊗ offset` as a 7-vector [p; q] (the pose of a site at `offset` in X's frame).
+Vector7d PoseTimes(const core::Pose& X, const core::Pose& offset);
+/// Twist of the mean μ(x) when the input pose x = [p; q] moves with twist V = [v; ω] (W), from
+/// the 7×7 Jacobian J = ∂μ/∂x of a GMR: ẋ = [v; ½ [0; ω] ⊗ q], μ̇ = J ẋ, and the output twist
+/// [μ̇_p; 2 vec(μ̇_q ⊗ μ_q*)].
+Vector6d MeanTwist(const Eigen::Ref<const Eigen::MatrixXd>& J, const core::Quat4& q_in,
+                   const Vector6d& V, const Eigen::Ref<const Vector7d>& mu);
+/// True when the offset is the identity pose.
+bool IsIdentity(const core::Pose& offset);
+
+}  // namespace teleassist::assist

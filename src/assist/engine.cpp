@@ -1,0 +1,383 @@
+// The assistance engine's tick (engine.hpp): command, switches, adaptation, filters, support,
+// policy, blend.
+#include "teleassist/assist/engine.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "teleassist/core/error.hpp"
+#include "teleassist/hsmm/model_file.hpp"
+
+namespace teleassist::assist {
+namespace {
+
+// Frames that moved less than this (m, and rad via the quaternion distance) keep the adaptation:
+// re-adapting costs about a GMR query, and sensor noise below a millimetre changes nothing the
+// tracker could follow.
+constexpr double kFrameChangeTolerance = 1e-4;
+
+bool FramesMoved(const std::vector<core::Pose>& a, const std::vector<core::Pose>& b) {
+  if (a.size() != b.size()) return true;
+  for (std::size_t j = 0; j < a.size(); ++j) {
+    if ((a[j].p - b[j].p).norm() > kFrameChangeTolerance) return true;
+    if (1.0 - std::abs(a[j].q.dot(b[j].q)) > 0.5 * kFrameChangeTolerance * kFrameChangeTolerance)
+      return true;
+  }
+  return false;
+}
+
+int FrameCount(teleop::TaskKind kind) { return kind == teleop::TaskKind::kValve ? 2 : 1; }
+
+std::shared_ptr<const hsmm::TpHsmm> LoadChecked(const std::filesystem::path& file, int input_dim,
+                                                int frames, const std::string& config_file,
+                                                const std::string& key) {
+  auto model = std::make_shared<const hsmm::TpHsmm>(hsmm::LoadModel(file));
+  if (model->input_dim != input_dim || model->output_dim() != 7) {
+    throw core::ConfigError(
+        config_file, key,
+        fmt::format("{}: the model's input has {} entries and its output {}; this key needs "
+                    "input {} ({}) and a 7-D pose output",
+                    file.string(), model->input_dim, model->output_dim(), input_dim,
+                    input_dim == 7 ? "the operator's pose" : "the phase variable"));
+  }
+  if (model->num_frames != frames) {
+    throw core::ConfigError(config_file, key,
+                            fmt::format("{}: the model has {} task frames, the task has {}",
+                                        file.string(), model->num_frames, frames));
+  }
+  return model;
+}
+
+}  // namespace
+
+std::string_view Engine::ModeName(int mode) {
+  const auto policies = Policies();
+  if (mode < 0 || mode >= static_cast<int>(policies.size())) return "unknown";
+  return policies[static_cast<std::size_t>(mode)].name;
+}
+
+Engine::Engine(const AssistOptions& options, const EngineSetup& setup,
+               const std::string& config_file)
+    : options_(options), setup_(setup) {
+  int dim = 1;
+  for (std::size_t m = 0; m < options_.models.size(); ++m) {
+    const TaskModelFiles& files = options_.models[m];
+    const std::string key = fmt::format("assistance.models[{}]", m);
+    auto task = std::make_unique<TaskModel>();
+    task->kind = files.task;
+    task->site_offset =
+        files.task == teleop::TaskKind::kTarget ? setup.tool_tip_offset : setup.grasp_offset;
+    const int frames = FrameCount(files.task);
+    if (!files.model.empty()) {
+      task->model = LoadChecked(files.model, 7, frames, config_file, key + ".model");
+      task->adapted = std::make_unique<hsmm::AdaptedModel>(*task->model);
+      task->filter = std::make_unique<hsmm::OccupancyFilter>(*task->model);
+      task->belief = task->filter->MakeOutput();
+      hsmm::SupportOptions support;
+      support.bound = options_.support_bound;
+      task->support = std::make_unique<hsmm::SupportChecker>(*task->adapted, support);
+      dim = std::max(dim, task->model->dim);
+    }
+    if (!files.phase_model.empty()) {
+      task->phase_model =
+          LoadChecked(files.phase_model, 1, frames, config_file, key + ".phase_model");
+      task->adapted_phase = std::make_unique<hsmm::AdaptedModel>(*task->phase_model);
+    }
+    tasks_.push_back(std::move(task));
+  }
+  xi_.setZero(dim);
+  scratch_frames_.reserve(2);
+  task_frames_.resize(tasks_.size());
+  for (std::size_t m = 0; m < tasks_.size(); ++m) {
+    task_frames_[m].resize(static_cast<std::size_t>(FrameCount(tasks_[m]->kind)));
+    if (tasks_[m]->kind == setup_.task) task_ = static_cast<int>(m);
+  }
+
+  PolicyContext context;
+  for (auto& t : tasks_) context.tasks.push_back(t.get());
+  context.control_dt = setup_.control_dt;
+  context.direct_covariance = setup_.direct_covariance;
+  const auto registry = Policies();
+  std::vector<std::string> why(registry.size());
+  for (std::size_t i = 0; i < registry.size(); ++i) {
+    const PolicyOptions& po = options_.policies.size() > i && options_.policies[i]
+                                  ? *options_.policies[i]
+                                  : *registry[i].parse(nullptr);
+    try {
+      policies_.push_back(registry[i].make(context, po));
+    } catch (const std::invalid_argument& e) {
+      policies_.push_back(nullptr);
+      why[i] = e.what();
+    }
+  }
+  const auto require = [&](const std::string& name, const std::string& key) {
+    const int index = FindPolicy(name);
+    if (index < 0) {
+      throw core::ConfigError(config_file, key,
+                              "unknown mode '" + name + "' (known: " + PolicyNames() + ")");
+    }
+    if (!policies_[static_cast<std::size_t>(index)]) {
+      throw core::ConfigError(
+          config_file, key,
+          "mode '" + name + "' cannot run: " + why[static_cast<std::size_t>(index)]);
+    }
+    return index;
+  };
+  mode_ = require(options_.mode, "assistance.mode");
+  for (std::size_t i = 0; i < options_.schedule.size(); ++i) {
+    schedule_modes_.push_back(
+        require(options_.schedule[i].mode, fmt::format("assistance.schedule[{}].mode", i)));
+  }
+}
+
+Engine::~Engine() = default;
+
+EngineOutput Engine::MakeOutput() const {
+  EngineOutput out;
+  out.task_probability.setZero(std::max<Eigen::Index>(1, static_cast<Eigen::Index>(tasks_.size())));
+  out.task_probability(task_) = 1.0;
+  int k = 0;
+  for (const auto& t : tasks_) {
+    if (t->model) k = std::max(k, t->model->num_states);
+  }
+  out.occupancy.setZero(k);
+  return out;
+}
+
+void Engine::AddEvent(EngineOutput* out, EngineEvent::Kind kind, double value) const {
+  if (out->num_events >= static_cast<int>(out->events.size())) return;
+  EngineEvent& e = out->events[static_cast<std::size_t>(out->num_events++)];
+  e = EngineEvent{};
+  e.kind = kind;
+  e.value = value;
+}
+
+void Engine::Switch(int mode, bool requested, double time, EngineOutput* out) {
+  if (mode == mode_ || mode < 0 || mode >= static_cast<int>(policies_.size()) ||
+      !policies_[static_cast<std::size_t>(mode)]) {
+    return;
+  }
+  AddEvent(out, EngineEvent::Kind::kModeSwitch, mode);
+  EngineEvent& e = out->events[static_cast<std::size_t>(out->num_events - 1)];
+  e.mode = mode_;
+  e.requested = requested;
+  previous_mode_ = mode_;
+  mode_ = mode;
+  switch_time_ = time;
+  activate_ = true;
+}
+
+void Engine::AdaptIfMoved(const teleop::TaskObjects& objects, bool force) {
+  for (std::size_t m = 0; m < tasks_.size(); ++m) {
+    TaskModel& t = *tasks_[m];
+    teleop::TaskFrames(t.kind, objects, initial_angle_, setup_.open_angle_rad, &scratch_frames_);
+    if (!force && !FramesMoved(scratch_frames_, task_frames_[m])) continue;
+    std::copy(scratch_frames_.begin(), scratch_frames_.end(), task_frames_[m].begin());
+    if (t.adapted) t.adapted->Adapt(task_frames_[m]);
+    if (t.adapted_phase) t.adapted_phase->Adapt(task_frames_[m]);
+  }
+}
+
+// every task's filter takes the observation (in its model's site), on the model's time base
+void Engine::Observe(const core::Pose& X_obs, double elapsed) {
+  for (auto& tp : tasks_) {
+    TaskModel& t = *tp;
+    if (!t.model || !t.adapted->valid()) continue;
+    const Vector7d pose = PoseTimes(X_obs, t.site_offset);
+    auto xi = xi_.head(t.model->dim);
+    if (hsmm::AugmentedObservation(*t.model, pose, 0.0, xi) != core::Status::kOk) continue;
+    hsmm::FilterInput& in = filter_in_[&tp - tasks_.data()];
+    t.adapted->LogEmission(xi, in.log_emission);
+    const double before = t.belief.log_likelihood;
+    if (!t.filter_started) {
+      if (core::IsUsable(t.filter->Reset(in.log_emission))) {
+        t.filter_started = true;
+        t.belief.occupancy = t.filter->occupancy();
+        t.belief.state = t.filter->MostLikelyState();
+        t.belief.log_likelihood = t.filter->log_likelihood();
+        t.recent_log_likelihood = t.belief.log_likelihood;
+      }
+      continue;
+    }
+    in.elapsed_s = elapsed;
+    if (!core::IsUsable(t.filter->Step(in, &t.belief))) continue;
+    if (t.belief.grid_steps > 0) {
+      // exponential forgetting with time constant recognition_memory_s, per model step
+      const double keep =
+          std::exp(-t.belief.grid_steps * t.model->dt / options_.recognition_memory_s);
+      t.recent_log_likelihood = keep * t.recent_log_likelihood + (t.belief.log_likelihood - before);
+    }
+  }
+}
+
+// the task whose filter explains the recent stream best (softmax of the forgetful log-likelihoods)
+void Engine::Recognize(EngineOutput* out) {
+  const int n = static_cast<int>(tasks_.size());
+  out->task_probability.setZero();
+  if (n == 0) return;
+  if (!options_.recognize_task || n == 1) {
+    out->task_probability(task_) = 1.0;
+    return;
+  }
+  double best = -std::numeric_limits<double>::infinity();
+  int best_task = task_;
+  for (int m = 0; m < n; ++m) {
+    const TaskModel& t = *tasks_[static_cast<std::size_t>(m)];
+    const double ll =
+        t.filter_started ? t.recent_log_likelihood : -std::numeric_limits<double>::infinity();
+    out->task_probability(m) = ll;
+    if (ll > best) {
+      best = ll;
+      best_task = m;
+    }
+  }
+  if (!std::isfinite(best)) {
+    out->task_probability.setZero();
+    out->task_probability(task_) = 1.0;
+    return;
+  }
+  out->task_probability = (out->task_probability.array() - best).exp();
+  out->task_probability /= out->task_probability.sum();
+  if (best_task != task_) {
+    task_ = best_task;
+    AddEvent(out, EngineEvent::Kind::kTaskChange, task_);
+  }
+}
+
+void Engine::Fallback(const PolicyInput& in, PolicyOutput* out) const {
+  *out = PolicyOutput{};
+  const core::Pose& X = in.command.X;
+  const Eigen::Vector3d p = X.p.cwiseMax(options_.workspace_min).cwiseMin(options_.workspace_max);
+  out->mu << p, X.q;
+  out->Sigma = setup_.direct_covariance;
+  out->V_ff = p == X.p ? in.command.V : Vector6d::Zero();
+}
+
+// the command inside the current model's support (support.hpp); a stretch outside is an event at
+// each end
+bool Engine::CheckSupport(const PolicyInput& in, EngineOutput* out) {
+  out->support_distance = 0.0;
+  if (in.task == nullptr || !in.task->model || !in.command.valid || !in.task->adapted->valid()) {
+    return true;
+  }
+  const Vector7d x = PoseTimes(in.command.X, in.task->site_offset);
+  hsmm::SupportCheck check;
+  if (in.task->support->Step(x, &check) != core::Status::kOk) return true;  // cannot tell: assist
+  out->support_distance = check.min_mahalanobis;
+  const bool inside = check.inside;
+  if (inside == out_of_support_) {
+    out_of_support_ = !inside;
+    AddEvent(out, inside ? EngineEvent::Kind::kSupportRegained : EngineEvent::Kind::kSupportLost,
+             out->support_distance);
+  }
+  return inside;
+}
+
+PolicyInput Engine::MakePolicyInput(const EngineInput& in) const {
+  PolicyInput p;
+  p.time = in.time;
+  p.dt = setup_.control_dt;
+  p.command = command_;
+  p.arm = in.arm;
+  p.objects = in.objects;
+  p.task_index = task_;
+  p.task = tasks_.empty() ? nullptr : tasks_[static_cast<std::size_t>(task_)].get();
+  p.open_angle_rad = setup_.open_angle_rad;
+  p.angle_tolerance_rad = setup_.angle_tolerance_rad;
+  return p;
+}
+
+void Engine::Start(const EngineInput& in) {
+  initial_angle_ = in.objects->valve_angle;
+  last_time_ = in.time;
+  command_.X = in.arm->X_WE;  // until the first packet: hold where the arm is
+  filter_in_.resize(tasks_.size());
+  for (std::size_t m = 0; m < tasks_.size(); ++m) {
+    if (tasks_[m]->filter) filter_in_[m] = tasks_[m]->filter->MakeInput();
+  }
+  AdaptIfMoved(*in.objects, true);
+  activate_ = true;
+  started_ = true;
+}
+
+void Engine::TakeCommand(const EngineInput& in, EngineOutput* out) {
+  const delay::Received<teleop::UplinkPacket>* rx = in.uplink;
+  if (rx == nullptr || !rx->has_packet) return;
+  const teleop::UplinkPacket& packet = rx->packet;
+  command_.valid = true;
+  command_.X = packet.X_cmd;
+  command_.V = packet.V_cmd;
+  command_.gripper_closed = packet.gripper_closed;
+  command_.age_s = rx->age_s;
+  if (rx->fresh && packet.mode_request >= 0) Switch(packet.mode_request, true, in.time, out);
+}
+
+core::Status Engine::Step(const EngineInput& in, EngineOutput* out) {
+  if (in.arm == nullptr || in.objects == nullptr) return core::Status::kSizeMismatch;
+  if (!std::isfinite(in.time) || !in.arm->X_WE.p.allFinite()) return core::Status::kNotFinite;
+  out->num_events = 0;
+  if (!started_) Start(in);
+  TakeCommand(in, out);
+  while (next_switch_ < options_.schedule.size() &&
+         in.time >= options_.schedule[next_switch_].time_s) {
+    Switch(schedule_modes_[next_switch_], false, in.time, out);
+    ++next_switch_;
+  }
+  AdaptIfMoved(*in.objects, false);
+  Policy& active = *policies_[static_cast<std::size_t>(mode_)];
+  Observe(active.observes_arm() || !command_.valid ? in.arm->X_WE : command_.X,
+          std::max(0.0, in.time - last_time_));
+  last_time_ = in.time;
+  Recognize(out);
+
+  const PolicyInput pin = MakePolicyInput(in);
+  if (activate_) {
+    active.Activate(pin);
+    activate_ = false;
+  }
+  out->mode = mode_;
+  // the support test guards policies that follow the operator's command
+  const bool inside = active.observes_arm() || CheckSupport(pin, out);
+  out->fallback = !inside;
+  core::Status status = core::Status::kOk;
+  if (inside) status = active.Step(pin, &out->reference);
+  if (inside && !core::IsUsable(status)) {
+    AddEvent(out, EngineEvent::Kind::kPolicyStatus, static_cast<double>(status));
+    out->fallback = true;
+  }
+  if (out->fallback) Fallback(pin, &out->reference);
+
+  out->blend = 1.0;
+  if (previous_mode_ >= 0 && options_.blend_s > 0.0 && in.time - switch_time_ < options_.blend_s) {
+    Policy& previous = *policies_[static_cast<std::size_t>(previous_mode_)];
+    if (!core::IsUsable(previous.Step(pin, &out->previous))) Fallback(pin, &out->previous);
+    out->blend = (in.time - switch_time_) / options_.blend_s;
+  }
+  Gripper(out);
+  Belief(out);
+  return core::Status::kOk;
+}
+
+// the policy's own gripper command, or the operator's; an event when the policy changes it
+void Engine::Gripper(EngineOutput* out) {
+  const int g = out->reference.gripper;
+  const bool closed = g < 0 ? command_.gripper_closed : g == 1;
+  if (g >= 0 && closed != gripper_closed_) AddEvent(out, EngineEvent::Kind::kGripper, g);
+  gripper_closed_ = closed;
+  out->gripper_closed = closed;
+}
+
+void Engine::Belief(EngineOutput* out) const {
+  out->state = -1;
+  if (tasks_.empty()) return;
+  const TaskModel& t = *tasks_[static_cast<std::size_t>(task_)];
+  if (!t.model || !t.filter_started) return;
+  out->occupancy.setZero();
+  out->occupancy.head(t.model->num_states) = t.belief.occupancy;
+  out->state = t.belief.state;
+}
+
+}  // namespace teleassist::assist

@@ -1,0 +1,34 @@
+// Pose helpers shared by the engine and the policies (policy.hpp).
+#include <cmath>
+#include <limits>
+
+#include "teleassist/assist/policy.hpp"
+
+namespace teleassist::assist {
+
+Vector7d PoseTimes(const core::Pose& X, const core::Pose& offset) {
+  Vector7d v;
+  v.head<3>() = X.p + core::QuatToRotation(X.q) * offset.p;
+  v.tail<4>() = core::QuatMultiply(X.q, offset.q);
+  return v;
+}
+
+bool IsIdentity(const core::Pose& offset) {
+  return offset.p.isZero(0.0) && std::abs(std::abs(offset.q(0)) - 1.0) == 0.0;
+}
+
+Vector6d MeanTwist(const Eigen::Ref<const Eigen::MatrixXd>& J, const core::Quat4& q_in,
+                   const Vector6d& V, const Eigen::Ref<const Vector7d>& mu) {
+  Vector7d x_dot;
+  x_dot.head<3>() = V.head<3>();
+  x_dot.tail<4>() = 0.5 * core::QuatMultiply(core::Quat4(0.0, V(3), V(4), V(5)), q_in);
+  const Vector7d mu_dot = J * x_dot;
+  Vector6d twist;
+  twist.head<3>() = mu_dot.head<3>();
+  const core::Quat4 q_dot = mu_dot.tail<4>();
+  const core::Quat4 q = mu.tail<4>();
+  twist.tail<3>() = 2.0 * core::QuatMultiply(q_dot, core::QuatConjugate(q)).tail<3>();
+  return twist;
+}
+
+}  // namespace teleassist::assist

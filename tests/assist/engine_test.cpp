@@ -1,0 +1,206 @@
+// The assistance engine against the math it calls (hsmm GMR, planning), mode switching, the
+// out-of-support fallback, and the remote controller's blend; no simulator.
+#include "teleassist/assist/engine.hpp"
+
+#include <gtest/gtest.h>
+
+#include "engine_fixture.hpp"
+#include "teleassist/assist/remote_controller.hpp"
+#include "teleassist/core/error.hpp"
+#include "teleassist/hsmm/gmr.hpp"
+
+namespace teleassist::assist {
+namespace {
+
+using test::EngineFixture;
+
+// equality with the same arithmetic run independently (a few ulps of reordering at most)
+constexpr double kSameMath = 1e-12;
+
+TEST(AssistEngine, SharedControlReferenceIsGmrFusedOverTheSensedFrames) {
+  EngineFixture f("sc");
+  Engine engine(f.Options("sc"), f.setup, "trial.yaml");
+  EngineOutput out = engine.MakeOutput();
+  const core::Pose X = f.StatePose(1);
+  f.Send(X, 0.0);
+  ASSERT_EQ(engine.Step(f.Input(0.0), &out), core::Status::kOk);
+  EXPECT_FALSE(out.fallback);
+  // independently: adapt to the task frames of the sensed objects, GMR on the command
+  hsmm::AdaptedModel adapted(f.model);
+  ASSERT_EQ(adapted.Adapt(teleop::TaskFrames(teleop::TaskKind::kValve, f.objects,
+                                             f.objects.valve_angle, 0.0)),
+            core::Status::kOk);
+  hsmm::Gmr gmr(adapted);
+  hsmm::GmrResult r = gmr.MakeResult();
+  ASSERT_EQ(gmr.Step(X.AsVector(), &r), core::Status::kOk);
+  EXPECT_LT((out.reference.mu - r.mean).cwiseAbs().maxCoeff(), kSameMath);
+  EXPECT_LT((out.reference.Sigma - r.covariance).cwiseAbs().maxCoeff(), kSameMath);
+  EXPECT_EQ(out.reference.kind, ReferenceKind::kPose);
+}
+
+TEST(AssistEngine, AutonomousPlanIsTheHsmmPlanFromTheFiltersBelief) {
+  EngineFixture f("ac");
+  AssistOptions o = f.Options("ac");
+  Engine engine(o, f.setup, "trial.yaml");
+  EngineOutput out = engine.MakeOutput();
+  // independently: a filter on the same observations (AC observes the remote arm)
+  hsmm::AdaptedModel adapted(f.model);
+  ASSERT_EQ(adapted.Adapt(teleop::TaskFrames(teleop::TaskKind::kValve, f.objects,
+                                             f.objects.valve_angle, 0.0)),
+            core::Status::kOk);
+  hsmm::OccupancyFilter filter(f.model);
+  hsmm::FilterInput fin = filter.MakeInput();
+  hsmm::FilterOutput fout = filter.MakeOutput();
+  Eigen::VectorXd xi(14);
+  for (int k = 0; k < 250; ++k) {
+    const double t = k * 1e-3;
+    f.arm.X_WE = f.StatePose(k < 120 ? 0 : 1);
+    ASSERT_EQ(engine.Step(f.Input(t), &out), core::Status::kOk);
+    ASSERT_EQ(hsmm::AugmentedObservation(f.model, f.arm.X_WE.AsVector(), 0.0, xi),
+              core::Status::kOk);
+    adapted.LogEmission(xi, fin.log_emission);
+    if (k == 0) {
+      ASSERT_TRUE(core::IsUsable(filter.Reset(fin.log_emission)));
+    } else {
+      fin.elapsed_s = 1e-3;
+      ASSERT_TRUE(core::IsUsable(filter.Step(fin, &fout)));
+    }
+  }
+  // the first tick planned (activation); the plan after the last re-plan is what the planner
+  // gives from the filter at that tick: re-plan once more at a re-plan time to compare
+  ASSERT_EQ(out.reference.kind, ReferenceKind::kPlan);
+  ASSERT_NE(out.reference.plan, nullptr);
+  const double t = 0.5;  // the default re-plan period: this tick re-plans
+  f.arm.X_WE = f.StatePose(1);
+  ASSERT_EQ(engine.Step(f.Input(t), &out), core::Status::kOk);
+  ASSERT_TRUE(out.reference.plan_new);
+  ASSERT_EQ(hsmm::AugmentedObservation(f.model, f.arm.X_WE.AsVector(), 0.0, xi), core::Status::kOk);
+  adapted.LogEmission(xi, fin.log_emission);
+  fin.elapsed_s = t - 0.249;
+  ASSERT_TRUE(core::IsUsable(filter.Step(fin, &fout)));
+  hsmm::Planner planner(adapted, 150);
+  hsmm::PlanResult plan = planner.MakeResult();
+  ASSERT_TRUE(core::IsUsable(planner.Step(filter, &plan)));
+  EXPECT_EQ(out.reference.plan->states, plan.states);
+  EXPECT_LT((out.reference.plan->occupancy - plan.occupancy).cwiseAbs().maxCoeff(), kSameMath);
+}
+
+TEST(AssistEngine, UplinkModeRequestSwitchesWithAnEventAndBlends) {
+  EngineFixture f("switch");
+  AssistOptions o = f.Options("dc");
+  o.blend_s = 0.2;
+  Engine engine(o, f.setup, "trial.yaml");
+  EngineOutput out = engine.MakeOutput();
+  f.Send(f.StatePose(0), 0.0);
+  ASSERT_EQ(engine.Step(f.Input(0.0), &out), core::Status::kOk);
+  EXPECT_EQ(out.mode, FindPolicy("dc"));
+  f.Send(f.StatePose(0), 0.01, static_cast<int>(teleop::Mode::kShared));
+  ASSERT_EQ(engine.Step(f.Input(0.01), &out), core::Status::kOk);
+  EXPECT_EQ(out.mode, FindPolicy("sc"));
+  ASSERT_EQ(out.num_events, 1);
+  EXPECT_EQ(out.events[0].kind, EngineEvent::Kind::kModeSwitch);
+  EXPECT_TRUE(out.events[0].requested);
+  EXPECT_EQ(out.events[0].mode, FindPolicy("dc"));
+  EXPECT_DOUBLE_EQ(out.blend, 0.0);  // the switch tick is all old mode
+  f.rx.fresh = false;
+  ASSERT_EQ(engine.Step(f.Input(0.11), &out), core::Status::kOk);
+  EXPECT_NEAR(out.blend, 0.5, 1e-12);
+  ASSERT_EQ(engine.Step(f.Input(0.25), &out), core::Status::kOk);
+  EXPECT_DOUBLE_EQ(out.blend, 1.0);
+}
+
+TEST(AssistEngine, ScheduledSwitchHappensOnTheRemoteClock) {
+  EngineFixture f("schedule");
+  AssistOptions o = f.Options("dc");
+  o.schedule = {ScheduledSwitch{0.05, "ac"}};
+  Engine engine(o, f.setup, "trial.yaml");
+  EngineOutput out = engine.MakeOutput();
+  f.Send(f.StatePose(0), 0.0);
+  ASSERT_EQ(engine.Step(f.Input(0.049), &out), core::Status::kOk);
+  EXPECT_EQ(out.mode, FindPolicy("dc"));
+  ASSERT_EQ(engine.Step(f.Input(0.05), &out), core::Status::kOk);
+  EXPECT_EQ(out.mode, FindPolicy("ac"));
+  ASSERT_GE(out.num_events, 1);
+  EXPECT_EQ(out.events[0].kind, EngineEvent::Kind::kModeSwitch);
+  EXPECT_FALSE(out.events[0].requested);
+}
+
+TEST(AssistEngine, CommandOutsideTheSupportFallsBackToClampedDirectControl) {
+  EngineFixture f("support");
+  AssistOptions o = f.Options("sc");
+  Engine engine(o, f.setup, "trial.yaml");
+  EngineOutput out = engine.MakeOutput();
+  core::Pose far = f.StatePose(0);
+  far.p += Eigen::Vector3d(40.0, 0.0, 0.0);  // 40 m away: no state explains it
+  f.Send(far, 0.0);
+  ASSERT_EQ(engine.Step(f.Input(0.0), &out), core::Status::kOk);
+  EXPECT_TRUE(out.fallback);
+  EXPECT_GT(out.support_distance, o.support_bound);
+  ASSERT_EQ(out.num_events, 1);
+  EXPECT_EQ(out.events[0].kind, EngineEvent::Kind::kSupportLost);
+  EXPECT_DOUBLE_EQ(out.reference.mu(0), o.workspace_max(0));  // clamped to the box
+  EXPECT_TRUE(out.reference.V_ff.isZero());
+  f.Send(f.StatePose(0), 0.001);
+  ASSERT_EQ(engine.Step(f.Input(0.001), &out), core::Status::kOk);
+  EXPECT_FALSE(out.fallback);
+  ASSERT_EQ(out.num_events, 1);
+  EXPECT_EQ(out.events[0].kind, EngineEvent::Kind::kSupportRegained);
+}
+
+TEST(AssistEngine, SupportDistanceIsTheSupportCheckersOnTheCommand) {
+  EngineFixture f("distance");
+  Engine engine(f.Options("sc"), f.setup, "trial.yaml");
+  EngineOutput out = engine.MakeOutput();
+  core::Pose X = f.StatePose(2);
+  X.p.x() += 0.05;
+  f.Send(X, 0.0);
+  ASSERT_EQ(engine.Step(f.Input(0.0), &out), core::Status::kOk);
+  hsmm::SupportChecker checker(*engine.task(0).adapted);
+  hsmm::SupportCheck check;
+  ASSERT_EQ(checker.Step(X.AsVector(), &check), core::Status::kOk);
+  EXPECT_DOUBLE_EQ(out.support_distance, check.min_mahalanobis);
+}
+
+TEST(AssistEngine, ModesTheModelsCannotServeAreConfigErrors) {
+  EngineFixture f("errors");
+  AssistOptions o = f.Options("vfc");  // no phase model given
+  try {
+    Engine engine(o, f.setup, "trial.yaml");
+    FAIL() << "expected a ConfigError";
+  } catch (const core::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("assistance.mode"), std::string::npos) << e.what();
+  }
+  o = f.Options("sc");
+  o.models.clear();
+  EXPECT_THROW(Engine(o, f.setup, "trial.yaml"), core::ConfigError);
+  o = f.Options("dc");
+  o.models[0].task = teleop::TaskKind::kTarget;  // one frame expected, the model has two
+  EXPECT_THROW(Engine(o, f.setup, "trial.yaml"), core::ConfigError);
+}
+
+TEST(RemoteController, BlendStartsAtTheOldModesAccelerationAndEndsAtTheNew) {
+  EngineFixture f("blend");
+  RemoteController controller;
+  RemoteControllerOptions options;
+  controller.Reset(options);
+  EngineOutput engine;
+  engine.reference.mu << 0.1, 0.0, 0.0, 1, 0, 0, 0;
+  engine.previous.mu << -0.1, 0.0, 0.0, 1, 0, 0, 0;
+  f.arm.X_WE = core::Pose{};
+  RemoteControllerOutput a_new, a_old, mixed;
+  engine.blend = 1.0;
+  ASSERT_EQ(controller.Step(engine, f.arm, &a_new), core::Status::kOk);
+  std::swap(engine.reference, engine.previous);
+  ASSERT_EQ(controller.Step(engine, f.arm, &a_old), core::Status::kOk);
+  std::swap(engine.reference, engine.previous);
+  engine.blend = 0.0;
+  ASSERT_EQ(controller.Step(engine, f.arm, &mixed), core::Status::kOk);
+  EXPECT_LT((mixed.a_d - a_old.a_d).norm(), 1e-12);
+  engine.blend = 0.5;  // smoothstep(0.5) = 0.5
+  ASSERT_EQ(controller.Step(engine, f.arm, &mixed), core::Status::kOk);
+  EXPECT_LT((mixed.a_d - 0.5 * (a_old.a_d + a_new.a_d)).norm(), 1e-12);
+  EXPECT_GT((a_new.a_d - a_old.a_d).norm(), 1.0);  // the two references really differ
+}
+
+}  // namespace
+}  // namespace teleassist::assist
