@@ -18,8 +18,8 @@
 // Before the first operator packet the command is the arm's own pose; the search is redone once
 // the first packet arrives. While the engine falls back to direct control (the command outside
 // the pose model's support) the policy is not stepped and the phase waits where it was; searching
-// again after such a gap was tried and made the valve trials slower (32.4 s → 42–49 s over seeds
-// 1–3): the correcting operator's hand then often matches a later part of the path in
+// again after such a gap was tried and made the valve trials slower (32.4–32.5 s → 42–55 s over
+// seeds 1–3): the correcting operator's hand then often matches a later part of the path in
 // orientation, and the phase jumped ahead.
 #include <algorithm>
 #include <cmath>
