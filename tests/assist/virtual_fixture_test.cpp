@@ -180,6 +180,28 @@ TEST(VirtualFixtureTest, AGapInTheTicksResumesAtTheLastPhase) {
   EXPECT_NEAR(out.phase, before + 0.5 * kDt, 1e-15);
 }
 
+TEST(VirtualFixtureTest, ReferenceOrientationIsThePathsWhateverTheHands) {
+  // the operator on the path at s = 0.5 but turned 60° about z: the phase stays at 0.5 with the
+  // orientation unweighted (the default) and weighted (the path's orientation does not change
+  // with s here, so the quaternion error projects to nothing), and the reference keeps the path's
+  // orientation
+  for (const char* options : {"{orientation_weight: 0}", "{orientation_weight: 1}"}) {
+    Scene setup;
+    auto vfc = test::MakePolicy("vfc", setup.context, options);
+    PolicyInput in = setup.Input(0.0, 0.5, 0.0);
+    in.command.X.q = core::QuatMultiply(core::QuatExp(Eigen::Vector3d(0, 0, 1.047)), kQ);
+    ASSERT_EQ(vfc->Activate(in), core::Status::kOk);
+    PolicyOutput out;
+    for (int n = 0; n < 100; ++n) {
+      in.time = n * kDt;
+      ASSERT_EQ(vfc->Step(in, &out), core::Status::kOk);
+    }
+    EXPECT_NEAR(out.phase, 0.5, kSearchTol) << options;
+    EXPECT_TRUE(
+        testing::CompareMatrices(out.mu.tail<4>(), kQ, kGmrTol));  // the path's, not the hand's
+  }
+}
+
 TEST(VirtualFixtureTest, KeepResumesAtTheLastPhase) {
   Scene setup;
   auto vfc = test::MakePolicy("vfc", setup.context, "{start: keep}");

@@ -19,8 +19,17 @@
 // the first packet arrives. While the engine falls back to direct control (the command outside
 // the pose model's support) the policy is not stepped and the phase waits where it was; searching
 // again after such a gap was tried and made the valve trials slower (32.4–32.5 s → 42–55 s over
-// seeds 1–3): the correcting operator's hand then often matches a later part of the path in
-// orientation, and the phase jumped ahead.
+// seeds 1–3, orientation weight 1, the operator before commit 0128e72): the correcting
+// operator's hand then often matches a later part of the path in orientation, and the phase
+// jumped ahead.
+//
+// Orientation weight. The valve's phase model is a product over the two valve frames fused over
+// six demonstrations with different grips along the approach; its orientation at a phase is not
+// the one the operator uses for this valve angle. With the quaternion entries weighted like the
+// positions (w = 1) the spring term balances the operator's position lead against that
+// orientation mismatch and the phase stalls (at s = 0.17 of the 90° valve, the hand 30 cm
+// ahead): 0 of 6 seeds grasped the handle in 60 s (w = 0.1: 0/6; 0.01: 3/6; 0: 5/6 grasped, 4/6
+// turned the valve from 90° to about 20°, where the path ends). Hence the default w = 0.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -42,8 +51,12 @@ class VirtualFixturePolicy : public Policy {
   struct Options : PolicyOptions {
     PhaseDynamicsOptions dynamics;
     /// W = diag(1, 1, 1, w, w, w, w): weight of the quaternion entries against the positions (m²
-    /// per unit of quaternion²) in Eq. (12) and in the start search; 1 is the paper's scalar gains.
-    double orientation_weight = 1.0;
+    /// per unit of quaternion²) in Eq. (12) and in the start search. 1 is Eq. (12) with scalar
+    /// gains; the default 0 lets positions alone drive the phase (file comment: on the valve the
+    /// fused path's orientation disagrees with the operator's along the approach and holds the
+    /// phase back). A path stretch that only rotates then holds s (PhaseDynamics::held): give
+    /// such paths a w > 0.
+    double orientation_weight = 0.0;
     bool search = true;  ///< start: search the phase that explains the command, else keep the last
 
     static Options Parse(const core::ConfigNode* section) {
@@ -75,7 +88,8 @@ class VirtualFixturePolicy : public Policy {
       w.Number("B_sigma", dynamics.B_sigma, "damping of the fixture (Eq. 12), > 0");
       w.Number("max_rate", dynamics.max_rate, "|ds/dt| at most this (1/s; s runs 0..1)");
       w.Number("orientation_weight", orientation_weight,
-               "weight of the quaternion entries against the positions (1: the paper's)");
+               "weight of the quaternion entries against the positions (m² per unit²; 1: "
+               "scalar gains on all 7 entries, 0: positions alone drive the phase)");
       w.String("start", search ? "search" : "keep",
                "phase at a switch into vfc: search (nearest to the command) or keep (the last)");
     }
