@@ -77,9 +77,9 @@ AssistOptions AssistOptions::Defaults() {
 void ParseAssistOptions(const core::ConfigNode& node, const std::filesystem::path& base,
                         AssistOptions* o) {
   std::vector<std::string> keys = {
-      "mode",          "models",    "schedule",       "blend_s",
-      "support_bound", "workspace", "recognize_task", "recognition_memory_s",
-      "delay_aware",   "lqt"};
+      "mode",          "models",    "schedule",        "blend_s",
+      "support_bound", "workspace", "recognize_task",  "recognition_memory_s",
+      "delay_aware",   "lqt",       "max_acceleration"};
   for (const PolicyRegistration& r : Policies()) keys.emplace_back(r.name);
   node.ExpectKeys(keys);
   if (o->policies.size() != Policies().size()) *o = AssistOptions::Defaults();
@@ -103,6 +103,13 @@ void ParseAssistOptions(const core::ConfigNode& node, const std::filesystem::pat
   o->recognize_task = node.GetBool("recognize_task", o->recognize_task);
   o->recognition_memory_s = Positive(node, "recognition_memory_s", o->recognition_memory_s);
   o->delay_aware = node.GetBool("delay_aware", o->delay_aware);
+  if (node.Has("max_acceleration")) {
+    const core::ConfigNode a = node.Child("max_acceleration");
+    a.ExpectKeys({"linear_m_s2", "angular_rad_s2"});
+    o->max_linear_acceleration_m_s2 = Positive(a, "linear_m_s2", o->max_linear_acceleration_m_s2);
+    o->max_angular_acceleration_rad_s2 =
+        Positive(a, "angular_rad_s2", o->max_angular_acceleration_rad_s2);
+  }
   if (node.Has("lqt")) {
     const core::ConfigNode l = node.Child("lqt");
     l.ExpectKeys({"r", "horizon_s", "resolve_ticks"});
@@ -158,6 +165,10 @@ void EmitAssistOptions(core::YamlWriter& w, const AssistOptions& o) {
            "time constant of the recognition's forgetting (s)");
   w.Bool("delay_aware", o.delay_aware,
          "shared control conditions on the operator pose predicted to the present");
+  w.Begin("max_acceleration", "bounds on the remote desired acceleration (direction kept)");
+  w.Number("linear_m_s2", o.max_linear_acceleration_m_s2);
+  w.Number("angular_rad_s2", o.max_angular_acceleration_rad_s2);
+  w.End();
   w.Begin("lqt", "plan tracking (autonomous control): finite-horizon LQT, receding horizon");
   w.Number("r", o.lqt_r, "R = r·I: larger is smoother and slower");
   w.Number("horizon_s", o.lqt_horizon_s, "preview window (s)");

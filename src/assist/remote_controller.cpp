@@ -58,8 +58,30 @@ core::Status RemoteController::Track(const PolicyOutput& ref, double time,
   return core::Status::kOk;
 }
 
+// scales the linear and angular parts of a_d down to their bounds
+bool LimitAcceleration(const RemoteControllerOptions& o, Vector6d* a_d) {
+  bool limited = false;
+  const double linear = a_d->head<3>().norm(), angular = a_d->tail<3>().norm();
+  if (linear > o.max_linear_acceleration) {
+    a_d->head<3>() *= o.max_linear_acceleration / linear;
+    limited = true;
+  }
+  if (angular > o.max_angular_acceleration) {
+    a_d->tail<3>() *= o.max_angular_acceleration / angular;
+    limited = true;
+  }
+  return limited;
+}
+
 core::Status RemoteController::Step(const EngineOutput& engine, const core::ArmState& arm,
                                     RemoteControllerOutput* out) {
+  const core::Status status = Mix(engine, arm, out);
+  out->limited = LimitAcceleration(options_, &out->a_d);
+  return status;
+}
+
+core::Status RemoteController::Mix(const EngineOutput& engine, const core::ArmState& arm,
+                                   RemoteControllerOutput* out) {
   Vector6d a_new, a_old;
   out->plan_step = -1;
   core::Status status = Track(engine.reference, arm.time, arm, &a_new, out);

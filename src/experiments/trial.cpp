@@ -183,6 +183,7 @@ class Runner {
   assist::RemoteControllerOutput controller_out_;
   control::TrackerOutput tracker_out_;
   Eigen::VectorXd previous_tau_;
+  bool have_previous_tau_ = false;
   core::Pose X_ref_;
 
   // task state
@@ -249,6 +250,8 @@ void Runner::ResetStages() {
   if (engine_->num_tasks() > 0 && engine_->task(0).model) {
     controller.plan.model_dt = engine_->task(0).model->dt;
   }
+  controller.max_linear_acceleration = o_.assistance.max_linear_acceleration_m_s2;
+  controller.max_angular_acceleration = o_.assistance.max_angular_acceleration_rad_s2;
   controller_.Reset(controller);
   tracker_.Reset(remote_.limits(), o_.remote_posture.size() == 7 ? o_.remote_posture : o_.remote_q0,
                  o_.remote_tracker, &tracker_out_);
@@ -322,13 +325,15 @@ void Runner::RemoteSide(double t) {
   }
   X_ref_ = controller_out_.X_ref;
   tracker_.Step(tracker_in, &tracker_out_);
-  // the largest torque change between two control ticks (a switch must not jump)
-  for (int i = 0; i < remote_.dof(); ++i) {
+  // the largest torque change between two control ticks (a switch must not jump); from the
+  // second tick on (the first starts from rest)
+  for (int i = 0; have_previous_tau_ && i < remote_.dof(); ++i) {
     const double step =
         std::abs(tracker_out_.tau(i) - previous_tau_(i)) / remote_.limits().tau_max(i);
     result_.max_torque_step_fraction = std::max(result_.max_torque_step_fraction, step);
   }
   previous_tau_ = tracker_out_.tau;
+  have_previous_tau_ = true;
 }
 
 void Runner::LogEngineEvents(double t) {

@@ -202,5 +202,28 @@ TEST(RemoteController, BlendStartsAtTheOldModesAccelerationAndEndsAtTheNew) {
   EXPECT_GT((a_new.a_d - a_old.a_d).norm(), 1.0);  // the two references really differ
 }
 
+TEST(RemoteController, AccelerationBoundScalesEachPartAndKeepsItsDirection) {
+  EngineFixture f("bound");
+  RemoteController free, bounded;
+  RemoteControllerOptions options;
+  free.Reset(options);
+  options.max_linear_acceleration = 0.5;
+  options.max_angular_acceleration = 0.2;
+  bounded.Reset(options);
+  EngineOutput engine;
+  engine.reference.mu << 0.3, -0.2, 0.1, std::cos(0.4), std::sin(0.4), 0, 0;  // far, turned
+  f.arm.X_WE = core::Pose{};
+  RemoteControllerOutput a, b;
+  ASSERT_EQ(free.Step(engine, f.arm, &a), core::Status::kOk);
+  ASSERT_EQ(bounded.Step(engine, f.arm, &b), core::Status::kOk);
+  ASSERT_GT(a.a_d.head<3>().norm(), 0.5);
+  ASSERT_GT(a.a_d.tail<3>().norm(), 0.2);
+  EXPECT_TRUE(b.limited);
+  EXPECT_NEAR(b.a_d.head<3>().norm(), 0.5, 1e-12);
+  EXPECT_NEAR(b.a_d.tail<3>().norm(), 0.2, 1e-12);
+  EXPECT_NEAR(b.a_d.head<3>().normalized().dot(a.a_d.head<3>().normalized()), 1.0, 1e-12);
+  EXPECT_NEAR(b.a_d.tail<3>().normalized().dot(a.a_d.tail<3>().normalized()), 1.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace teleassist::assist

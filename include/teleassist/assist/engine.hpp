@@ -79,6 +79,9 @@ struct AssistOptions {
   double lqt_r = 10.0;
   double lqt_horizon_s = 0.5;
   int lqt_resolve_ticks = 10;
+  /// Bounds on the remote desired acceleration (RemoteControllerOptions), every mode.
+  double max_linear_acceleration_m_s2 = 4.0;
+  double max_angular_acceleration_rad_s2 = 10.0;
   /// Per-policy options, by registry index (nullptr: defaults); every registered policy has one.
   std::vector<std::shared_ptr<const PolicyOptions>> policies;
 

@@ -12,6 +12,8 @@
 /// During a mode blend the engine gives two references; both are tracked and the accelerations
 /// mixed, a_d = β a_new + (1 − β) a_old with β = smoothstep(blend): a_d, hence the torque, changes
 /// continuously across a switch (no step beyond what one tick of either reference gives).
+#include <limits>
+
 #include "teleassist/assist/engine.hpp"
 #include "teleassist/control/pose_regulator.hpp"
 #include "teleassist/control/receding_horizon_tracker.hpp"
@@ -22,6 +24,12 @@ struct RemoteControllerOptions {
   double control_dt = 1e-3;
   double lqr_r = 1.0;                    ///< pose LQR: R = r·I
   control::RecedingHorizonOptions plan;  ///< plan tracking (model_dt set from the model)
+  /// Bounds on the desired acceleration's linear and angular parts (m/s², rad/s²; each part is
+  /// scaled down as a whole, so its direction is kept): a reference far from the arm (a plan's
+  /// next state, a switch) asks for more than the torque limits give, and clamping torques joint
+  /// by joint instead bends the motion off its task-space direction.
+  double max_linear_acceleration = std::numeric_limits<double>::infinity();
+  double max_angular_acceleration = std::numeric_limits<double>::infinity();
 };
 
 struct RemoteControllerOutput {
@@ -29,6 +37,7 @@ struct RemoteControllerOutput {
   core::Pose X_ref;                       ///< the reference pose of this tick (the blend's target)
   Matrix6d precision = Matrix6d::Zero();  ///< tangent-space precision of the pose reference
   int plan_step = -1;                     ///< plan tracking: the plan step of this tick
+  bool limited = false;                   ///< the acceleration bound was active this tick
 };
 
 class RemoteController {
@@ -41,6 +50,8 @@ class RemoteController {
                     RemoteControllerOutput* output);
 
  private:
+  core::Status Mix(const EngineOutput& engine, const core::ArmState& arm,
+                   RemoteControllerOutput* output);
   core::Status Track(const PolicyOutput& reference, double time, const core::ArmState& arm,
                      Vector6d* a_d, RemoteControllerOutput* output);
   RemoteControllerOptions options_;

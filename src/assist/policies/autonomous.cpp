@@ -24,14 +24,14 @@ class AutonomousPolicy : public Policy {
     double replan_period_s = 0.5;     ///< re-plan from the filter this often
     bool gripper = true;              ///< valve: close at the handle, open when open
     double close_distance_m = 0.012;  ///< close when the hand is this near the sensed handle
-    bool mixture = true;  ///< moment-matched state mixture as the reference, else Eq. 11's argmax
+    bool mixture = false;  ///< moment-matched state mixture as the reference, else Eq. 11's argmax
 
     static Options Parse(const core::ConfigNode* section) {
       Options o;
       if (section == nullptr) return o;
       section->ExpectKeys(
           {"horizon_steps", "replan_period_s", "gripper", "close_distance_m", "reference"});
-      const std::string reference = section->GetString("reference", "mixture");
+      const std::string reference = section->GetString("reference", "argmax");
       if (reference != "mixture" && reference != "argmax") {
         section->Child("reference").Fail("expected mixture or argmax, got '" + reference + "'");
       }

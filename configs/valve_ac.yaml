@@ -1,0 +1,15 @@
+# Valve task in mode ac: the scripted operator grasps the handle and turns the valve open
+# under a 0.5 s one-way delay (1 s round trip). Run: teleassist trial configs/valve_ac.yaml
+name: valve_ac
+seed: 1
+task: {kind: valve, valve_angle_deg: 90, open_angle_deg: 0}
+operator:
+  kind: scripted
+  scripted:
+    imprecision: {endpoint_scatter_m: 0.002, tremor_rms_m: 0.0005, speed_variation: 0.1}
+uplink: {delay_s: 0.5, send_rate_hz: 100}
+downlink: {delay_s: 0.5, send_rate_hz: 100}
+time_limit_s: 60
+assistance:
+  mode: ac
+  models: [{task: valve, model: ../models/tp_hsmm/valve.json, phase_model: ../models/tp_hsmm/valve_phase.json}]

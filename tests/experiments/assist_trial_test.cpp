@@ -1,0 +1,149 @@
+// The assistance engine in full teleoperation trials: every mode's example config completes its
+// task, shared and autonomous control reach the actual handle when the operator misperceives the
+// valve, mode switches complete the task without a torque step, and runs are deterministic.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "teleassist/core/atomic_file.hpp"
+#include "teleassist/core/config.hpp"
+#include "teleassist/experiments/trial.hpp"
+#include "testing.hpp"
+
+namespace teleassist::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path OutDir(const std::string& name) {
+  return fs::temp_directory_path() / ("teleassist_assist_trial_" + name);
+}
+
+TrialOptions Example(const std::string& config) {
+  TrialOptions o = LoadTrialConfig(testing::SourceDir() / "configs" / config, testing::SourceDir());
+  o.quiet = true;
+  return o;
+}
+
+std::string Text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// the time of the first `event` in events.csv, −1 when there is none
+double FirstEvent(const fs::path& dir, const std::string& event) {
+  std::ifstream in(dir / "events.csv");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.find("," + event + ",") != std::string::npos) return std::stod(line);
+  }
+  return -1.0;
+}
+
+class ExampleConfig : public ::testing::TestWithParam<const char*> {};
+
+// vfc is not among them: its trials do not yet open the valve or reach the target (issue 9)
+TEST_P(ExampleConfig, CompletesItsTask) {
+  const std::string config = GetParam();
+  const TrialResult r = RunTrial(Example(config), OutDir(config));
+  EXPECT_TRUE(r.success) << config << ": end error " << r.end_error_m << " m, valve "
+                         << r.final_valve_angle_rad << " rad";
+  EXPECT_EQ(r.fallback_ticks, 0) << config;
+  EXPECT_EQ(r.mujoco_warnings, 0) << config;
+}
+
+INSTANTIATE_TEST_SUITE_P(Modes, ExampleConfig,
+                         ::testing::Values("valve_sc.yaml", "valve_ac.yaml", "valve_blend.yaml",
+                                           "target_sc.yaml", "target_ac.yaml", "target_blend.yaml"),
+                         [](const auto& info) {
+                           std::string name = info.param;
+                           return name.substr(0, name.find('.'));
+                         });
+
+// The environmental difference of the paper: the operator believes the valve 30° further turned
+// than it is, under a 1 s one-way delay, and does the task from that belief without correcting
+// from the video (max_corrections 0, as an operator replaying their own scene would).
+TrialOptions Misperceived(const std::string& mode) {
+  TrialOptions o = Example("valve_misperceived.yaml");
+  o.scripted.max_corrections = 0;
+  o.assistance = Example("valve_" + mode + ".yaml").assistance;
+  o.name = "misperceived_" + mode;
+  return o;
+}
+
+TEST(AssistTrial, SharedAndAutonomousControlReachTheActualHandleDirectControlMisses) {
+  const TrialResult dc = RunTrial(Misperceived("dc"), OutDir("mis_dc"));
+  const TrialResult sc = RunTrial(Misperceived("sc"), OutDir("mis_sc"));
+  const TrialResult ac = RunTrial(Misperceived("ac"), OutDir("mis_ac"));
+  // direct control: the first close misses the handle by centimetres
+  const double miss = FirstEvent(OutDir("mis_dc"), "grasp_miss");
+  ASSERT_GE(miss, 0.0);
+  EXPECT_GT(FirstEvent(OutDir("mis_dc"), "grasp"), miss) << "DC grasped before its first miss";
+  // shared control corrects toward the sensed handle: the first close grasps
+  EXPECT_LT(FirstEvent(OutDir("mis_sc"), "grasp_miss"), 0.0);
+  EXPECT_EQ(sc.grasps, 1);
+  EXPECT_TRUE(sc.success);
+  EXPECT_TRUE(ac.success);
+  EXPECT_EQ(ac.grasps, 1);
+  // and both finish well before direct control, which needs a failed attempt first
+  ASSERT_TRUE(dc.success);
+  EXPECT_LT(sc.completion_time_s, 0.6 * dc.completion_time_s);
+  EXPECT_LT(ac.completion_time_s, 0.6 * dc.completion_time_s);
+}
+
+TrialOptions Switching(const std::vector<assist::ScheduledSwitch>& schedule, double blend_s) {
+  TrialOptions o = Example("valve_ac.yaml");
+  o.assistance.mode = "dc";
+  o.assistance.schedule = schedule;
+  o.assistance.blend_s = blend_s;
+  return o;
+}
+
+TEST(AssistTrial, DirectToAutonomousMidTaskCompletesTheTask) {
+  const TrialResult r = RunTrial(Switching({{6.0, "ac"}}, 0.5), OutDir("dc_to_ac"));
+  EXPECT_TRUE(r.success);
+  EXPECT_EQ(r.mode_switches, 1);
+  EXPECT_EQ(r.grasps, 1);
+}
+
+// Stated bound: across a blended switch no remote joint torque changes by more than 5 % of its
+// limit between two control ticks (autonomous control's own plan steps reach about 5 %; an
+// unblended switch out of a grasped AC stint jumps by 18 %).
+constexpr double kMaxTorqueStepFraction = 0.05;
+
+TEST(AssistTrial, AutonomousBackToDirectReturnsToTheOperatorWithoutATorqueJump) {
+  const std::vector<assist::ScheduledSwitch> schedule = {{3.0, "ac"}, {12.0, "dc"}};
+  const TrialResult blended = RunTrial(Switching(schedule, 0.5), OutDir("ac_to_dc"));
+  EXPECT_TRUE(blended.success);
+  EXPECT_EQ(blended.mode_switches, 2);
+  EXPECT_LE(blended.max_torque_step_fraction, kMaxTorqueStepFraction);
+  // the bound is not met without the blend: the test can tell
+  const TrialResult abrupt = RunTrial(Switching(schedule, 0.0), OutDir("ac_to_dc_abrupt"));
+  EXPECT_GT(abrupt.max_torque_step_fraction, kMaxTorqueStepFraction);
+}
+
+class Deterministic : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Deterministic, SameConfigAndSeedGiveIdenticalLogs) {
+  const std::string config = GetParam();
+  TrialOptions o = Example(config);
+  o.time_limit_s = 8.0;
+  RunTrial(o, OutDir("det_a"));
+  RunTrial(o, OutDir("det_b"));
+  for (const char* file : {"trajectory.csv", "events.csv", "metrics.json"}) {
+    EXPECT_EQ(Text(OutDir("det_a") / file), Text(OutDir("det_b") / file)) << config << " " << file;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Modes, Deterministic,
+                         ::testing::Values("valve_sc.yaml", "valve_ac.yaml", "valve_blend.yaml"),
+                         [](const auto& info) {
+                           std::string name = info.param;
+                           return name.substr(0, name.find('.'));
+                         });
+
+}  // namespace
+}  // namespace teleassist::experiments
