@@ -75,6 +75,7 @@ Engine::Engine(const AssistOptions& options, const EngineSetup& setup,
       task->model = LoadChecked(files.model, 7, frames, config_file, key + ".model");
       task->adapted = std::make_unique<hsmm::AdaptedModel>(*task->model);
       task->filter = std::make_unique<hsmm::OccupancyFilter>(*task->model);
+      task->predictor = std::make_unique<hsmm::OccupancyFilter>(*task->model);
       task->belief = task->filter->MakeOutput();
       hsmm::SupportOptions support;
       support.bound = options_.support_bound;
@@ -94,6 +95,18 @@ Engine::Engine(const AssistOptions& options, const EngineSetup& setup,
   for (std::size_t m = 0; m < tasks_.size(); ++m) {
     task_frames_[m].resize(static_cast<std::size_t>(FrameCount(tasks_[m]->kind)));
     if (tasks_[m]->kind == setup_.task) task_ = static_cast<int>(m);
+  }
+  if (!options_.start_task.empty()) {
+    const std::optional<teleop::TaskKind> kind = teleop::ParseTask(options_.start_task);
+    int found = -1;
+    for (std::size_t m = 0; m < tasks_.size(); ++m) {
+      if (kind && tasks_[m]->kind == *kind) found = static_cast<int>(m);
+    }
+    if (found < 0) {
+      throw core::ConfigError(config_file, "assistance.start_task",
+                              "no model for task '" + options_.start_task + "'");
+    }
+    task_ = found;
   }
 
   PolicyContext context;
@@ -256,6 +269,24 @@ void Engine::Fallback(const PolicyInput& in, PolicyOutput* out) const {
   out->V_ff = p == X.p ? in.command.V : Vector6d::Zero();
 }
 
+// delay_aware: the command moved by the model's expected input displacement over its age
+void Engine::PredictCommand(PolicyInput* in) const {
+  if (!options_.delay_aware || !in->command.valid || in->task == nullptr) return;
+  TaskModel& t = *tasks_[static_cast<std::size_t>(task_)];
+  if (!t.model || !t.filter_started || !t.adapted->valid()) return;
+  const long steps = std::lround(in->command.age_s / t.model->dt);
+  if (steps <= 0) return;
+  const auto expected = [&](const Eigen::VectorXd& occupancy) {
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    for (int i = 0; i < t.model->num_states; ++i) p += occupancy(i) * t.adapted->mean(i).head<3>();
+    return p;
+  };
+  *t.predictor = *t.filter;  // same sizes: no allocation
+  const Eigen::Vector3d before = expected(t.predictor->occupancy());
+  for (long k = 0; k < steps; ++k) t.predictor->Predict();
+  in->command.X.p += expected(t.predictor->occupancy()) - before;
+}
+
 // the command inside the current model's support (support.hpp); a stretch outside is an event at
 // each end
 bool Engine::CheckSupport(const PolicyInput& in, EngineOutput* out) {
@@ -333,7 +364,8 @@ core::Status Engine::Step(const EngineInput& in, EngineOutput* out) {
   last_time_ = in.time;
   Recognize(out);
 
-  const PolicyInput pin = MakePolicyInput(in);
+  PolicyInput pin = MakePolicyInput(in);
+  if (!active.observes_arm()) PredictCommand(&pin);
   if (activate_) {
     active.Activate(pin);
     activate_ = false;
@@ -371,6 +403,7 @@ void Engine::Gripper(EngineOutput* out) {
 }
 
 void Engine::Belief(EngineOutput* out) const {
+  out->task = task_;
   out->state = -1;
   if (tasks_.empty()) return;
   const TaskModel& t = *tasks_[static_cast<std::size_t>(task_)];

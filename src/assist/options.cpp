@@ -77,9 +77,9 @@ AssistOptions AssistOptions::Defaults() {
 void ParseAssistOptions(const core::ConfigNode& node, const std::filesystem::path& base,
                         AssistOptions* o) {
   std::vector<std::string> keys = {
-      "mode",          "models",    "schedule",        "blend_s",
-      "support_bound", "workspace", "recognize_task",  "recognition_memory_s",
-      "delay_aware",   "lqt",       "max_acceleration"};
+      "mode",          "models",    "schedule",         "blend_s",
+      "support_bound", "workspace", "recognize_task",   "recognition_memory_s",
+      "delay_aware",   "lqt",       "max_acceleration", "start_task"};
   for (const PolicyRegistration& r : Policies()) keys.emplace_back(r.name);
   node.ExpectKeys(keys);
   if (o->policies.size() != Policies().size()) *o = AssistOptions::Defaults();
@@ -103,6 +103,11 @@ void ParseAssistOptions(const core::ConfigNode& node, const std::filesystem::pat
   o->recognize_task = node.GetBool("recognize_task", o->recognize_task);
   o->recognition_memory_s = Positive(node, "recognition_memory_s", o->recognition_memory_s);
   o->delay_aware = node.GetBool("delay_aware", o->delay_aware);
+  o->start_task = node.GetString("start_task", o->start_task);
+  if (!o->start_task.empty() && !teleop::ParseTask(o->start_task)) {
+    node.Child("start_task")
+        .Fail("unknown task '" + o->start_task + "' (expected valve or target)");
+  }
   if (node.Has("max_acceleration")) {
     const core::ConfigNode a = node.Child("max_acceleration");
     a.ExpectKeys({"linear_m_s2", "angular_rad_s2"});
@@ -163,6 +168,7 @@ void EmitAssistOptions(core::YamlWriter& w, const AssistOptions& o) {
   w.Bool("recognize_task", o.recognize_task, "pick the task from the operator stream");
   w.Number("recognition_memory_s", o.recognition_memory_s,
            "time constant of the recognition's forgetting (s)");
+  w.String("start_task", o.start_task, "the task the engine starts with (\"\": the trial's)");
   w.Bool("delay_aware", o.delay_aware,
          "shared control conditions on the operator pose predicted to the present");
   w.Begin("max_acceleration", "bounds on the remote desired acceleration (direction kept)");

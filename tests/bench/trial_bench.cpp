@@ -1,5 +1,6 @@
-// A direct-control teleoperation trial without video against bare mj_step of the same composed
-// model for the same number of steps (issue 8: aim >= 0.8x), and the cost of video per frame
+// A teleoperation trial without video against bare mj_step of the same composed model for the same
+// number of steps (issue 8: aim >= 0.8x for DC; issue 9: >= 0.8x for SC, >= 0.6x for AC), per
+// assistance mode, and the cost of video per frame
 // against a bare render loop of the same scene (aim >= 0.9x). Counters: steps_per_s (or frames).
 // Compare the figures of one run only (the machine's speed varies several-fold between days).
 #include <benchmark/benchmark.h>
@@ -60,6 +61,26 @@ void BM_DirectControlTrial(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_DirectControlTrial)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// the same trial in each assistance mode (the example configs' models and options), re-planning
+// and support checks included
+void BM_AssistedTrial(benchmark::State& state, const char* mode) {
+  TrialOptions o = Options();
+  const TrialOptions example =
+      LoadTrialConfig(std::filesystem::path(TELEASSIST_SOURCE_DIR) / "configs" /
+                          (std::string("target_") + mode + ".yaml"),
+                      TELEASSIST_SOURCE_DIR);
+  o.assistance = example.assistance;
+  const std::filesystem::path dir = OutDir(mode);
+  long steps = 0;
+  for (auto _ : state) steps = RunTrial(o, dir).steps;
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK_CAPTURE(BM_AssistedTrial, sc, "sc")->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK_CAPTURE(BM_AssistedTrial, ac, "ac")->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK_CAPTURE(BM_AssistedTrial, vfc, "vfc")->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK_CAPTURE(BM_AssistedTrial, blend, "blend")->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 // bare render loop of the composed scene at the trial's video settings (640x480, fast defaults)
 void BM_BareRender(benchmark::State& state) {

@@ -5,6 +5,7 @@
 
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 #include "teleassist/core/atomic_file.hpp"
 #include "teleassist/core/config.hpp"
@@ -123,6 +124,48 @@ TEST(AssistTrial, AutonomousBackToDirectReturnsToTheOperatorWithoutATorqueJump) 
   // the bound is not met without the blend: the test can tell
   const TrialResult abrupt = RunTrial(Switching(schedule, 0.0), OutDir("ac_to_dc_abrupt"));
   EXPECT_GT(abrupt.max_torque_step_fraction, kMaxTorqueStepFraction);
+}
+
+// Task recognition across tasks: the engine holds both task models and is told the wrong task at
+// the start; the operator's stream names the right one. Stated bound: within 4 s of the start
+// (both tasks leave the same rest pose; the paths part after about 2.5 s).
+constexpr double kRecognitionBound_s = 4.0;
+
+TrialOptions Mislabelled(const std::string& config, const std::string& wrong_task) {
+  TrialOptions o = Example(config);
+  const TrialOptions valve = Example("valve_sc.yaml"), target = Example("target_sc.yaml");
+  o.assistance.models = {valve.assistance.models[0], target.assistance.models[0]};
+  for (auto& m : o.assistance.models) m.phase_model.clear();
+  o.assistance.recognize_task = true;
+  o.assistance.start_task = wrong_task;
+  return o;
+}
+
+TEST(AssistTrial, MislabelledTaskIsRecognisedFromTheOperatorStream) {
+  for (const auto& [config, wrong, right] :
+       {std::tuple{"target_sc.yaml", "valve", 1}, std::tuple{"valve_sc.yaml", "target", 0}}) {
+    const fs::path dir = OutDir(std::string("recognition_") + wrong);
+    const TrialResult r = RunTrial(Mislabelled(config, wrong), dir);
+    EXPECT_TRUE(r.success) << config;
+    const double t = FirstEvent(dir, "task");
+    ASSERT_GE(t, 0.0) << config << ": the task was never changed";
+    EXPECT_LE(t, kRecognitionBound_s) << config;
+    // and it stays recognised: the last logged row names the right task
+    std::ifstream in(dir / "trajectory.csv");
+    std::string header, line, last;
+    std::getline(in, header);
+    while (std::getline(in, line)) last = line;
+    const auto column = [&](const std::string& name) {
+      std::stringstream h(header), v(last);
+      std::string key, value;
+      while (std::getline(h, key, ',') && std::getline(v, value, ',')) {
+        if (key == name) return std::stod(value);
+      }
+      return -1.0;
+    };
+    EXPECT_EQ(column("task"), right) << config;
+    EXPECT_GT(column("p_task_" + std::to_string(right)), 0.99) << config;
+  }
 }
 
 class Deterministic : public ::testing::TestWithParam<const char*> {};

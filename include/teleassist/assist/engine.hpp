@@ -69,16 +69,21 @@ struct AssistOptions {
   Eigen::Vector3d workspace_min =
       Eigen::Vector3d(0.2, -1.5, -0.4);  ///< clamp box of the fallback (m, W)
   Eigen::Vector3d workspace_max = Eigen::Vector3d(1.2, 0.2, 0.8);
-  bool recognize_task = false;        ///< pick the task from the operator stream
+  bool recognize_task = false;  ///< pick the task from the operator stream
+  /// The task the engine starts with ("": the trial's own), e.g. to test recovering from a
+  /// mislabelled start with recognize_task.
+  std::string start_task;
   double recognition_memory_s = 2.0;  ///< time constant of the log-likelihood's forgetting
-  /// Condition shared control on the operator's present pose predicted from the model (the
-  /// filter's belief advanced by the packet age) rather than on the late packet.
+  /// Condition on the operator's present pose predicted from the model rather than on the late
+  /// packet: the filter's belief is advanced by the packet's age (duration-only steps) and the
+  /// command moved by the change of the expected input position, Σ_i P_i μ̃_i^I, over that time.
+  /// Applies to the policies that follow the operator.
   bool delay_aware = false;
   /// Plan tracking (autonomous control): the finite-horizon LQT's R = r·I, its preview window and
   /// how often it is re-solved (control::RecedingHorizonTracker).
   double lqt_r = 10.0;
   double lqt_horizon_s = 0.5;
-  int lqt_resolve_ticks = 10;
+  int lqt_resolve_ticks = 25;
   /// Bounds on the remote desired acceleration (RemoteControllerOptions), every mode.
   double max_linear_acceleration_m_s2 = 4.0;
   double max_angular_acceleration_rad_s2 = 10.0;
@@ -186,6 +191,7 @@ class Engine {
   bool CheckSupport(const PolicyInput& in, EngineOutput* out);
   void Fallback(const PolicyInput& in, PolicyOutput* out) const;
   void Gripper(EngineOutput* out);
+  void PredictCommand(PolicyInput* in) const;
   void Belief(EngineOutput* out) const;
   void AddEvent(EngineOutput* out, EngineEvent::Kind kind, double value) const;
   PolicyInput MakePolicyInput(const EngineInput& in) const;

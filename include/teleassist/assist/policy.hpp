@@ -57,8 +57,9 @@ struct TaskModel {
   std::shared_ptr<const hsmm::TpHsmm> phase_model;  ///< phase input (may be null)
   std::unique_ptr<hsmm::AdaptedModel> adapted, adapted_phase;
   std::unique_ptr<hsmm::OccupancyFilter> filter;
-  std::unique_ptr<hsmm::SupportChecker> support;  ///< the out-of-support test of the pose model
-  hsmm::FilterOutput belief;                      ///< the filter's output of the last tick
+  std::unique_ptr<hsmm::OccupancyFilter> predictor;  ///< scratch copy of the filter (delay-aware)
+  std::unique_ptr<hsmm::SupportChecker> support;     ///< the out-of-support test of the pose model
+  hsmm::FilterOutput belief;                         ///< the filter's output of the last tick
   bool filter_started = false;
   /// Pose of this model's end-effector site in the tracked site's frame (identity when the trial
   /// tracks the site the model was learned on; the grasp point vs the tool tip otherwise).
