@@ -23,6 +23,7 @@ struct Bench {
   RemoteControllerOutput cout;
   std::vector<core::Pose> path;  // the operator's poses: the states' input means, interpolated
   long k = 0;
+  core::Status status = core::Status::kOk;
 
   Bench(const std::string& mode, double replan_period_s) {
     AssistOptions o = AssistOptions::Defaults();
@@ -73,7 +74,7 @@ struct Bench {
     in.arm = &arm;
     in.objects = &objects;
     engine->Step(in, &out);
-    controller.Step(out, arm, &cout);
+    status = controller.Step(out, arm, &cout);
     ++k;
   }
 };
@@ -81,17 +82,23 @@ struct Bench {
 void BM_EngineStep(benchmark::State& state, const char* mode) {
   Bench b(mode, 0.5);
   for (int i = 0; i < 100; ++i) b.Tick();
-  long fallbacks = 0, planned = 0;
+  long fallbacks = 0, planned = 0, tracked = 0;
+  int last_status = 0;
   for (auto _ : state) {
     b.Tick();
     fallbacks += b.out.fallback ? 1 : 0;
     planned += b.out.reference.kind == ReferenceKind::kPlan ? 1 : 0;
+    tracked += b.status == core::Status::kOk ? 1 : 0;
+    last_status = static_cast<int>(b.status);
   }
   // what the ticks did (a benchmark of fallback ticks would measure direct control)
   state.counters["fallback"] =
       benchmark::Counter(static_cast<double>(fallbacks), benchmark::Counter::kAvgIterations);
   state.counters["plan"] =
       benchmark::Counter(static_cast<double>(planned), benchmark::Counter::kAvgIterations);
+  state.counters["status"] = last_status;
+  state.counters["tracked"] =
+      benchmark::Counter(static_cast<double>(tracked), benchmark::Counter::kAvgIterations);
 }
 BENCHMARK_CAPTURE(BM_EngineStep, dc, "dc");
 BENCHMARK_CAPTURE(BM_EngineStep, sc, "sc");
