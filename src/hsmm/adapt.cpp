@@ -150,10 +150,20 @@ core::Status AdaptedModel::AdaptFrames() {
       tmp_dd_.noalias() = A * m.sigma[j][i];
       S.noalias() = tmp_dd_ * A.transpose();
       gauss::Symmetrize(S);
-      // one hemisphere per state: the input quaternion (D_in = 7) or frame 0's canonical sign
-      const core::Quat4 reference = input_q_ >= 0
-                                        ? core::Quat4(m.mu[0][i].segment<4>(input_q_))
-                                        : core::QuatCanonical(frame_mean_[0][i].segment<4>(qo));
+      // one hemisphere per state: the input quaternion (D_in = 7); otherwise frame 0's image,
+      // which follows the previous state's (state 0: its canonical sign), so that neighbouring
+      // states of a path (a phase model's states, in phase order) blend without crossing q = 0:
+      // a canonical sign per state split the target's path, whose w passes 0 (the tool pointing
+      // down), and its GMR orientation swung by 140° over s = 0.42..0.50
+      core::Quat4 reference;
+      if (input_q_ >= 0) {
+        reference = m.mu[0][i].segment<4>(input_q_);
+      } else if (j > 0) {
+        reference = frame_mean_[0][i].segment<4>(qo);
+      } else {
+        reference = i == 0 ? core::QuatCanonical(mu.segment<4>(qo))
+                           : core::Quat4(frame_mean_[0][i - 1].segment<4>(qo));
+      }
       if (core::QuatSameHemisphere(mu.segment<4>(qo), reference) != mu.segment<4>(qo)) {
         FlipQuaternion(qo, mu, S);
       }

@@ -176,13 +176,17 @@ TEST_P(AdaptSignTest, FlippedFrameQuaternionsGiveTheSameModel) {
     ExpectSameAdaptation(reference, adapted);
   }
   // the product never mixes hemispheres: every image of a state lies in the state's reference
-  // hemisphere (its input quaternion for D_in = 7, frame 0's canonical image otherwise)
+  // hemisphere (its input quaternion for D_in = 7, frame 0's image otherwise, which is state 0's
+  // canonical one or in the hemisphere of the previous state's: a path blends without q = 0)
   const int qo = din + 3;
   for (int i = 0; i < 4; ++i) {
     const Eigen::Vector4d ref = din == 7
                                     ? Eigen::Vector4d(m.mu[0][i].segment<4>(3))
                                     : Eigen::Vector4d(reference.frame_mean(0, i).segment<4>(qo));
-    if (din != 7) EXPECT_EQ(core::QuatCanonical(ref), ref);
+    if (din != 7 && i == 0) EXPECT_EQ(core::QuatCanonical(ref), ref);
+    if (din != 7 && i > 0) {
+      EXPECT_GE(ref.dot(reference.frame_mean(0, i - 1).segment<4>(qo)), 0.0);
+    }
     for (int j = 0; j < 2; ++j) {
       EXPECT_GE(reference.frame_mean(j, i).segment<4>(qo).dot(ref), 0.0);
     }
