@@ -1,6 +1,4 @@
 # Screwdriver-target task in mode vfc under a 0.5 s one-way delay.
-# Work in progress: virtual fixtures do not yet complete this task (the phase stalls or the arm
-# flips; see the issue notes).
 # Run: teleassist trial configs/target_vfc.yaml
 name: target_vfc
 seed: 1

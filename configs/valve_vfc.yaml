@@ -1,7 +1,5 @@
 # Valve task in mode vfc: the scripted operator grasps the handle and turns the valve open
 # under a 0.5 s one-way delay (1 s round trip). Run: teleassist trial configs/valve_vfc.yaml
-# Work in progress: virtual fixtures do not yet complete this task (the phase stalls or the arm
-# flips; see the issue notes).
 name: valve_vfc
 seed: 1
 task: {kind: valve, valve_angle_deg: 90, open_angle_deg: 0}
@@ -15,3 +13,7 @@ time_limit_s: 60
 assistance:
   mode: vfc
   models: [{task: valve, model: ../models/tp_hsmm/valve.json, phase_model: ../models/tp_hsmm/valve_phase.json}]
+  # the path fused with the operator's command (N(path) · N(command, direct control's covariance)):
+  # the six demonstrations grasp at different phases, so the path cuts the corner at the handle by
+  # 0.7 cm and ends 1.7 deg short of open; the pure fixture grasps late and stops 6 deg from open
+  vfc: {fuse_operator: true}

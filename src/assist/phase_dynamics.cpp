@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -54,16 +55,116 @@ core::Status PhaseDynamics::Step(const Eigen::Ref<const Eigen::VectorXd>& mu,
     held_ = true;
     return core::Status::kOk;
   }
-  // Eq. (12) split: feed-forward rate and the spring's relaxation towards the projection s_p,
-  // the latter integrated exactly over the tick (exponential Euler)
-  const double rate_ff = jw_velocity / jwj;
-  const double to_projection = jw_error / jwj;  // s_p − s
-  const double ds = rate_ff * dt + to_projection * -std::expm1(-lambda_ * dt);
+  // Eq. (12) split: feed-forward rate and the spring's relaxation towards the projection s_p
+  Advance(jw_velocity / jwj, s_ + jw_error / jwj, dt);
+  return core::Status::kOk;
+}
+
+core::Status PhaseDynamics::Step(double s_target, const Eigen::Ref<const Eigen::VectorXd>& J,
+                                 const Eigen::Ref<const Eigen::VectorXd>& x_dot,
+                                 const Eigen::Ref<const Eigen::VectorXd>& weight, double dt) {
+  rate_ = unlimited_rate_ = 0.0;
+  held_ = false;
+  const Eigen::Index n = J.size();
+  if (x_dot.size() != n || weight.size() != n) return core::Status::kSizeMismatch;
+  if (!std::isfinite(dt) || !(dt > 0.0) || !std::isfinite(s_target) || !J.allFinite() ||
+      !x_dot.allFinite() || !weight.allFinite()) {
+    return core::Status::kNotFinite;
+  }
+  double jwj = 0.0, jw_velocity = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double wj = weight(i) * J(i);
+    jwj += wj * J(i);
+    jw_velocity += wj * x_dot(i);
+  }
+  Advance(jwj > kJacobianFloor ? jw_velocity / jwj : 0.0, s_target, dt);
+  return core::Status::kOk;
+}
+
+// the relaxation integrated exactly over the tick (exponential Euler), then the limit and clamp
+void PhaseDynamics::Advance(double rate_ff, double s_target, double dt) {
+  const double ds = rate_ff * dt + (s_target - s_) * -std::expm1(-lambda_ * dt);
   unlimited_rate_ = ds / dt;
   const double limited = std::clamp(unlimited_rate_, -options_.max_rate, options_.max_rate);
   const double s_new = std::clamp(s_ + limited * dt, 0.0, 1.0);
   rate_ = (s_new - s_) / dt;
   s_ = s_new;
+}
+
+SampledPath::SampledPath(int dim, int samples, int quaternion_offset)
+    : quaternion_offset_(quaternion_offset) {
+  if (dim < 1 || samples < 2 || quaternion_offset + 4 > dim) {
+    throw std::invalid_argument("SampledPath(): dim " + std::to_string(dim) + ", samples " +
+                                std::to_string(samples) + ", quaternion offset " +
+                                std::to_string(quaternion_offset) +
+                                ": expected dim >= 1, samples >= 2, the quaternion inside");
+  }
+  points_ = Eigen::MatrixXd::Zero(dim, samples);
+  segment_s_ = Eigen::VectorXd::Zero(samples - 1);
+  segment_distance_ = Eigen::VectorXd::Zero(samples - 1);
+}
+
+SampledPath::Projection SampledPath::MakeProjection() const {
+  Projection p;
+  p.tangent = Eigen::VectorXd::Zero(points_.rows());
+  return p;
+}
+
+core::Status SampledPath::Nearest(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                  const Eigen::Ref<const Eigen::VectorXd>& weight, double hint,
+                                  Projection* out) {
+  const Eigen::Index n = points_.rows(), segments = points_.cols() - 1;
+  if (x.size() != n || weight.size() != n || out->tangent.size() != n) {
+    return core::Status::kSizeMismatch;
+  }
+  if (!x.allFinite() || !weight.allFinite() || !points_.allFinite() || !std::isfinite(hint)) {
+    return core::Status::kNotFinite;
+  }
+  const double h = spacing();
+  const int qo = quaternion_offset_;
+  double best = std::numeric_limits<double>::infinity();
+  for (Eigen::Index k = 0; k < segments; ++k) {
+    const auto a = points_.col(k), b = points_.col(k + 1);
+    // x's quaternion in the hemisphere of the segment's start
+    double sign = 1.0;
+    if (qo >= 0 && x.segment<4>(qo).dot(a.segment<4>(qo)) < 0.0) sign = -1.0;
+    const auto entry = [&](Eigen::Index i) {
+      return qo >= 0 && i >= qo && i < qo + 4 ? sign * x(i) : x(i);
+    };
+    // W-projection of x on the segment a + t (b − a), t ∈ [0, 1]
+    double dd = 0.0, de = 0.0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double d = b(i) - a(i);
+      dd += weight(i) * d * d;
+      de += weight(i) * d * (entry(i) - a(i));
+    }
+    const double t = dd > 0.0 ? std::clamp(de / dd, 0.0, 1.0) : 0.0;
+    double e2 = 0.0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double e = entry(i) - a(i) - t * (b(i) - a(i));
+      e2 += weight(i) * e * e;
+    }
+    segment_s_(k) = (static_cast<double>(k) + t) * h;
+    segment_distance_(k) = std::sqrt(e2);
+    best = std::min(best, segment_distance_(k));
+  }
+  // the tie rule among the local minima (one per branch of the path that passes near x): the
+  // one whose phase is nearest the hint
+  Eigen::Index chosen = -1;
+  for (Eigen::Index k = 0; k < segments; ++k) {
+    const double d = segment_distance_(k);
+    if (d > best + kTieDistance) continue;
+    if ((k > 0 && segment_distance_(k - 1) < d) ||
+        (k + 1 < segments && segment_distance_(k + 1) < d)) {
+      continue;
+    }
+    if (chosen < 0 || std::abs(segment_s_(k) - hint) < std::abs(segment_s_(chosen) - hint)) {
+      chosen = k;
+    }
+  }
+  out->s = std::clamp(segment_s_(chosen), 0.0, 1.0);
+  out->distance = segment_distance_(chosen);
+  out->tangent = (points_.col(chosen + 1) - points_.col(chosen)) / h;
   return core::Status::kOk;
 }
 

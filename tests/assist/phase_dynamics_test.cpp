@@ -6,6 +6,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "testing.hpp"
+
 namespace teleassist::assist {
 namespace {
 
@@ -150,6 +152,87 @@ TEST(PhaseDynamicsTest, FlatPathHoldsThePhase) {
   EXPECT_TRUE(dyn.held());
   EXPECT_EQ(dyn.s(), 0.3);
   EXPECT_EQ(dyn.rate(), 0.0);
+}
+
+TEST(PhaseDynamicsTest, GivenProjectionOnAStraightPathIsTheFirstOrderStep) {
+  // on a line the nearest point is the first-order projection and the tangent is J everywhere:
+  // both steps agree to round-off, forwards and backwards
+  const Line line = Pose7();
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(7);
+  d(1) = 0.02;
+  d -= line.b * line.Projection(line.a + d);
+  PhaseDynamics a(Gains(6.0, 1.5, 1.0)), b(Gains(6.0, 1.5, 1.0));
+  a.Reset(0.45);
+  b.Reset(0.45);
+  for (int n = 0; n < 1000; ++n) {
+    const double v = n < 500 ? 0.2 : -0.3;
+    const Eigen::VectorXd x = line.At(0.5 + 0.1 * std::sin(n * kDt * 3.0)) + d;
+    const Eigen::VectorXd x_dot = line.b * v;
+    ASSERT_EQ(a.Step(line.At(a.s()), line.b, x, x_dot, line.w, kDt), core::Status::kOk);
+    ASSERT_EQ(b.Step(line.Projection(x), line.b, x_dot, line.w, kDt), core::Status::kOk);
+    ASSERT_NEAR(a.s(), b.s(), kExactTol) << "tick " << n;
+  }
+}
+
+// A 3-D path with a dwell: along x over s ∈ [0, 0.4] (0.1 m), at one point over [0.4, 0.7],
+// then down along −z over [0.7, 1] (0.09 m); sampled at 101 phases.
+SampledPath DwellPath() {
+  SampledPath path(3, 101);
+  for (int i = 0; i <= 100; ++i) {
+    const double s = i / 100.0;
+    const double along = std::min(s, 0.4) / 0.4 * 0.1, down = std::max(s - 0.7, 0.0) / 0.3 * 0.09;
+    path.points().col(i) = Eigen::Vector3d(along, 0.0, -down);
+  }
+  return path;
+}
+
+TEST(PhaseDynamicsTest, NearestPointOnTheWholePathCrossesADwell) {
+  SampledPath path = DwellPath();
+  SampledPath::Projection p = path.MakeProjection();
+  const Eigen::Vector3d w = Eigen::Vector3d::Ones();
+  // the operator 3 cm down the last stretch, 2 mm to the side: s = 0.7 + 0.3 · 3/9, exactly
+  const Eigen::Vector3d x(0.1, 0.002, -0.03);
+  ASSERT_EQ(path.Nearest(x, w, 0.55, &p), core::Status::kOk);
+  EXPECT_NEAR(p.s, 0.8, 1e-12);
+  EXPECT_NEAR(p.distance, 0.002, 1e-12);
+  EXPECT_TRUE(testing::CompareMatrices(p.tangent, Eigen::Vector3d(0, 0, -0.3), 1e-12));
+  // Eq. (12)'s first-order step from the dwell holds the cart there (J = 0); with the projection
+  // the cart relaxes to it: s(t) = 0.8 + (0.55 − 0.8) e^{−λt}
+  PhaseDynamics first(Gains(10.0, 1.0, 10.0)), projected(Gains(10.0, 1.0, 10.0));
+  first.Reset(0.55);
+  projected.Reset(0.55);
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  for (int n = 1; n <= 500; ++n) {
+    ASSERT_EQ(first.Step(path.points().col(55), zero, x, zero, w, kDt), core::Status::kOk);
+    ASSERT_EQ(path.Nearest(x, w, projected.s(), &p), core::Status::kOk);
+    ASSERT_EQ(projected.Step(p.s, p.tangent, zero, w, kDt), core::Status::kOk);
+  }
+  EXPECT_TRUE(first.held());
+  EXPECT_EQ(first.s(), 0.55);
+  EXPECT_NEAR(projected.s(), 0.8 - 0.25 * std::exp(-10.0 * 0.5), 1e-12);
+}
+
+TEST(PhaseDynamicsTest, OnADwellTheCartKeepsItsPhase) {
+  // the operator at the dwell's point within the tremor, 0.2 mm nearer the last stretch: every
+  // phase of [0.4, 0.69] (the samples' resolution) is as near, and the one nearest the hint wins
+  // (SampledPath::kTieDistance)
+  SampledPath path = DwellPath();
+  SampledPath::Projection p = path.MakeProjection();
+  const Eigen::Vector3d w = Eigen::Vector3d::Ones();
+  for (const double hint : {0.45, 0.6, 0.65}) {
+    ASSERT_EQ(path.Nearest(Eigen::Vector3d(0.1, 0.0003, -0.0002), w, hint, &p), core::Status::kOk);
+    EXPECT_NEAR(p.s, hint, 1e-12) << hint;
+  }
+  // a start search (hint 0) takes the dwell's first phase
+  ASSERT_EQ(path.Nearest(Eigen::Vector3d(0.1, 0.0, 0.0), w, 0.0, &p), core::Status::kOk);
+  EXPECT_NEAR(p.s, 0.4, 1e-12);
+  // sizes, values and construction are checked
+  EXPECT_EQ(path.Nearest(Eigen::Vector2d::Zero(), Eigen::Vector2d::Ones(), 0.0, &p),
+            core::Status::kSizeMismatch);
+  EXPECT_EQ(path.Nearest(Eigen::Vector3d::Constant(std::nan("")), w, 0.0, &p),
+            core::Status::kNotFinite);
+  EXPECT_THAT([] { SampledPath bad(7, 1, 3); },
+              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("samples 1")));
 }
 
 TEST(PhaseDynamicsTest, BadInputsLeaveThePhaseAndSayWhy) {

@@ -202,6 +202,26 @@ TEST(VirtualFixtureTest, ReferenceOrientationIsThePathsWhateverTheHands) {
   }
 }
 
+TEST(VirtualFixtureTest, FusedReferenceIsTheProductWithTheOperator) {
+  // path Σ̂ = εI = 1e-4 I and direct control's 1e-4 I (the context's default): the product's mean
+  // is halfway between the path at the phase and the operator 2 cm off it, with half the
+  // covariance; the phase is the operator's projection all the same
+  Scene setup;
+  auto vfc = test::MakePolicy("vfc", setup.context, "{fuse_operator: true}");
+  Eigen::Vector3d off(0.0, 0.02, 0.03);
+  off -= kB * kB.dot(off) / kB.squaredNorm();
+  const PolicyInput in = setup.Input(0.0, 0.4, 0.0, off);
+  ASSERT_EQ(vfc->Activate(in), core::Status::kOk);
+  PolicyOutput out;
+  ASSERT_EQ(vfc->Step(in, &out), core::Status::kOk);
+  EXPECT_NEAR(out.phase, 0.4, 1e-9);
+  const Eigen::Vector3d path = kA + kB * out.phase;
+  EXPECT_TRUE(
+      testing::CompareMatrices(out.mu.head<3>(), path + 0.5 * (in.command.X.p - path), 1e-9));
+  EXPECT_TRUE(testing::CompareMatrices(out.mu.tail<4>(), kQ, 1e-9));
+  EXPECT_NEAR(out.Sigma(0, 0), 0.5e-4, 1e-9);
+}
+
 TEST(VirtualFixtureTest, KeepResumesAtTheLastPhase) {
   Scene setup;
   auto vfc = test::MakePolicy("vfc", setup.context, "{start: keep}");

@@ -46,7 +46,7 @@ double FirstEvent(const fs::path& dir, const std::string& event) {
 
 class ExampleConfig : public ::testing::TestWithParam<const char*> {};
 
-// vfc is not among them: its trials do not yet open the valve or reach the target (issue 9)
+// every mode's example config (dc is the baseline of the tests below)
 TEST_P(ExampleConfig, CompletesItsTask) {
   const std::string config = GetParam();
   const TrialResult r = RunTrial(Example(config), OutDir(config));
@@ -58,7 +58,8 @@ TEST_P(ExampleConfig, CompletesItsTask) {
 
 INSTANTIATE_TEST_SUITE_P(Modes, ExampleConfig,
                          ::testing::Values("valve_sc.yaml", "valve_ac.yaml", "valve_blend.yaml",
-                                           "target_sc.yaml", "target_ac.yaml", "target_blend.yaml"),
+                                           "valve_vfc.yaml", "target_sc.yaml", "target_ac.yaml",
+                                           "target_blend.yaml", "target_vfc.yaml"),
                          [](const auto& info) {
                            std::string name = info.param;
                            return name.substr(0, name.find('.'));

@@ -19,6 +19,15 @@
 /// s(t) = s_x(t) + (s(0) − s_x(0)) e^{−λt} (s_x the phase the operator's pose projects to) at every
 /// tick, and it is stable for any λΔt (explicit Euler on the same equation diverges for λΔt > 2).
 /// When J_sᵀ W J_s ≤ kJacobianFloor the path does not move with s here and s is held.
+///
+/// The spring's projection on the path. s_p above is the first-order (one Gauss–Newton step)
+/// estimate of the phase whose path point is nearest the operator, exact for a straight path and
+/// wrong where the path is not: on a dwell (the demonstrations pause, e.g. above the target before
+/// the insertion, so the time-based phase spends 0.25 of its range at one pose) J_s is ~0 and of
+/// arbitrary direction, and the operator's pull along the next stretch projects to nothing: the
+/// cart stops at the dwell for good. Step(s_target, ...) takes the projection from the caller,
+/// who finds the nearest point on the whole path (SampledPath::Nearest), and the feed-forward
+/// with the path's tangent there; on a straight path both are the ones above.
 #include <Eigen/Core>
 
 #include "teleassist/core/status.hpp"
@@ -60,6 +69,14 @@ class PhaseDynamics {
                     const Eigen::Ref<const Eigen::VectorXd>& x_dot,
                     const Eigen::Ref<const Eigen::VectorXd>& weight, double dt);
 
+  /// One tick with the spring's projection given: ṡ = ṡ_ff + λ (s_target − s), ṡ_ff =
+  /// (JᵀWJ)⁻¹ JᵀW ξ̇^x with J the path's tangent where the operator projects (0 when JᵀWJ ≤
+  /// kJacobianFloor: the spring alone moves s), discretised, limited and clamped as above.
+  /// @return kOk; kSizeMismatch; kNotFinite (s_target, an input or dt not finite, dt ≤ 0).
+  core::Status Step(double s_target, const Eigen::Ref<const Eigen::VectorXd>& J,
+                    const Eigen::Ref<const Eigen::VectorXd>& x_dot,
+                    const Eigen::Ref<const Eigen::VectorXd>& weight, double dt);
+
   double s() const { return s_; }
   /// ṡ of the last Step (after the rate limit and the clamp: (s_new − s_old) / Δt).
   double rate() const { return rate_; }
@@ -72,10 +89,59 @@ class PhaseDynamics {
   const PhaseDynamicsOptions& options() const { return options_; }
 
  private:
+  void Advance(double rate_ff, double s_target, double dt);
+
   PhaseDynamicsOptions options_;
   double lambda_ = 0.0;
   double s_ = 0.0, rate_ = 0.0, unlimited_rate_ = 0.0;
   bool held_ = false;
+};
+
+/// A path μ̂(s) sampled at N equally spaced phases s_i = i / (N − 1) (set by the caller, e.g.
+/// from GMR when the task frames move), and the nearest point of its polyline to a pose: the
+/// phase the operator's pose projects to, over the whole path rather than on the tangent at the
+/// cart (file comment). Sizes are fixed at construction; Nearest() does not allocate.
+class SampledPath {
+ public:
+  /// Local minima of the distance along the path (its branches near the pose) within this
+  /// distance (W's metric, m) of the nearest count as equally near, and the one whose phase is
+  /// nearest the hint wins: twice the operator's tremor (0.5 mm rms), so that on a dwell (many
+  /// phases at one pose) or where the path passes a pose twice the cart stays on its branch
+  /// instead of the tremor picking one. Along one branch the projection is exact.
+  static constexpr double kTieDistance = 1e-3;
+
+  /// @param dim the path's dimension (7 for a pose)
+  /// @param samples N ≥ 2
+  /// @param quaternion_offset entries [offset, offset + 4) are a quaternion (−1: none), compared
+  ///        with the pose's in the same hemisphere
+  /// @throws std::invalid_argument on dim < 1 or samples < 2
+  SampledPath(int dim, int samples, int quaternion_offset = -1);
+
+  int samples() const { return static_cast<int>(points_.cols()); }
+  double spacing() const { return 1.0 / (samples() - 1); }
+  /// Column i is μ̂(s_i); write all of them before Nearest().
+  Eigen::MatrixXd& points() { return points_; }
+  const Eigen::MatrixXd& points() const { return points_; }
+
+  struct Projection {
+    double s = 0.0;           ///< phase of the nearest point
+    double distance = 0.0;    ///< its W-distance to the pose
+    Eigen::VectorXd tangent;  ///< dμ̂/ds there (the segment's chord)
+  };
+  /// A Projection with its tangent sized to the path (allocates; call once).
+  Projection MakeProjection() const;
+
+  /// The nearest point of the polyline to x (W-weighted distance, each segment projected
+  /// exactly), with the tie rule of kTieDistance.
+  /// @return kOk; kSizeMismatch; kNotFinite (x, weight or the points not finite).
+  core::Status Nearest(const Eigen::Ref<const Eigen::VectorXd>& x,
+                       const Eigen::Ref<const Eigen::VectorXd>& weight, double hint,
+                       Projection* out);
+
+ private:
+  Eigen::MatrixXd points_;
+  int quaternion_offset_ = -1;
+  Eigen::VectorXd segment_s_, segment_distance_;  // per segment: its projection (scratch)
 };
 
 }  // namespace teleassist::assist

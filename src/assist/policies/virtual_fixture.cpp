@@ -7,14 +7,21 @@
 // against the path drives the cart backwards, as the paper observed.
 //
 // Per tick: GMR at the current s (cached from the previous tick's output) → ξ^x = the command in
-// the model's site, its quaternion in μ̂_s's hemisphere, ξ̇^x = [v; ½ [0; ω] ⊗ q] → Eq. (12) over
-// the tick (phase_dynamics.hpp) → GMR at the new s → the reference. One GMR query per tick in the
-// steady state.
+// the model's site, its quaternion in μ̂_s's hemisphere, ξ̇^x = [v; ½ [0; ω] ⊗ q] → the nearest
+// point of the sampled path to ξ^x (SampledPath, resampled when the task frames move) → Eq. (12)
+// over the tick with that projection as the spring's target and the path's tangent there for the
+// feed-forward (phase_dynamics.hpp) → GMR at the new s → the reference. One GMR query per tick
+// in the steady state. Why the projection on the whole path: Eq. (12)'s first-order projection on
+// the tangent at s cannot cross a dwell of the path. The target's demonstrations pause above the
+// target before the insertion, so its path stays within 1 mm over s = 0.65..0.85 (and rises
+// 5 mm before it descends): the cart stopped at s = 0.75 while the operator inserted, 8 cm and
+// then, correcting, up to 39 cm below it, on all of seeds 1–3. On a straight path both are the
+// same (the tests' closed forms).
 //
 // Where the phase starts (option `start`): `search` (default) takes, whenever the mode becomes
-// active, the s on a grid of kSearchPoints (refined around the best) whose μ̂_s is nearest the
-// command in W's metric, so a switch into VFC does not jump; a path that passes the same pose
-// twice gives the earlier phase on a tie. `keep` resumes at the last phase (0 at the start).
+// active, the phase of the path's point nearest the command (W's metric), so a switch into VFC
+// does not jump; where the path passes the same pose twice, the earlier phase (the tie rule of
+// SampledPath). `keep` resumes at the last phase (0 at the start).
 // Before the first operator packet the command is the arm's own pose; the search is redone once
 // the first packet arrives. While the engine falls back to direct control (the command outside
 // the pose model's support) the policy is not stepped and the phase waits where it was; searching
@@ -30,6 +37,7 @@
 // orientation mismatch and the phase stalls (at s = 0.17 of the 90° valve, the hand 30 cm
 // ahead): 0 of 6 seeds grasped the handle in 60 s (w = 0.1: 0/6; 0.01: 3/6; 0: 5/6 grasped, 4/6
 // turned the valve from 90° to about 20°, where the path ends). Hence the default w = 0.
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -58,11 +66,15 @@ class VirtualFixturePolicy : public Policy {
     /// such paths a w > 0.
     double orientation_weight = 0.0;
     bool search = true;  ///< start: search the phase that explains the command, else keep the last
+    /// Fuse the path with the operator's command (file comment, "Operator"): the reference is the
+    /// product N(μ̂_s, Σ̂_s) · N(ξ^x, Σ_dc), Σ_dc direct control's tracking covariance.
+    bool fuse_operator = false;
 
     static Options Parse(const core::ConfigNode* section) {
       Options o;
       if (section == nullptr) return o;
-      section->ExpectKeys({"K_sigma", "B_sigma", "max_rate", "orientation_weight", "start"});
+      section->ExpectKeys(
+          {"K_sigma", "B_sigma", "max_rate", "orientation_weight", "start", "fuse_operator"});
       const auto non_negative = [&](const char* key, double fallback) {
         const double v = section->GetDouble(key, fallback);
         if (!(v >= 0.0) || !std::isfinite(v)) section->Child(key).Fail("must be >= 0");
@@ -80,6 +92,7 @@ class VirtualFixturePolicy : public Policy {
         section->Child("start").Fail("expected search or keep, got '" + start + "'");
       }
       o.search = start == "search";
+      o.fuse_operator = section->GetBool("fuse_operator", o.fuse_operator);
       return o;
     }
     void Emit(core::YamlWriter& w) const override {
@@ -92,10 +105,13 @@ class VirtualFixturePolicy : public Policy {
                "scalar gains on all 7 entries, 0: positions alone drive the phase)");
       w.String("start", search ? "search" : "keep",
                "phase at a switch into vfc: search (nearest to the command) or keep (the last)");
+      w.Bool("fuse_operator", fuse_operator,
+             "reference: the path's Gaussian times the operator's (direct control's covariance)");
     }
   };
 
-  VirtualFixturePolicy(const PolicyContext& context, const Options& options) : options_(options) {
+  VirtualFixturePolicy(const PolicyContext& context, const Options& options)
+      : options_(options), operator_precision_(context.direct_covariance.inverse()) {
     weight_ << 1.0, 1.0, 1.0, Eigen::Vector4d::Constant(options.orientation_weight);
     bool any = false;
     for (TaskModel* task : context.tasks) {
@@ -104,6 +120,12 @@ class VirtualFixturePolicy : public Policy {
       if (!task->phase_model) continue;
       f.gmr = std::make_unique<hsmm::Gmr>(*task->adapted_phase);
       f.result = f.gmr->MakeResult();
+      hsmm::GmrOptions path_options;
+      path_options.compute_jacobian = false;
+      f.path_gmr = std::make_unique<hsmm::Gmr>(*task->adapted_phase, path_options);
+      f.path_result = f.path_gmr->MakeResult();
+      f.path = std::make_unique<SampledPath>(7, kPathSamples, 3);
+      f.projection = f.path->MakeProjection();
       any = true;
     }
     if (!any) {
@@ -139,8 +161,15 @@ class VirtualFixturePolicy : public Policy {
     x_dot.tail<4>() = 0.5 * core::QuatMultiply(core::Quat4(0.0, omega(0), omega(1), omega(2)),
                                                core::Quat4(x.tail<4>()));
     if (in.command.valid) {
-      // Eq. (12) over the tick; a command that is not finite holds the phase (rate 0)
-      f.dynamics.Step(f.result.mean, f.result.jacobian.col(0), x, x_dot, weight_, in.dt);
+      // Eq. (12) over the tick with the spring's projection the nearest point on the whole path
+      // and the feed-forward with the tangent there (phase_dynamics.hpp); a command that is not
+      // finite holds the phase (rate 0)
+      status = SamplePath(&f);
+      if (status != core::Status::kOk) return status;
+      if (f.path->Nearest(x, weight_, f.dynamics.s(), &f.projection) == core::Status::kOk) {
+        AlignTangent(f.result.mean, &f);
+        f.dynamics.Step(f.projection.s, f.projection.tangent, x_dot, weight_, in.dt);
+      }
       status = PathAt(f.dynamics.s(), &f);
       if (status != core::Status::kOk) return status;
     }
@@ -150,7 +179,21 @@ class VirtualFixturePolicy : public Policy {
     out->kind = ReferenceKind::kPose;
     out->mu = f.result.mean;
     out->Sigma = f.result.covariance;
-    const Vector7d mu_dot = f.result.jacobian.col(0) * rate;
+    Vector7d mu_dot = f.result.jacobian.col(0) * rate;
+    if (options_.fuse_operator && in.command.valid) {
+      // N(μ̂_s, Σ̂_s) · N(ξ^x, Σ_dc): Σ = (Σ̂_s⁻¹ + Σ_dc⁻¹)⁻¹, μ = A μ̂_s + (I − A) ξ^x with
+      // A = Σ Σ̂_s⁻¹, and its rate A J_s ṡ + (I − A) ξ̇^x
+      const Eigen::LLT<Matrix7d> path(f.result.covariance);
+      if (path.info() != Eigen::Success) return core::Status::kNotPositiveDefinite;
+      const Matrix7d path_precision = path.solve(Matrix7d::Identity());
+      const Eigen::LLT<Matrix7d> fused(path_precision + operator_precision_);
+      if (fused.info() != Eigen::Success) return core::Status::kNotPositiveDefinite;
+      out->Sigma = fused.solve(Matrix7d::Identity());
+      const Matrix7d A = out->Sigma * path_precision;
+      out->mu = A * f.result.mean + (Matrix7d::Identity() - A) * x;
+      out->mu.tail<4>().normalize();
+      mu_dot = A * mu_dot + (Matrix7d::Identity() - A) * x_dot;
+    }
     const core::Quat4 q = out->mu.tail<4>();
     out->V_ff.head<3>() = mu_dot.head<3>();
     out->V_ff.tail<3>() =
@@ -171,9 +214,10 @@ class VirtualFixturePolicy : public Policy {
   }
 
  private:
-  /// Grid of the start search over s ∈ [0, 1] (spacing 0.01), then as many points over ± one
-  /// spacing around the best (spacing 0.0002): the phase to well below the path's resolution.
-  static constexpr int kSearchPoints = 101;
+  /// Samples of the path for the projection (spacing 0.002 in s; the valve's path moves at most
+  /// 1.3 m per unit phase, so a chord is at most 2.6 mm and deviates from the path by well below
+  /// that). Resampled when the task frames move (a new adaptation); 501 GMR queries, ~1 ms.
+  static constexpr int kPathSamples = 501;
 
   enum class Start { kSearch, kSearchOnFirstPacket, kDone };
 
@@ -182,6 +226,14 @@ class VirtualFixturePolicy : public Policy {
     std::unique_ptr<hsmm::Gmr> gmr;  // null: the task has no phase model
     hsmm::GmrResult result;          // GMR at result_s (valid when cached)
     PhaseDynamics dynamics;
+    // the sampled path (its own GMR workspace, queried in phase order so that its quaternions
+    // stay in one hemisphere) and the adaptation it was sampled on
+    std::unique_ptr<hsmm::Gmr> path_gmr;
+    hsmm::GmrResult path_result;
+    std::unique_ptr<SampledPath> path;
+    SampledPath::Projection projection;
+    std::uint64_t path_generation = 0;
+    bool path_valid = false;
     double result_s = std::numeric_limits<double>::quiet_NaN();
     std::uint64_t result_generation = 0;
     Start start = Start::kSearch;
@@ -201,45 +253,50 @@ class VirtualFixturePolicy : public Policy {
     return core::Status::kOk;
   }
 
-  // the search of the file comment, when due
+  // the path sampled on the current adaptation, unless it already is
+  core::Status SamplePath(Fixture* f) const {
+    const std::uint64_t generation = f->path_gmr->adapted().generation();
+    if (f->path_valid && f->path_generation == generation) return core::Status::kOk;
+    f->path_valid = false;
+    Eigen::MatrixXd& points = f->path->points();
+    for (int i = 0; i < kPathSamples; ++i) {
+      const core::Status status =
+          f->path_gmr->StepPhase(static_cast<double>(i) / (kPathSamples - 1), &f->path_result);
+      if (status != core::Status::kOk) return status;
+      points.col(i) = f->path_result.mean;
+    }
+    f->path_generation = generation;
+    f->path_valid = true;
+    return core::Status::kOk;
+  }
+
+  // the projection's tangent with its quaternion entries in the hemisphere of `mu` (the
+  // reference's, in which ξ̇^x is expressed)
+  static void AlignTangent(const Vector7d& mu, Fixture* f) {
+    const int i = static_cast<int>(std::lround(f->projection.s * (kPathSamples - 1)));
+    if (f->path->points().col(i).tail<4>().dot(mu.tail<4>()) < 0.0) {
+      f->projection.tangent.tail<4>() *= -1.0;
+    }
+  }
+
+  // the search of the file comment, when due: the nearest point on the path, the earlier phase
+  // on a tie
   core::Status StartPhase(const PolicyInput& in, Fixture* f) const {
     const bool due =
         f->start == Start::kSearch || (f->start == Start::kSearchOnFirstPacket && in.command.valid);
     if (!due) return core::Status::kOk;
     const Vector7d x = PoseTimes(in.command.X, in.task->site_offset);
-    f->gmr->set_compute_jacobian(false);
-    double best_s = 0.0, best = std::numeric_limits<double>::infinity();
-    core::Status status = core::Status::kOk;
-    const auto try_at = [&](double s) {
-      if (status != core::Status::kOk) return;
-      status = f->gmr->StepPhase(s, &f->result);
-      if (status != core::Status::kOk) return;
-      const Vector7d& mu = f->result.mean;
-      const double flip = x.tail<4>().dot(mu.tail<4>()) < 0.0 ? -1.0 : 1.0;
-      const double d =
-          (x.head<3>() - mu.head<3>()).squaredNorm() +
-          options_.orientation_weight * (flip * x.tail<4>() - mu.tail<4>()).squaredNorm();
-      if (d < best) {
-        best = d;
-        best_s = s;
-      }
-    };
-    const double h = 1.0 / (kSearchPoints - 1);
-    for (int i = 0; i < kSearchPoints; ++i) try_at(i * h);
-    const double center = best_s;
-    for (int i = 0; i < kSearchPoints; ++i) {
-      const double s = center - h + 2.0 * h * i / (kSearchPoints - 1);
-      if (s >= 0.0 && s <= 1.0) try_at(s);
-    }
-    f->gmr->set_compute_jacobian(true);
-    f->result.valid = false;  // computed without the Jacobian
+    core::Status status = SamplePath(f);
     if (status != core::Status::kOk) return status;
-    f->dynamics.Reset(best_s);
+    status = f->path->Nearest(x, weight_, 0.0, &f->projection);
+    if (status != core::Status::kOk) return status;
+    f->dynamics.Reset(f->projection.s);
     f->start = in.command.valid ? Start::kDone : Start::kSearchOnFirstPacket;
     return core::Status::kOk;
   }
 
   Options options_;
+  Matrix7d operator_precision_;  // Σ_dc⁻¹
   Vector7d weight_;
   std::vector<Fixture> fixtures_;  // per task
 };
