@@ -102,6 +102,8 @@ SampledPath::SampledPath(int dim, int samples, int quaternion_offset)
   points_ = Eigen::MatrixXd::Zero(dim, samples);
   segment_s_ = Eigen::VectorXd::Zero(samples - 1);
   segment_distance_ = Eigen::VectorXd::Zero(samples - 1);
+  x_flipped_ = Eigen::VectorXd::Zero(dim);
+  active_ = Eigen::VectorXi::Zero(dim);
 }
 
 SampledPath::Projection SampledPath::MakeProjection() const {
@@ -122,38 +124,47 @@ core::Status SampledPath::Nearest(const Eigen::Ref<const Eigen::VectorXd>& x,
   }
   const double h = spacing();
   const int qo = quaternion_offset_;
+  // x and x with its quaternion negated (the segments pick the one in their hemisphere), and the
+  // entries that count (W > 0: the positions alone by default)
+  x_flipped_ = x;
+  if (qo >= 0) x_flipped_.segment<4>(qo) *= -1.0;
+  int active = 0;
+  bool rotations = false;  // a quaternion entry counts: the hemisphere matters
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (!(weight(i) > 0.0)) continue;
+    active_(active++) = static_cast<int>(i);
+    rotations = rotations || (qo >= 0 && i >= qo && i < qo + 4);
+  }
   double best = std::numeric_limits<double>::infinity();
   for (Eigen::Index k = 0; k < segments; ++k) {
-    const auto a = points_.col(k), b = points_.col(k + 1);
-    // x's quaternion in the hemisphere of the segment's start
-    double sign = 1.0;
-    if (qo >= 0 && x.segment<4>(qo).dot(a.segment<4>(qo)) < 0.0) sign = -1.0;
-    const auto entry = [&](Eigen::Index i) {
-      return qo >= 0 && i >= qo && i < qo + 4 ? sign * x(i) : x(i);
-    };
+    const double* a = points_.col(k).data();
+    const double* b = points_.col(k + 1).data();
+    const bool flip = rotations && x.segment<4>(qo).dot(points_.col(k).segment<4>(qo)) < 0.0;
+    const double* xs = flip ? x_flipped_.data() : x.data();
     // W-projection of x on the segment a + t (b − a), t ∈ [0, 1]
-    double dd = 0.0, de = 0.0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double d = b(i) - a(i);
+    double dd = 0.0, de = 0.0, ee = 0.0;
+    for (int m = 0; m < active; ++m) {
+      const int i = active_(m);
+      const double d = b[i] - a[i], e = xs[i] - a[i];
       dd += weight(i) * d * d;
-      de += weight(i) * d * (entry(i) - a(i));
+      de += weight(i) * d * e;
+      ee += weight(i) * e * e;
     }
     const double t = dd > 0.0 ? std::clamp(de / dd, 0.0, 1.0) : 0.0;
-    double e2 = 0.0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double e = entry(i) - a(i) - t * (b(i) - a(i));
-      e2 += weight(i) * e * e;
-    }
+    // |e − t d|²_W = eᵀWe − 2t dᵀWe + t² dᵀWd
+    const double e2 = std::max(ee - 2.0 * t * de + t * t * dd, 0.0);
     segment_s_(k) = (static_cast<double>(k) + t) * h;
-    segment_distance_(k) = std::sqrt(e2);
-    best = std::min(best, segment_distance_(k));
+    segment_distance_(k) = e2;  // squared here, the root only for the chosen one
+    best = std::min(best, e2);
   }
+  const double tie = std::sqrt(best) + kTieDistance;
+  const double tie2 = tie * tie;
   // the tie rule among the local minima (one per branch of the path that passes near x): the
   // one whose phase is nearest the hint
   Eigen::Index chosen = -1;
   for (Eigen::Index k = 0; k < segments; ++k) {
     const double d = segment_distance_(k);
-    if (d > best + kTieDistance) continue;
+    if (d > tie2) continue;
     if ((k > 0 && segment_distance_(k - 1) < d) ||
         (k + 1 < segments && segment_distance_(k + 1) < d)) {
       continue;
@@ -163,7 +174,7 @@ core::Status SampledPath::Nearest(const Eigen::Ref<const Eigen::VectorXd>& x,
     }
   }
   out->s = std::clamp(segment_s_(chosen), 0.0, 1.0);
-  out->distance = segment_distance_(chosen);
+  out->distance = std::sqrt(segment_distance_(chosen));
   out->tangent = (points_.col(chosen + 1) - points_.col(chosen)) / h;
   return core::Status::kOk;
 }

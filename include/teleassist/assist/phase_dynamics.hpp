@@ -142,6 +142,8 @@ class SampledPath {
   Eigen::MatrixXd points_;
   int quaternion_offset_ = -1;
   Eigen::VectorXd segment_s_, segment_distance_;  // per segment: its projection (scratch)
+  Eigen::VectorXd x_flipped_;                     // scratch
+  Eigen::VectorXi active_;                        // the entries with W > 0 (scratch)
 };
 
 }  // namespace teleassist::assist
