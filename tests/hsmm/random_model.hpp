@@ -37,11 +37,11 @@ inline TpHsmm RandomModel(int K, int P, int din, std::mt19937& rng, double input
   const int D = m.dim;
   const char* pose_names[7] = {"x", "y", "z", "qw", "qx", "qy", "qz"};
   if (din == 7) {
-    for (const char* n : pose_names) m.variable_names.emplace_back(n);
+    for (const char* name : pose_names) m.variable_names.emplace_back(name);
   } else {
     for (int k = 0; k < din; ++k) m.variable_names.push_back("in" + std::to_string(k));
   }
-  for (const char* n : pose_names) m.variable_names.push_back(std::string("o") + n);
+  for (const char* name : pose_names) m.variable_names.push_back(std::string("o") + name);
   m.mu.assign(P, std::vector<Eigen::VectorXd>(K));
   m.sigma.assign(P, std::vector<Eigen::MatrixXd>(K));
   const core::Quat4 q0 = core::Quat4(0.9, 0.2, -0.3, 0.2).normalized();

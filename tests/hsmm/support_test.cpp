@@ -204,9 +204,12 @@ TEST(SupportTest, ValveDemosInsideAndOneMetreAwayOutside) {
       worst = std::max(worst, c.min_mahalanobis);
       outside += c.inside ? 0 : 1;
       // a training sample is in the far tail at most: 1.2 × the bound (measured 1.10)
-      if (d < 6) EXPECT_LT(c.min_mahalanobis, 1.2 * support.bound()) << demos[d].source << t;
-      for (const Eigen::Vector3d& dir :
-           {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()}) {
+      if (d < 6) {
+        EXPECT_LT(c.min_mahalanobis, 1.2 * support.bound()) << demos[d].source << t;
+      }
+      for (const Eigen::Vector3d dir :
+           {Eigen::Vector3d(Eigen::Vector3d::UnitX()), Eigen::Vector3d(Eigen::Vector3d::UnitY()),
+            Eigen::Vector3d(Eigen::Vector3d::UnitZ())}) {
         Eigen::VectorXd far = x;
         far.head<3>() += dir;
         ASSERT_EQ(support.Step(far, &c), core::Status::kOk);
