@@ -267,6 +267,7 @@ void Engine::Fallback(const PolicyInput& in, PolicyOutput* out) const {
   out->mu << p, X.q;
   out->Sigma = setup_.direct_covariance;
   out->V_ff = p == X.p ? in.command.V : Vector6d::Zero();
+  out->bounded = false;
 }
 
 // delay_aware: the command moved by the model's expected input displacement over its age

@@ -76,7 +76,10 @@ bool LimitAcceleration(const RemoteControllerOptions& o, Vector6d* a_d) {
 core::Status RemoteController::Step(const EngineOutput& engine, const core::ArmState& arm,
                                     RemoteControllerOutput* out) {
   const core::Status status = Mix(engine, arm, out);
-  out->limited = LimitAcceleration(options_, &out->a_d);
+  // model references may jump; the operator's own pose does not, and bounding it would slow
+  // direct control's tracking of a fast operator
+  const bool bounded = engine.reference.bounded || (engine.blend < 1.0 && engine.previous.bounded);
+  out->limited = bounded && LimitAcceleration(options_, &out->a_d);
   return status;
 }
 

@@ -210,8 +210,16 @@ TEST(RemoteController, AccelerationBoundScalesEachPartAndKeepsItsDirection) {
   options.max_linear_acceleration = 0.5;
   options.max_angular_acceleration = 0.2;
   bounded.Reset(options);
+  // a one-step plan far from the arm, turned
+  hsmm::PlanResult plan;
+  plan.means.resize(1, 7);
+  plan.means.row(0) << 0.3, -0.2, 0.1, std::cos(0.4), std::sin(0.4), 0, 0;
+  plan.covariances = {Eigen::MatrixXd::Identity(7, 7) * 1e-4};
+  plan.dt_s = 0.1;
   EngineOutput engine;
-  engine.reference.mu << 0.3, -0.2, 0.1, std::cos(0.4), std::sin(0.4), 0, 0;  // far, turned
+  engine.reference.kind = ReferenceKind::kPlan;
+  engine.reference.plan = &plan;
+  engine.reference.plan_new = true;
   f.arm.X_WE = core::Pose{};
   RemoteControllerOutput a, b;
   ASSERT_EQ(free.Step(engine, f.arm, &a), core::Status::kOk);
@@ -223,6 +231,13 @@ TEST(RemoteController, AccelerationBoundScalesEachPartAndKeepsItsDirection) {
   EXPECT_NEAR(b.a_d.tail<3>().norm(), 0.2, 1e-12);
   EXPECT_NEAR(b.a_d.head<3>().normalized().dot(a.a_d.head<3>().normalized()), 1.0, 1e-12);
   EXPECT_NEAR(b.a_d.tail<3>().normalized().dot(a.a_d.tail<3>().normalized()), 1.0, 1e-12);
+  // the operator's own pose is not bounded
+  EngineOutput pose;
+  pose.reference.mu = plan.means.row(0).transpose();
+  pose.reference.bounded = false;
+  ASSERT_EQ(bounded.Step(pose, f.arm, &b), core::Status::kOk);
+  EXPECT_FALSE(b.limited);
+  EXPECT_GT(b.a_d.head<3>().norm(), 0.5);
 }
 
 }  // namespace

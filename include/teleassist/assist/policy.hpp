@@ -107,6 +107,10 @@ struct PolicyOutput {
   bool plan_new = false;
   double plan_start_s = 0.0;
   int gripper = -1;  ///< -1: the operator's command; 0: open; 1: close
+  /// The remote controller bounds the desired acceleration toward this reference (a model's
+  /// reference may jump: a plan's next state, a change of the responsible states); false for the
+  /// operator's own pose (direct control, the fallback), whose motion is continuous.
+  bool bounded = true;
   double phase =
       std::numeric_limits<double>::quiet_NaN();  ///< phase variable, when the policy has one
   double alpha = std::numeric_limits<double>::quiet_NaN();  ///< arbitration weight, when it has one

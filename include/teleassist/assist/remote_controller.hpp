@@ -24,10 +24,11 @@ struct RemoteControllerOptions {
   double control_dt = 1e-3;
   double lqr_r = 1.0;                    ///< pose LQR: R = r·I
   control::RecedingHorizonOptions plan;  ///< plan tracking (model_dt set from the model)
-  /// Bounds on the desired acceleration's linear and angular parts (m/s², rad/s²; each part is
-  /// scaled down as a whole, so its direction is kept): a reference far from the arm (a plan's
-  /// next state, a switch) asks for more than the torque limits give, and clamping torques joint
-  /// by joint instead bends the motion off its task-space direction.
+  /// Bounds on the desired acceleration's linear and angular parts toward a model's reference
+  /// (PolicyOutput::bounded; m/s², rad/s²; each part is scaled down as a whole, so its direction
+  /// is kept): a plan's next state lies far from the arm and asks for more than the torque limits
+  /// give, and clamping torques joint by joint instead bends the motion off its task-space
+  /// direction. The operator's own pose (direct control, the fallback) is not bounded.
   double max_linear_acceleration = std::numeric_limits<double>::infinity();
   double max_angular_acceleration = std::numeric_limits<double>::infinity();
 };

@@ -24,6 +24,7 @@ class DirectPolicy : public Policy {
     out->Sigma = covariance_;
     out->V_ff = in.command.V;
     out->gripper = -1;
+    out->bounded = false;
     return core::Status::kOk;
   }
 
