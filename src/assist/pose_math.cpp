@@ -13,6 +13,13 @@ Vector7d PoseTimes(const core::Pose& X, const core::Pose& offset) {
   return v;
 }
 
+core::Pose PoseInverse(const core::Pose& X) {
+  core::Pose inverse;
+  inverse.q = core::QuatConjugate(X.q);
+  inverse.p = -(core::QuatToRotation(inverse.q) * X.p);
+  return inverse;
+}
+
 bool IsIdentity(const core::Pose& offset) {
   return offset.p.isZero(0.0) && std::abs(std::abs(offset.q(0)) - 1.0) == 0.0;
 }

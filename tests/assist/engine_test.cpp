@@ -178,6 +178,17 @@ TEST(AssistEngine, ModesTheModelsCannotServeAreConfigErrors) {
   EXPECT_THROW(Engine(o, f.setup, "trial.yaml"), core::ConfigError);
 }
 
+TEST(AssistPoseMath, PoseTimesItsInverseIsTheIdentity) {
+  core::Pose X;
+  X.p = Eigen::Vector3d(0.1, -0.2, 0.3);
+  X.q = core::Quat4(0.8, 0.1, -0.5, 0.3).normalized();
+  const Vector7d identity = PoseTimes(X, PoseInverse(X));
+  EXPECT_LT(identity.head<3>().norm(), 1e-15);
+  EXPECT_NEAR(std::abs(identity(3)), 1.0, 1e-15);
+  EXPECT_TRUE(IsIdentity(core::Pose{}));
+  EXPECT_FALSE(IsIdentity(X));
+}
+
 TEST(RemoteController, BlendStartsAtTheOldModesAccelerationAndEndsAtTheNew) {
   EngineFixture f("blend");
   RemoteController controller;

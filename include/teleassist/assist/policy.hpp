@@ -160,6 +160,8 @@ Vector7d PoseTimes(const core::Pose& X, const core::Pose& offset);
 /// [μ̇_p; 2 vec(μ̇_q ⊗ μ_q*)].
 Vector6d MeanTwist(const Eigen::Ref<const Eigen::MatrixXd>& J, const core::Quat4& q_in,
                    const Vector6d& V, const Eigen::Ref<const Vector7d>& mu);
+/// X⁻¹ (X ⊗ X⁻¹ = identity): back from a model's site to the tracked one.
+core::Pose PoseInverse(const core::Pose& X);
 /// True when the offset is the identity pose.
 bool IsIdentity(const core::Pose& offset);
 

@@ -200,9 +200,7 @@ class AutonomousPolicy : public Policy {
   // the plan's poses are the model's site; the tracker follows the tracked site
   static void ToTrackedSite(const core::Pose& offset, hsmm::PlanResult* plan) {
     if (IsIdentity(offset)) return;
-    core::Pose inverse;
-    inverse.q = core::QuatConjugate(offset.q);
-    inverse.p = -(core::QuatToRotation(inverse.q) * offset.p);
+    const core::Pose inverse = PoseInverse(offset);
     for (Eigen::Index t = 0; t < plan->means.rows(); ++t) {
       const Vector7d row = plan->means.row(t).transpose();
       plan->means.row(t) = PoseTimes(core::Pose::FromVector(row), inverse).transpose();

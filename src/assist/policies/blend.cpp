@@ -110,9 +110,7 @@ class BlendPolicy : public Policy {
     Vector7d predicted = r.mean;
     Vector6d V_pred = MeanTwist(r.jacobian, x.tail<4>(), V_in, predicted);
     if (!IsIdentity(offset)) {
-      core::Pose inverse;
-      inverse.q = core::QuatConjugate(offset.q);
-      inverse.p = -(core::QuatToRotation(inverse.q) * offset.p);
+      const core::Pose inverse = PoseInverse(offset);
       const Eigen::Vector3d back = core::QuatToRotation(predicted.tail<4>()) * inverse.p;
       predicted = PoseTimes(core::Pose::FromVector(predicted), inverse);
       V_pred.head<3>() += V_pred.tail<3>().cross(back);

@@ -62,9 +62,7 @@ class SharedPolicy : public Policy {
     }
     if (!IsIdentity(in.task->site_offset)) {
       // back to the tracked site: X_tracked = X_model ⊗ offset⁻¹
-      core::Pose inverse;
-      inverse.q = core::QuatConjugate(in.task->site_offset.q);
-      inverse.p = -(core::QuatToRotation(inverse.q) * in.task->site_offset.p);
+      const core::Pose inverse = PoseInverse(in.task->site_offset);
       out->mu = PoseTimes(core::Pose::FromVector(out->mu), inverse);
     }
     out->gripper = -1;

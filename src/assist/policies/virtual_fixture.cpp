@@ -200,9 +200,7 @@ class VirtualFixturePolicy : public Policy {
         2.0 * core::QuatMultiply(core::Quat4(mu_dot.tail<4>()), core::QuatConjugate(q)).tail<3>();
     if (!IsIdentity(offset)) {
       // back to the tracked site: X_tracked = X_model ⊗ offset⁻¹, v_tracked = v + ω × (R r)
-      core::Pose inverse;
-      inverse.q = core::QuatConjugate(offset.q);
-      inverse.p = -(core::QuatToRotation(inverse.q) * offset.p);
+      const core::Pose inverse = PoseInverse(offset);
       const Eigen::Vector3d arm = core::QuatToRotation(q) * inverse.p;
       out->mu = PoseTimes(core::Pose::FromVector(out->mu), inverse);
       out->V_ff.head<3>() += out->V_ff.tail<3>().cross(arm);
