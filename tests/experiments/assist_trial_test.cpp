@@ -175,10 +175,12 @@ TEST_P(Deterministic, SameConfigAndSeedGiveIdenticalLogs) {
   const std::string config = GetParam();
   TrialOptions o = Example(config);
   o.time_limit_s = 8.0;
-  RunTrial(o, OutDir("det_a"));
-  RunTrial(o, OutDir("det_b"));
+  // folders of their own: ctest runs the modes' tests in parallel
+  const fs::path a = OutDir("det_a_" + config), b = OutDir("det_b_" + config);
+  RunTrial(o, a);
+  RunTrial(o, b);
   for (const char* file : {"trajectory.csv", "events.csv", "metrics.json"}) {
-    EXPECT_EQ(Text(OutDir("det_a") / file), Text(OutDir("det_b") / file)) << config << " " << file;
+    EXPECT_EQ(Text(a / file), Text(b / file)) << config << " " << file;
   }
 }
 
