@@ -189,6 +189,7 @@ class Runner {
   // task state
   int mode_ = 0;
   bool grasped_ = false, gripper_cmd_ = false, missed_this_close_ = false;
+  double close_time_s_ = -1.0;  ///< when the gripper was last commanded closed (−1: open)
   bool success_ = false, saturated_ = false, operator_done_ = false;
   int last_phase_ = -1;
   // comparison with a reference path (time-aligned): Σ |p_ee − p_ref|² over logged rows
@@ -374,22 +375,26 @@ void Runner::LogEngineEvents(double t) {
   }
 }
 
-// gripper closed near the handle → weld at the current relative pose; opened → release
+// Gripper commanded closed near the handle → weld at the current relative pose; opened → release.
+// The grasp can only engage while the fingers close (grasp_window_s after the command): a closed
+// gripper swept past the handle later does not pick it up.
 void Runner::Grasp(double t) {
   if (o_.task != teleop::TaskKind::kValve) return;
   const double distance = (remote_state_.X_WE.p - objects_.X_handle.p).norm();
-  if (gripper_cmd_ && !grasped_) {
+  if (gripper_cmd_ && close_time_s_ < 0.0) close_time_s_ = t;
+  if (gripper_cmd_ && !grasped_ && !missed_this_close_) {
     if (distance <= o_.grasp_tolerance_m) {
       EngageWeld(m_, d_, ids_);
       grasped_ = true;
       ++result_.grasps;
       log_->Event(t, "grasp", distance, "hand-handle distance (m)");
-    } else if (!missed_this_close_) {
+    } else if (t - close_time_s_ >= o_.grasp_window_s) {
       missed_this_close_ = true;
       log_->Event(t, "grasp_miss", distance, "gripper closed away from the handle (m)");
     }
   } else if (!gripper_cmd_) {
     missed_this_close_ = false;
+    close_time_s_ = -1.0;
     if (grasped_) {
       m_->eq_active[ids_.weld] = 0;
       grasped_ = false;

@@ -49,7 +49,7 @@ Eigen::Vector4d Quaternion(const core::ConfigNode& node, const std::string& key,
 
 void ParseTask(const core::ConfigNode& node, TrialOptions* o) {
   node.ExpectKeys({"kind", "valve_angle_deg", "open_angle_deg", "valve", "target", "success",
-                   "grasp_tolerance_m"});
+                   "grasp_tolerance_m", "grasp_window_s"});
   if (node.Has("kind")) {
     const std::optional<teleop::TaskKind> kind = teleop::ParseTask(node.GetString("kind"));
     if (!kind)
@@ -86,6 +86,7 @@ void ParseTask(const core::ConfigNode& node, TrialOptions* o) {
         Positive(s, "angle_tolerance_deg", o->success.angle_tolerance_rad / kDeg) * kDeg;
   }
   o->grasp_tolerance_m = Positive(node, "grasp_tolerance_m", o->grasp_tolerance_m);
+  o->grasp_window_s = Positive(node, "grasp_window_s", o->grasp_window_s);
 }
 
 void ParseOperator(const core::ConfigNode& node, TrialOptions* o) {

@@ -113,6 +113,8 @@ void EmitTask(YamlWriter& w, const TrialOptions& o) {
   w.End();
   w.Number("grasp_tolerance_m", o.grasp_tolerance_m,
            "the grasp engages when the gripper closes this near the handle");
+  w.Number("grasp_window_s", o.grasp_window_s,
+           "the fingers' closing time: later, a closed gripper grasps nothing");
   w.End();
 }
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <numbers>
 #include <sstream>
 #include <tuple>
 
@@ -16,6 +17,8 @@ namespace teleassist::experiments {
 namespace {
 
 namespace fs = std::filesystem;
+
+constexpr double kDeg = std::numbers::pi / 180.0;
 
 fs::path OutDir(const std::string& name) {
   return fs::temp_directory_path() / ("teleassist_assist_trial_" + name);
@@ -60,8 +63,8 @@ INSTANTIATE_TEST_SUITE_P(Modes, ExampleConfig,
                          ::testing::Values("valve_sc.yaml", "valve_ac.yaml", "valve_blend.yaml",
                                            "valve_vfc.yaml", "target_sc.yaml", "target_ac.yaml",
                                            "target_blend.yaml", "target_vfc.yaml"),
-                         [](const auto& info) {
-                           std::string name = info.param;
+                         [](const auto& param_info) {
+                           std::string name = param_info.param;
                            return name.substr(0, name.find('.'));
                          });
 
@@ -94,6 +97,40 @@ TEST(AssistTrial, SharedAndAutonomousControlReachTheActualHandleDirectControlMis
   ASSERT_TRUE(dc.success);
   EXPECT_LT(sc.completion_time_s, 0.6 * dc.completion_time_s);
   EXPECT_LT(ac.completion_time_s, 0.6 * dc.completion_time_s);
+}
+
+// The same difference for the recorded operator: a demonstration recorded with the valve at
+// 112.5° replayed while the valve stands at 82.5° (the paper's replay of demonstration d in
+// configuration c). The recording cannot correct: under DC its close lands 9 cm from the handle and
+// the arc it then sweeps with the closed gripper passes the handle without picking it up (the
+// grasp engages only while the fingers close, grasp_window_s); SC and AC open the valve.
+TEST(AssistTrial, RecordedOperatorInAValve30DegreesOffMissesUnderDirectControlOnly) {
+  TrialOptions record = Example("valve_dc.yaml");
+  record.valve_angle_rad = 112.5 * kDeg;
+  record.compose.workcell.valve_angle = record.valve_angle_rad;
+  record.demonstration_period_s = 0.1;
+  record.uplink = record.downlink = delay::ChannelOptions{};
+  ASSERT_TRUE(RunTrial(record, OutDir("recorded_source")).success);
+  const auto replay = [&](const std::string& mode) {
+    TrialOptions o = Example("valve_" + mode + ".yaml");
+    o.valve_angle_rad = 82.5 * kDeg;
+    o.compose.workcell.valve_angle = o.valve_angle_rad;
+    o.operator_kind = OperatorKind::kRecorded;
+    o.recorded.file = OutDir("recorded_source") / "demonstration.csv";
+    o.recorded.start_s = 0.5;
+    o.uplink.delay_s = o.downlink.delay_s = 1.0;
+    o.time_limit_s = 30.0;
+    return RunTrial(o, OutDir("recorded_" + mode));
+  };
+  const TrialResult dc = replay("dc");
+  EXPECT_FALSE(dc.success);
+  EXPECT_EQ(dc.grasps, 0);
+  EXPECT_GT(FirstEvent(OutDir("recorded_dc"), "grasp_miss"), 0.0);
+  for (const std::string mode : {"sc", "ac"}) {
+    const TrialResult r = replay(mode);
+    EXPECT_TRUE(r.success) << mode;
+    EXPECT_EQ(r.grasps, 1) << mode;
+  }
 }
 
 TrialOptions Switching(const std::vector<assist::ScheduledSwitch>& schedule, double blend_s) {
@@ -186,8 +223,8 @@ TEST_P(Deterministic, SameConfigAndSeedGiveIdenticalLogs) {
 
 INSTANTIATE_TEST_SUITE_P(Modes, Deterministic,
                          ::testing::Values("valve_sc.yaml", "valve_ac.yaml", "valve_blend.yaml"),
-                         [](const auto& info) {
-                           std::string name = info.param;
+                         [](const auto& param_info) {
+                           std::string name = param_info.param;
                            return name.substr(0, name.find('.'));
                          });
 

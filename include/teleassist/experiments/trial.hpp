@@ -56,6 +56,9 @@ struct TrialOptions {
   teleop::SuccessCriteria success;              ///< includes the open angle
   double grasp_tolerance_m =
       0.02;  ///< the weld engages when the gripper closes this near the handle
+  /// The fingers' closing time: the grasp engages only if the hand is within grasp_tolerance_m of
+  /// the handle during this long after the close command (a closed gripper grasps nothing).
+  double grasp_window_s = 0.3;
 
   OperatorKind operator_kind = OperatorKind::kScripted;
   operators::ScriptedOptions scripted;  ///< scripted.perception: the operator's belief errors
