@@ -3,6 +3,9 @@
 #include "teleassist/assist/remote_controller.hpp"
 
 #include <algorithm>
+#include <cmath>
+
+#include "teleassist/assist/engine.hpp"
 
 namespace teleassist::assist {
 namespace {
@@ -21,6 +24,21 @@ void RemoteController::Reset(const RemoteControllerOptions& options) {
   control::RecedingHorizonOptions plan = options.plan;
   plan.control_dt = options.control_dt;
   planner_.Reset(plan);
+}
+
+RemoteControllerOptions ControllerOptionsFor(const AssistOptions& assistance, const Engine& engine,
+                                             double control_dt, double lqr_r) {
+  RemoteControllerOptions o;
+  o.control_dt = control_dt;
+  o.lqr_r = lqr_r;
+  o.plan.r = assistance.lqt_r;
+  o.plan.horizon =
+      std::max(2, static_cast<int>(std::lround(assistance.lqt_horizon_s / control_dt)));
+  o.plan.replan_ticks = std::min(assistance.lqt_resolve_ticks, o.plan.horizon - 1);
+  if (engine.num_tasks() > 0 && engine.task(0).model) o.plan.model_dt = engine.task(0).model->dt;
+  o.max_linear_acceleration = assistance.max_linear_acceleration_m_s2;
+  o.max_angular_acceleration = assistance.max_angular_acceleration_rad_s2;
+  return o;
 }
 
 core::Status RemoteController::Track(const PolicyOutput& ref, double time,

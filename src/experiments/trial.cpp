@@ -240,20 +240,7 @@ void Runner::ResetStages() {
   engine_ =
       std::make_unique<assist::Engine>(o_.assistance, EngineSetupOf(control_dt), o_.config_file);
   engine_out_ = engine_->MakeOutput();
-  assist::RemoteControllerOptions controller;
-  controller.control_dt = control_dt;
-  controller.lqr_r = o_.lqr_r;
-  controller.plan.r = o_.assistance.lqt_r;
-  controller.plan.horizon =
-      std::max(2, static_cast<int>(std::lround(o_.assistance.lqt_horizon_s / control_dt)));
-  controller.plan.replan_ticks =
-      std::min(o_.assistance.lqt_resolve_ticks, controller.plan.horizon - 1);
-  if (engine_->num_tasks() > 0 && engine_->task(0).model) {
-    controller.plan.model_dt = engine_->task(0).model->dt;
-  }
-  controller.max_linear_acceleration = o_.assistance.max_linear_acceleration_m_s2;
-  controller.max_angular_acceleration = o_.assistance.max_angular_acceleration_rad_s2;
-  controller_.Reset(controller);
+  controller_.Reset(assist::ControllerOptionsFor(o_.assistance, *engine_, control_dt, o_.lqr_r));
   tracker_.Reset(remote_.limits(), o_.remote_posture.size() == 7 ? o_.remote_posture : o_.remote_q0,
                  o_.remote_tracker, &tracker_out_);
   previous_tau_ = tracker_out_.tau;

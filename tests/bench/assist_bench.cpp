@@ -45,8 +45,7 @@ struct Bench {
     EngineSetup setup;
     engine = std::make_unique<Engine>(o, setup, "bench.yaml");
     out = engine->MakeOutput();
-    RemoteControllerOptions co;
-    controller.Reset(co);
+    controller.Reset(ControllerOptionsFor(o, *engine, 1e-3, 1.0));
     const hsmm::AdaptedModel& a = *engine->task(0).adapted;
     for (int i = 0; i + 1 < a.num_states(); ++i) {
       const core::Pose A = core::Pose::FromVector(a.mean(i).head<7>());

@@ -33,6 +33,15 @@ struct RemoteControllerOptions {
   double max_angular_acceleration = std::numeric_limits<double>::infinity();
 };
 
+class Engine;
+struct AssistOptions;
+
+/// The controller's options for an engine built from `assistance`, at `control_dt`, with the
+/// direct-control LQR's R = lqr_r·I: the LQT's weight, horizon and re-solve period from the
+/// assistance options, the plan's model step from the engine's first task model.
+RemoteControllerOptions ControllerOptionsFor(const AssistOptions& assistance, const Engine& engine,
+                                             double control_dt, double lqr_r);
+
 struct RemoteControllerOutput {
   Vector6d a_d = Vector6d::Zero();        ///< desired acceleration [a; α] (W)
   core::Pose X_ref;                       ///< the reference pose of this tick (the blend's target)
