@@ -101,8 +101,9 @@ void CheckStartPose(const TrialOptions& o, const char* key, const Eigen::VectorX
 // Everything one trial holds: model, data, stages, their inputs and outputs (preallocated).
 class Runner {
  public:
-  Runner(const TrialOptions& options, const std::filesystem::path& out_dir)
+  Runner(const TrialOptions& options, const std::filesystem::path& out_dir, const TrialHooks& hooks)
       : o_(options),
+        hooks_(hooks),
         out_dir_(out_dir),
         mjcf_(robot::ComposeWorkcell(options.compose)),
         model_(Load(mjcf_, out_dir)),
@@ -147,8 +148,20 @@ class Runner {
   void LogRow(double t);
   void Finish(TrialResult* result);
   void WriteDemonstration() const;
+  TrialTick TickView(double t) const {
+    TrialTick v;
+    v.t = t;
+    v.m = m_;
+    v.d = d_;
+    v.downlink = &down_rx_;
+    v.command = &op_out_;
+    v.engine = &engine_out_;
+    v.success = success_;
+    return v;
+  }
 
   const TrialOptions& o_;
+  const TrialHooks& hooks_;  // live runs: their operator and tick observer (empty for batch runs)
   std::filesystem::path out_dir_;
   std::string mjcf_;
   sim::Model model_;
@@ -232,7 +245,7 @@ assist::EngineSetup Runner::EngineSetupOf(double control_dt) const {
 }
 
 void Runner::ResetStages() {
-  operator_ = MakeOperator(o_, X_start_);
+  operator_ = hooks_.make_operator ? hooks_.make_operator(X_start_) : MakeOperator(o_, X_start_);
   drive_.Reset(master_.limits(), o_.master_drive, &drive_out_);
   uplink_.Reset(o_.uplink, o_.seed * 2 + 1);
   downlink_.Reset(o_.downlink, o_.seed * 2 + 2);
@@ -504,12 +517,14 @@ TrialResult Runner::Run() {
   core::Progress progress("trial " + o_.name, max_steps, o_.quiet);
   const auto start = std::chrono::steady_clock::now();
   long k = 0, success_step = -1;
+  bool stop = false;  // the observer's request (TrialHooks::on_tick)
   try {
     for (; k <= max_steps; ++k) {
       sim::Step1(m_, d_);
       const double t = d_->time;
       if (k % control_every == 0) ControlTick(t);
       if (k % log_every == 0) LogRow(t);
+      if (hooks_.on_tick && k % control_every == 0) stop = !hooks_.on_tick(TickView(t));
       if (video && k % frame_every == 0) {
         renderer->Render(d_, &frame);
         video->AddFrame(frame);
@@ -519,7 +534,7 @@ TrialResult Runner::Run() {
         }
       }
       if (success_ && success_step < 0) success_step = k;
-      if (k == max_steps || (success_step >= 0 && k - success_step >= linger_steps)) break;
+      if (k == max_steps || (success_step >= 0 && k - success_step >= linger_steps) || stop) break;
       const double fraction = std::max(TorqueFraction(drive_out_.tau, master_.limits()),
                                        TorqueFraction(tracker_out_.tau, remote_.limits()));
       result_.max_torque_fraction = std::max(result_.max_torque_fraction, fraction);
@@ -607,10 +622,15 @@ void Runner::WriteDemonstration() const {
 }  // namespace
 
 TrialResult RunTrial(const TrialOptions& options, const std::filesystem::path& out_dir) {
+  return RunTrial(options, out_dir, TrialHooks{});
+}
+
+TrialResult RunTrial(const TrialOptions& options, const std::filesystem::path& out_dir,
+                     const TrialHooks& hooks) {
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) throw core::IoError(out_dir.string(), "cannot create folder: " + ec.message());
-  Runner runner(options, out_dir);
+  Runner runner(options, out_dir, hooks);
   const TrialResult result = runner.Run();
   if (!result.complete)
     throw core::InternalError(result.divergence + " (outputs marked incomplete)");

@@ -22,6 +22,8 @@
 
 #include <Eigen/Core>
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -165,10 +167,36 @@ DemosResult RecordDemonstrations(const std::filesystem::path& config,
                                  const std::filesystem::path& source_dir,
                                  const std::filesystem::path& out_dir, bool quiet);
 
+/// What the loop shows an observer after each control tick (TrialHooks::on_tick). Pointers into the
+/// runner's state, valid during the call only; read-only (the loop is the batch trial's).
+struct TrialTick {
+  double t = 0.0;              ///< simulation time (s)
+  const mjModel* m = nullptr;  ///< the composed model
+  const mjData* d = nullptr;   ///< the true (undelayed) state of both arms and the objects
+  /// The newest downlink packet on the operator side: what the operator perceives now.
+  const delay::Received<teleop::DownlinkPacket>* downlink = nullptr;
+  const operators::OperatorOutput* command = nullptr;  ///< this tick's operator output
+  const assist::EngineOutput* engine = nullptr;        ///< mode, task, state, fallback
+  bool success = false;
+};
+
+/// Optional additions to the loop, for a caller that is not a batch run (teleassist-live): its own
+/// operator in place of the config's, and an observer of every control tick. Nothing else changes.
+struct TrialHooks {
+  /// When set, the trial's operator (called once, with the remote end-effector's start pose).
+  std::function<std::unique_ptr<operators::Operator>(const core::Pose& X_start)> make_operator;
+  /// When set, called after each control tick; returning false ends the trial there (its folder
+  /// is written as at the time limit).
+  std::function<bool(const TrialTick&)> on_tick;
+};
+
 /// Runs the trial and writes its folder `out_dir` (created if missing).
 /// @throws the composer's errors (bad inputs: 65/66), operator file errors (65/66), a start pose
 ///         outside the joint limits (core::ConfigError, 65), IoError (74); core::InternalError (70)
 ///         naming the divergence after writing what the trial has, marked incomplete.
 TrialResult RunTrial(const TrialOptions& options, const std::filesystem::path& out_dir);
+/// The same with `hooks` (the loop, logs and outputs are those of the overload above).
+TrialResult RunTrial(const TrialOptions& options, const std::filesystem::path& out_dir,
+                     const TrialHooks& hooks);
 
 }  // namespace teleassist::experiments
