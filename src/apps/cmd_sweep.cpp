@@ -1,0 +1,98 @@
+// `teleassist sweep <sweep.yaml>`: a grid (and seeded random samples) of trial configs, run in
+// parallel child processes with resume, shards, a progress line and a manifest.
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "command.hpp"
+#include "teleassist/core/error.hpp"
+#include "teleassist/sweep/runner.hpp"
+#include "teleassist/sweep/sweep.hpp"
+
+namespace teleassist::apps {
+namespace {
+
+struct SweepArgs {
+  std::string file;
+  std::string out;
+  int jobs = 0;
+  bool resume = false;
+  std::string shard = "1/1";
+  bool dry_run = false;
+  bool quiet = false;
+};
+
+/// This program's own executable: the workers run its `trial` command.
+std::filesystem::path SelfExe() {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) throw core::InternalError("cannot find the program's own executable: " + ec.message());
+  return self;
+}
+
+void RunSweepCommand(const SweepArgs& args) {
+  const sweep::Shard shard = sweep::ParseShard(args.shard);
+  if (args.jobs < 0) throw core::UsageError("sweep: -j must be >= 1");
+  const sweep::Sweep s = sweep::LoadSweep(args.file, TELEASSIST_SOURCE_DIR);
+  const std::filesystem::path out = args.out.empty() ? "results/sweeps/" + s.name : args.out;
+  if (args.dry_run) {
+    int in_shard = 0;
+    for (const sweep::SweepTrial& t : s.trials) {
+      if (!shard.Contains(t.index)) continue;
+      ++in_shard;
+      std::printf("%4d %s", t.index, t.id.c_str());
+      for (const sweep::KeyValue& kv : t.varied)
+        std::printf("  %s=%s", kv.key.c_str(), kv.value.c_str());
+      std::printf("\n");
+    }
+    std::printf("sweep %s: %d trials, %d in shard %d/%d (dry run: nothing written)\n",
+                s.name.c_str(), static_cast<int>(s.trials.size()), in_shard, shard.index,
+                shard.count);
+    return;
+  }
+  sweep::RunOptions run;
+  run.program = SelfExe();
+  run.out_dir = out;
+  run.jobs = args.jobs;
+  run.resume = args.resume;
+  run.shard = shard;
+  run.progress = !args.quiet;
+  const sweep::RunSummary r = sweep::RunSweep(s, run);
+  std::printf(
+      "sweep %s: %d trials in shard %d/%d: %d ran, %d skipped (complete), %d failed, "
+      "%.1f s; results in %s\n",
+      s.name.c_str(), r.in_shard, shard.index, shard.count, r.ran, r.skipped, r.failed,
+      r.wall_time_s, out.c_str());
+  if (r.interrupted) {
+    throw core::Error(static_cast<core::ExitCode>(130),
+                      "sweep interrupted: " + std::to_string(r.skipped + r.ran) + " of " +
+                          std::to_string(r.in_shard) +
+                          " trials complete, no unfinished one kept; --resume continues");
+  }
+  if (r.failed > 0) {
+    std::string list;
+    for (const std::string& f : r.failures) list += "\n  " + f;
+    throw core::InternalError(std::to_string(r.failed) + " trial(s) failed (their output in " +
+                              (out / "failed").string() + "):" + list);
+  }
+}
+
+const CommandRegistrar kSweep("sweep", [](CLI::App& program) {
+  auto args = std::make_shared<SweepArgs>();
+  CLI::App* cmd = program.add_subcommand(
+      "sweep", "Run a grid / random sweep of trial configs in parallel (resume, shards, manifest)");
+  cmd->add_option("sweep", args->file, "sweep file (YAML; docs/FORMATS.md)")->required();
+  cmd->add_option("--out", args->out, "output folder (default results/sweeps/<name>)");
+  cmd->add_option("-j,--jobs", args->jobs, "parallel workers (default: every core)");
+  cmd->add_flag("--resume", args->resume, "skip complete trials, rerun the others");
+  cmd->add_option("--shard", args->shard,
+                  "run slice I of N (1-based): the trials whose index mod N is I-1");
+  cmd->add_flag("--dry-run", args->dry_run, "list the trials' IDs and swept values, run nothing");
+  cmd->add_flag("--quiet", args->quiet, "no progress line on stderr");
+  cmd->callback([args] { RunSweepCommand(*args); });
+});
+
+}  // namespace
+}  // namespace teleassist::apps
