@@ -191,11 +191,25 @@ ReportSummary WriteReport(const fs::path& dir, const ReportOptions& options) {
 
   // groups: equal values of the swept keys other than seed and the random ones
   std::vector<std::size_t> group_keys;
+  std::map<std::size_t, std::string> aliases;  // " = other.key" for keys swept together
   for (std::size_t k = 0; k < manifest.keys.size(); ++k) {
     const std::string& key = manifest.keys[k];
     const bool random = std::find(manifest.random_keys.begin(), manifest.random_keys.end(), key) !=
                         manifest.random_keys.end();
-    if (key != "seed" && !random) group_keys.push_back(k);
+    if (key == "seed" || random) continue;
+    // a key set together with an earlier one ('a+b' in the sweep file) is the same axis
+    bool alias = false;
+    for (const std::size_t g : group_keys) {
+      bool same = true;
+      for (const ManifestEntry& e : manifest.trials)
+        same = same && e.varied[k].value == e.varied[g].value;
+      if (same && !manifest.trials.empty()) {
+        aliases[g] += " = " + key;
+        alias = true;
+        break;
+      }
+    }
+    if (!alias) group_keys.push_back(k);
   }
   std::vector<Group> groups;
   std::map<std::vector<std::string>, std::size_t> group_of;
@@ -279,7 +293,8 @@ ReportSummary WriteReport(const fs::path& dir, const ReportOptions& options) {
         {"success_rate", "success rate", "1:6", "linespoints"}};
     std::ostringstream gp;
     gp << "set terminal pngcairo size 800,500 noenhanced\nset key outside right\nset grid\n"
-       << "set xlabel '" << key << "'\n";
+       << "set offsets graph 0.05, graph 0.05, 0, 0\n"
+       << "set xlabel '" << key << aliases[group_keys[gx]] << "'\n";
     for (const Plot& p : kinds) {
       const std::string png = p.name + "_vs_" + stem + ".png";
       gp << "set output '" << png << "'\nset ylabel '" << p.ylabel << "'\n";
@@ -315,7 +330,7 @@ ReportSummary WriteReport(const fs::path& dir, const ReportOptions& options) {
   md << ". Completion time: mean ± sample std over a group's successful trials (s); end error: "
         "hand–handle (valve) or tip–target (target) distance at the end (mm); trajectory RMSE "
         "against the config's reference (mm), where set.\n\n## Groups\n\n";
-  for (const std::size_t k : group_keys) md << "| " << manifest.keys[k] << " ";
+  for (const std::size_t k : group_keys) md << "| " << manifest.keys[k] << aliases[k] << " ";
   md << "| n | success | completion time (s) | end error (mm) | trajectory RMSE (mm) |\n";
   for (std::size_t k = 0; k < group_keys.size(); ++k) md << "|---";
   md << "|---|---|---|---|---|\n";
