@@ -116,9 +116,22 @@ void ParseOperator(const core::ConfigNode& node, TrialOptions* o) {
   }
 }
 
+// the remote arm's operational-space tracker (control/operational_space_tracker.hpp)
+void ParseRemoteTracker(const core::ConfigNode& node, TrialOptions* o) {
+  node.ExpectKeys({"sigma_min", "damping", "posture_frequency_rad_s", "posture_damping_ratio",
+                   "limit_margin_rad", "limit_stiffness"});
+  control::OperationalSpaceOptions& t = o->remote_tracker;
+  t.sigma_min = NonNegative(node, "sigma_min", t.sigma_min);
+  t.damping = NonNegative(node, "damping", t.damping);
+  t.posture_frequency = NonNegative(node, "posture_frequency_rad_s", t.posture_frequency);
+  t.posture_damping_ratio = NonNegative(node, "posture_damping_ratio", t.posture_damping_ratio);
+  t.limit_margin = NonNegative(node, "limit_margin_rad", t.limit_margin);
+  t.limit_stiffness = NonNegative(node, "limit_stiffness", t.limit_stiffness);
+}
+
 void ParseControl(const core::ConfigNode& node, TrialOptions* o) {
   node.ExpectKeys({"rate_hz", "tracking_std_m", "tracking_std_deg", "lqr_r", "master_drive",
-                   "master_q0", "remote_q0", "remote_posture"});
+                   "remote_tracker", "master_q0", "remote_q0", "remote_posture"});
   o->control_rate_hz = Positive(node, "rate_hz", o->control_rate_hz);
   o->tracking_std_m = Positive(node, "tracking_std_m", o->tracking_std_m);
   o->tracking_std_rad = Positive(node, "tracking_std_deg", o->tracking_std_rad / kDeg) * kDeg;
@@ -136,6 +149,7 @@ void ParseControl(const core::ConfigNode& node, TrialOptions* o) {
       }
     }
   }
+  if (node.Has("remote_tracker")) ParseRemoteTracker(node.Child("remote_tracker"), o);
   o->master_q0 = node.GetVector("master_q0", o->master_q0);
   o->remote_q0 = node.GetVector("remote_q0", o->remote_q0);
   if (node.Has("remote_posture")) o->remote_posture = node.GetVector("remote_posture", 7);

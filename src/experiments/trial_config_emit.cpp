@@ -131,6 +131,16 @@ void EmitControl(YamlWriter& w, const TrialOptions& o) {
   w.Vector("damping", o.master_drive.damping, "N·s/m ×3, N·m·s/rad ×3");
   w.Number("joint_damping", o.master_drive.joint_damping, "N·m·s/rad");
   w.End();
+  const control::OperationalSpaceOptions& t = o.remote_tracker;
+  w.Begin("remote_tracker", "the remote arm's operational-space tracker");
+  w.Number("sigma_min", t.sigma_min,
+           "eigenvalue of J M⁻¹ Jᵀ below which the task-space inertia is damped");
+  w.Number("damping", t.damping, "damping λ at eigenvalue 0");
+  w.Number("posture_frequency_rad_s", t.posture_frequency, "null-space posture PD (0: off)");
+  w.Number("posture_damping_ratio", t.posture_damping_ratio, "its damping ratio");
+  w.Number("limit_margin_rad", t.limit_margin, "joint-limit repulsion starts this near a limit");
+  w.Number("limit_stiffness", t.limit_stiffness, "its stiffness (N·m/rad)");
+  w.End();
   w.Vector("master_q0", o.master_q0, "start pose of the master (left) arm (rad)");
   w.Vector("remote_q0", o.remote_q0, "start pose of the remote (right) arm (rad)");
   w.Vector("remote_posture", o.remote_posture.size() == 7 ? o.remote_posture : o.remote_q0,

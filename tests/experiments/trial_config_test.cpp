@@ -39,7 +39,8 @@ TEST(TrialConfigTest, ResolvedConfigParsesBackToTheSameOptions) {
       "    imprecision: {tremor_rms_m: 0.001}\n    schedule: [{time_s: 2, mode: dc}]\n"
       "clutch: {mirror: false}\nuplink: {delay_s: 0.5, jitter_s: 0.05, loss: 0.1}\n"
       "downlink: {delay_s: 0.25, in_order: false}\n"
-      "control: {rate_hz: 500, tracking_std_m: 0.02, master_drive: {joint_damping: 1}}\n"
+      "control: {rate_hz: 500, tracking_std_m: 0.02, master_drive: {joint_damping: 1},\n"
+      "  remote_tracker: {sigma_min: 0.01, limit_margin_rad: 0.2}}\n"
       "time_limit_s: 12\nlinger_s: 0\nlog_period_s: 0.05\n"
       "video: {enabled: true, width: 320, height: 240, fps: 10}\n";
   const TrialOptions o = Parse(custom);
@@ -51,6 +52,8 @@ TEST(TrialConfigTest, ResolvedConfigParsesBackToTheSameOptions) {
   EXPECT_DOUBLE_EQ(o.uplink.delay_s, 0.5);
   EXPECT_FALSE(o.downlink.in_order);
   EXPECT_DOUBLE_EQ(o.control_rate_hz, 500);
+  EXPECT_DOUBLE_EQ(o.remote_tracker.sigma_min, 0.01);
+  EXPECT_DOUBLE_EQ(o.remote_tracker.limit_margin, 0.2);
   ASSERT_TRUE(o.video.has_value());
   EXPECT_EQ(o.video->render.width, 320);
   const std::string resolved = ResolvedConfigYaml(o);
@@ -101,6 +104,10 @@ TEST(TrialConfigTest, EveryBadKeyAndValueNamesItsPlace) {
       {"control: {rate_hz: 0}\n", "trial.yaml:1:20: control.rate_hz: 0 must be > 0"},
       {"control: {remote_q0: [1, 2]}\n",
        "trial.yaml:1:22: control.remote_q0: expected 7 numbers, got 2"},
+      {"control: {remote_tracker: {damping: -1}}\n",
+       "trial.yaml:1:37: control.remote_tracker.damping: -1 must be >= 0"},
+      {"control: {remote_tracker: {sigma: 1}}\n",
+       "unknown key 'control.remote_tracker.sigma'"},
       {"video: {width: 321}\n", "video: width and height must be even"},
       {"clutch: {tool: [0, 0, 0, 0]}\n", "trial.yaml:1:16: clutch.tool: quaternion has zero norm"},
       {"seed: -3\n", "trial.yaml:1:7: seed: seed must be >= 0"},
