@@ -59,6 +59,8 @@ foreach(module IN LISTS TELEASSIST_MODULES)
   endif()
 endforeach()
 add_subdirectory(src/apps)
+# the live window (GLFW, optional): its own program, not a module of the batch program
+add_subdirectory(src/live)
 
 if(TELEASSIST_BUILD_TESTS)
   add_subdirectory(tests/testing)
@@ -67,6 +69,7 @@ if(TELEASSIST_BUILD_TESTS)
       add_subdirectory(tests/${module})
     endif()
   endforeach()
+  add_subdirectory(tests/live)  # skips, saying why, without GLFW, Xvfb or xdotool
 endif()
 if(TELEASSIST_BUILD_BENCHMARKS AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/tests/bench/CMakeLists.txt")
   add_subdirectory(tests/bench)

@@ -11,6 +11,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   ffmpeg gnuplot-nox                  # video, plots
+  libglfw3-dev xvfb xdotool           # teleassist live: the window (GLFW), its tests (Xvfb + xdotool)
 )
 
 missing=()

@@ -81,6 +81,8 @@ void EmitRecorded(YamlWriter& w, const operators::RecordedOptions& r) {
   w.String("file", r.file.string(), "the recording (relative to this file's folder)");
   w.Number("start_s", r.start_s, "hold the first pose this long");
   w.Number("time_scale", r.time_scale, "playback speed (0.5: half speed)");
+  w.String("interpolation", r.hold ? "hold" : "linear",
+           "linear (slerp) between samples, or hold (sample-and-hold, zero twist)");
   EmitSchedule(w, r.schedule);
   w.End();
 }

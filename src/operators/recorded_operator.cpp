@@ -93,7 +93,7 @@ Recording ParseRecording(const std::string& text, const std::string& file) {
 }
 
 RecordedOptions ParseRecordedOptions(const core::ConfigNode& node) {
-  node.ExpectKeys({"file", "start_s", "time_scale", "schedule"});
+  node.ExpectKeys({"file", "start_s", "time_scale", "interpolation", "schedule"});
   RecordedOptions o;
   const std::filesystem::path file = node.GetString("file");
   o.file = file.is_absolute() ? file : std::filesystem::path(node.file()).parent_path() / file;
@@ -106,6 +106,12 @@ RecordedOptions ParseRecordedOptions(const core::ConfigNode& node) {
     node.Child("time_scale")
         .Fail("must be a playback rate > 0, got " + core::FormatNumber(o.time_scale));
   }
+  const std::string interpolation = node.GetString("interpolation", "linear");
+  if (interpolation != "linear" && interpolation != "hold") {
+    node.Child("interpolation")
+        .Fail("unknown interpolation '" + interpolation + "' (expected one of: linear, hold)");
+  }
+  o.hold = interpolation == "hold";
   if (node.Has("schedule")) o.schedule = ParseModeSchedule(node.Child("schedule"), {});
   return o;
 }
@@ -199,8 +205,13 @@ core::Status RecordedOperator::Step(const OperatorInput& input, OperatorOutput* 
   const double t = input.time;
   if (!std::isfinite(t)) return core::Status::kNotFinite;
   const double t_rec = recording_.t.front() + options_.time_scale * (t - options_.start_s);
-  EvaluateAt(t_rec, &output->X_cmd, &output->V_cmd);
-  output->V_cmd *= options_.time_scale;
+  if (options_.hold) {
+    output->X_cmd = recording_.pose[SampleAtOrBefore(t_rec)];
+    output->V_cmd.setZero();
+  } else {
+    EvaluateAt(t_rec, &output->X_cmd, &output->V_cmd);
+    output->V_cmd *= options_.time_scale;
+  }
   if (t < options_.start_s) {
     output->phase = 0;
     output->done = false;

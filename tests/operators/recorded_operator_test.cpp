@@ -170,6 +170,29 @@ TEST(RecordedOperatorTest, HoldsBeforeAndAfterAndIsDoneAtTheEnd) {
   EXPECT_FALSE(StepAt(&op, 3.999).done);
 }
 
+// interpolation: hold gives each sample's pose bit for bit from its time until the next, twist 0
+TEST(RecordedOperatorTest, HoldInterpolationIsSampleAndHoldWithZeroTwist) {
+  const Recording rec = Sample();
+  RecordedOperator op;
+  RecordedOptions o;
+  o.hold = true;
+  op.Reset(rec, o);
+  for (const auto& [t, i] :
+       {std::pair{0.5, 0}, std::pair{1.0, 0}, std::pair{1.499, 0}, std::pair{1.5, 1},
+        std::pair{2.9, 1}, std::pair{3.0, 2}, std::pair{9.0, 2}}) {
+    const OperatorOutput out = StepAt(&op, t - 1.0);  // trial time t plays t_first + t
+    SCOPED_TRACE(t);
+    EXPECT_TRUE(CompareMatrices(out.X_cmd.p, op.recording().pose[i].p, 0.0));
+    EXPECT_TRUE(CompareMatrices(out.X_cmd.q, op.recording().pose[i].q, 0.0));
+    EXPECT_TRUE(CompareMatrices(out.V_cmd, teleop::Vector6d::Zero(), 0.0));
+  }
+  const core::ConfigNode node =
+      core::ConfigNode::Parse("file: a.csv\ninterpolation: hold\n", "/t/trial.yaml");
+  EXPECT_TRUE(ParseRecordedOptions(node).hold);
+  EXPECT_FALSE(
+      ParseRecordedOptions(core::ConfigNode::Parse("file: a.csv\n", "/t/trial.yaml")).hold);
+}
+
 TEST(RecordedOperatorTest, GripperAndModeAreSampleAndHold) {
   RecordedOperator op;
   op.Reset(Sample(), {});
@@ -275,7 +298,10 @@ TEST(RecordedOptionsTest, BadKeysAndValuesAreLocated) {
   };
   EXPECT_EQ(ConfigErrorOf(parse("file: a.csv\ntime_scael: 2\n")),
             "trial.yaml:2:1: unknown key 'time_scael' (expected one of: file, start_s, "
-            "time_scale, schedule)");
+            "time_scale, interpolation, schedule)");
+  EXPECT_EQ(ConfigErrorOf(parse("file: a.csv\ninterpolation: cubic\n")),
+            "trial.yaml:2:16: interpolation: unknown interpolation 'cubic' (expected one of: "
+            "linear, hold)");
   EXPECT_EQ(ConfigErrorOf(parse("start_s: 1\n")), "trial.yaml:1:1: missing key 'file'");
   EXPECT_EQ(ConfigErrorOf(parse("file: a.csv\ntime_scale: 0\n")),
             "trial.yaml:2:13: time_scale: must be a playback rate > 0, got 0");

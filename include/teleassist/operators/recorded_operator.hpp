@@ -48,11 +48,17 @@ struct RecordedOptions {
   /// Recording time played at trial time t: t_rec = t_first + time_scale·(t − start_s), where
   /// t_first is the first sample's time. start_s > 0 holds the first pose for that long.
   double start_s = 0.0;
-  double time_scale = 1.0;           ///< > 0; 0.5 plays at half speed
+  double time_scale = 1.0;  ///< > 0; 0.5 plays at half speed
+  /// false (`interpolation: linear`): linear/slerp between samples, the interpolant's twist.
+  /// true (`interpolation: hold`): the pose of the last sample at or before t_rec and a zero twist,
+  /// so a recording taken at the control rate (teleassist-live's operator.csv) replays its commands
+  /// bit for bit.
+  bool hold = false;
   std::vector<ModeSwitch> schedule;  ///< time-based switches (after_phase is not allowed here)
 };
 
-/// Reads a `recorded:` operator config section {file, start_s, time_scale, schedule}; a relative
+/// Reads a `recorded:` operator config section {file, start_s, time_scale, interpolation (linear or
+/// hold), schedule}; a relative
 /// `file` is resolved against the config file's folder. ConfigErrors as usual.
 RecordedOptions ParseRecordedOptions(const core::ConfigNode& node);
 

@@ -1,0 +1,506 @@
+// `teleassist-live <trial.yaml>` (run by `teleassist live`): the batch trial's loop with a person
+// as the operator. experiments::RunTrial with TrialHooks: the hook's operator is a LiveOperator fed
+// by the window's input, the tick observer paces the loop to the wall clock, renders the perceived
+// remote scene (the state one downlink delay ago, the operator's perception of the objects), and
+// handles the keys. Writes the trial folder plus operator.csv (the recording) and replay.yaml (the
+// batch trial that replays it), and live.json (frame rate and real-time margin).
+#include <GLFW/glfw3.h>
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <deque>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include "teleassist/assist/engine.hpp"
+#include "teleassist/core/atomic_file.hpp"
+#include "teleassist/core/error.hpp"
+#include "teleassist/experiments/trial.hpp"
+#include "teleassist/live/live_operator.hpp"
+#include "teleassist/live/window.hpp"
+#include "teleassist/render/image.hpp"
+#include "teleassist/teleop/task.hpp"
+
+namespace teleassist::live {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr int kNoDisplayExit = 69;  // EX_UNAVAILABLE: the window cannot open
+// input scales: a 640-pixel drag moves the hand 0.32 m; one wheel notch 1 cm; keys nudge 1 cm
+constexpr double kMetresPerPixel = 5e-4;
+constexpr double kRadiansPerPixel = 4e-3;
+constexpr double kWheelStep = 0.01;
+constexpr double kNudge = 0.01;
+constexpr double kNudgeAngle = 0.05;
+// the hand target stays within this distance of its start (a runaway drag cannot fling the arm)
+constexpr double kWorkspaceRadius = 0.6;
+// a control tick counts as late (a missed real-time deadline) when the simulation is behind the
+// wall clock by more than one frame at 30 fps: the view then shows a stale scene
+constexpr double kDeadlineSlack = 1.0 / 30.0;
+// the longest the view goes without a frame while the simulation catches up with the wall clock
+constexpr double kMaxFrameGap = 0.25;
+
+struct Args {
+  std::string config, out;
+  std::string seed;
+  double time_limit_s = -1;
+  std::string camera = "behind_remote";
+  int width = 640, height = 480;
+  double fps = 30;
+  bool inset = false;
+  std::vector<double> grab_at;
+};
+
+// the simulation state at every control tick, so the view can show the state a packet carries
+class History {
+ public:
+  History(int nq, std::size_t capacity) : nq_(nq), capacity_(capacity) {
+    t_.resize(capacity);
+    q_.resize(capacity * static_cast<std::size_t>(nq));
+  }
+  void Push(double t, const mjtNum* qpos) {
+    const std::size_t i = (head_ + size_) % capacity_;
+    if (size_ == capacity_)
+      head_ = (head_ + 1) % capacity_;
+    else
+      ++size_;
+    t_[i] = t;
+    std::copy(qpos, qpos + nq_, q_.begin() + static_cast<std::ptrdiff_t>(i * nq_));
+  }
+  // qpos of the newest tick at or before t (the oldest held when t is older)
+  const mjtNum* At(double t) const {
+    for (std::size_t k = size_; k-- > 0;) {
+      const std::size_t i = (head_ + k) % capacity_;
+      if (t_[i] <= t + 1e-9 || k == 0) return q_.data() + i * nq_;
+    }
+    return nullptr;
+  }
+
+ private:
+  int nq_;
+  std::size_t capacity_, head_ = 0, size_ = 0;
+  std::vector<double> t_;
+  std::vector<mjtNum> q_;
+};
+
+// forwards to the app's LiveOperator (the runner owns its operator; the app keeps the recording)
+class ForwardingOperator final : public operators::Operator {
+ public:
+  explicit ForwardingOperator(LiveOperator* op) : op_(op) {}
+  core::Status Step(const operators::OperatorInput& in, operators::OperatorOutput* out) override {
+    return op_->Step(in, out);
+  }
+  const char* PhaseName(int index) const override { return op_->PhaseName(index); }
+  int NumPhases() const override { return op_->NumPhases(); }
+
+ private:
+  LiveOperator* op_;
+};
+
+Eigen::Vector3d V3(const double a[3]) { return Eigen::Vector3d(a[0], a[1], a[2]); }
+
+class Session {
+ public:
+  Session(const experiments::TrialOptions& options, const Args& args, std::filesystem::path out)
+      : o_(options), args_(args), out_(std::move(out)) {}
+
+  std::unique_ptr<operators::Operator> MakeOperator(const core::Pose& X_start) {
+    LiveOperatorOptions lo;
+    lo.control_dt = 1.0 / o_.control_rate_hz;
+    lo.capacity_s = o_.time_limit_s + 1.0;
+    const std::optional<teleop::Mode> mode = teleop::ParseMode(o_.assistance.mode);
+    op_.Reset(lo, X_start, mode ? static_cast<int>(*mode) : 0);
+    return std::make_unique<ForwardingOperator>(&op_);
+  }
+
+  bool OnTick(const experiments::TrialTick& tick);
+  void Finish(const experiments::TrialResult& result);
+
+ private:
+  void Open(const experiments::TrialTick& tick);
+  void HandleInput(const experiments::TrialTick& tick);
+  void UpdateViews(const experiments::TrialTick& tick);
+  void DrawFrame(const experiments::TrialTick& tick, bool inset);
+  void Grab(const experiments::TrialTick& tick, double at);
+  std::string Values(const experiments::TrialTick& tick) const;
+  double Elapsed() const {
+    return std::chrono::duration<double>(Clock::now() - wall0_).count() - paused_s_;
+  }
+
+  const experiments::TrialOptions& o_;
+  const Args& args_;
+  std::filesystem::path out_;
+  LiveOperator op_;
+  std::unique_ptr<Window> window_;
+  std::optional<History> history_;
+  mjData* perceived_ = nullptr;  // the scene the operator sees
+  mjData* truth_ = nullptr;      // the true scene now (inset, grabs)
+  Clock::time_point wall0_, last_frame_, last_return_;
+  double paused_s_ = 0;
+  bool quit_ = false, paused_ = false, inset_ = false;
+  std::size_t next_grab_ = 0;
+  std::vector<std::uint8_t> rgb_;
+  std::ostringstream grabs_;
+  // real-time margin
+  long ticks_ = 0, late_ticks_ = 0, frames_ = 0;
+  double worst_tick_s_ = 0, worst_lag_s_ = -1e9, frame_time_sum_s_ = 0, worst_frame_s_ = 0;
+  double sim_start_ = 0;
+  std::string gl_renderer_;
+  int screenshots_ = 0;
+};
+
+void Session::Open(const experiments::TrialTick& tick) {
+  WindowOptions wo;
+  wo.width = args_.width;
+  wo.height = args_.height;
+  wo.camera = args_.camera;
+  wo.title = "teleassist live: " + o_.name;
+  window_ = std::make_unique<Window>(tick.m, wo);
+  gl_renderer_ = window_->gl_renderer();
+  const double longest_delay =
+      o_.downlink.delay_s + o_.downlink.jitter_s + 1.0;  // + 1 s for the stream period and loss
+  history_.emplace(tick.m->nq, static_cast<std::size_t>(longest_delay * o_.control_rate_hz) + 16);
+  perceived_ = mj_makeData(tick.m);
+  truth_ = mj_makeData(tick.m);
+  inset_ = args_.inset;
+  sim_start_ = tick.t;
+  // a first frame before the clock starts: llvmpipe compiles its shaders on it (about 1 s)
+  history_->Push(tick.t, tick.d->qpos);
+  UpdateViews(tick);
+  DrawFrame(tick, inset_);
+  window_->Swap();
+  wall0_ = last_frame_ = last_return_ = Clock::now();
+  // one row per grab (grab_<t>_perceived.png, grab_<t>_true.png)
+  grabs_ << "t,packet_send_time,packet_age_s\n";
+}
+
+// the perceived scene: every joint as the newest downlink packet's send time saw it, the valve
+// as the operator perceives it (operator.scripted.perception applies to the person's view too)
+void Session::UpdateViews(const experiments::TrialTick& tick) {
+  const mjModel* m = tick.m;
+  const auto& rx = *tick.downlink;
+  const mjtNum* q = history_->At(rx.has_packet ? rx.packet.send_time : sim_start_);
+  mju_copy(perceived_->qpos, q, m->nq);
+  mju_copy(perceived_->mocap_pos, tick.d->mocap_pos, 3 * m->nmocap);
+  mju_copy(perceived_->mocap_quat, tick.d->mocap_quat, 4 * m->nmocap);
+  if (rx.has_packet && o_.task == teleop::TaskKind::kValve) {
+    const teleop::TaskObjects seen = teleop::Perceive(rx.packet.objects, o_.scripted.perception);
+    const int hinge = mj_name2id(m, mjOBJ_JOINT, "valve_hinge");
+    if (hinge >= 0) perceived_->qpos[m->jnt_qposadr[hinge]] = seen.valve_angle;
+  }
+  mj_kinematics(m, perceived_);
+  mj_camlight(m, perceived_);
+  mju_copy(truth_->qpos, tick.d->qpos, m->nq);
+  mju_copy(truth_->mocap_pos, tick.d->mocap_pos, 3 * m->nmocap);
+  mju_copy(truth_->mocap_quat, tick.d->mocap_quat, 4 * m->nmocap);
+  mj_kinematics(m, truth_);
+  mj_camlight(m, truth_);
+}
+
+std::string Session::Values(const experiments::TrialTick& tick) const {
+  const auto& rx = *tick.downlink;
+  const assist::EngineOutput& e = *tick.engine;
+  const LiveCommand& c = op_.command();
+  return fmt::format(
+      "{} (requested {})\n{:.3f} s up + {:.3f} s down\n{}\ntask {} state {}{}\n{:.2f} s{}\n{}\n{}",
+      assist::Engine::ModeName(e.mode), teleop::ModeName(static_cast<teleop::Mode>(c.mode)),
+      o_.uplink.delay_s, o_.downlink.delay_s,
+      rx.has_packet ? fmt::format("{:.3f} s", rx.age_s) : std::string("no packet yet"), e.task,
+      e.state, e.fallback ? " (fallback: direct)" : "", tick.t, paused_ ? "  PAUSED" : "",
+      rx.has_packet && rx.packet.success ? "yes" : "no", c.gripper_closed ? "closed" : "open");
+}
+
+void Session::DrawFrame(const experiments::TrialTick& tick, bool inset) {
+  static const std::string kLabels = "mode\ndelay\npacket age\nengine\ntime\nsuccess\ngripper";
+  window_->Draw(perceived_, inset ? truth_ : nullptr, kLabels, Values(tick));
+}
+
+void Session::Grab(const experiments::TrialTick& tick, double at) {
+  const auto& rx = *tick.downlink;
+  const std::string stem = fmt::format("grab_{:.3f}", at);
+  UpdateViews(tick);
+  window_->Draw(perceived_, nullptr, "", "");
+  window_->ReadPixels(&rgb_);
+  render::WritePng(out_ / (stem + "_perceived.png"), rgb_, window_->width(), window_->height());
+  window_->Draw(truth_, nullptr, "", "");
+  window_->ReadPixels(&rgb_);
+  render::WritePng(out_ / (stem + "_true.png"), rgb_, window_->width(), window_->height());
+  grabs_ << fmt::format("{},{},{}\n", tick.t, rx.has_packet ? rx.packet.send_time : -1.0,
+                        rx.has_packet ? rx.age_s : -1.0);
+}
+
+void Session::HandleInput(const experiments::TrialTick& tick) {
+  window_->Poll();
+  InputEvents in = window_->TakeInput();
+  if (in.close_requested) quit_ = true;
+  double right[3], up[3], forward[3];
+  window_->CameraAxes(tick.d, right, up, forward);
+  const Eigen::Vector3d R = V3(right), U = V3(up), F = V3(forward);
+  LiveCommand& c = *op_.command();
+  Eigen::Vector3d dp =
+      kMetresPerPixel * (in.drag_x * R - in.drag_y * U) + kWheelStep * in.scroll * F;
+  Eigen::Vector3d rot = kRadiansPerPixel * (in.rotate_x * U + in.rotate_y * R);
+  for (const int key : in.keys) {
+    switch (key) {
+      case GLFW_KEY_ESCAPE:
+      case GLFW_KEY_Q:
+        quit_ = true;
+        break;
+      case GLFW_KEY_LEFT:
+        dp -= kNudge * R;
+        break;
+      case GLFW_KEY_RIGHT:
+        dp += kNudge * R;
+        break;
+      case GLFW_KEY_UP:
+        dp += kNudge * U;
+        break;
+      case GLFW_KEY_DOWN:
+        dp -= kNudge * U;
+        break;
+      case GLFW_KEY_PAGE_UP:
+        dp += kNudge * F;
+        break;
+      case GLFW_KEY_PAGE_DOWN:
+        dp -= kNudge * F;
+        break;
+      case GLFW_KEY_A:
+        rot += kNudgeAngle * F;
+        break;  // roll about the view direction
+      case GLFW_KEY_D:
+        rot -= kNudgeAngle * F;
+        break;
+      case GLFW_KEY_C:
+        c.gripper_closed = true;
+        break;
+      case GLFW_KEY_O:
+        c.gripper_closed = false;
+        break;
+      case GLFW_KEY_SPACE:
+        c.gripper_closed = !c.gripper_closed;
+        break;
+      case GLFW_KEY_1:
+        c.mode = static_cast<int>(teleop::Mode::kDirect);
+        break;
+      case GLFW_KEY_2:
+        c.mode = static_cast<int>(teleop::Mode::kShared);
+        break;
+      case GLFW_KEY_3:
+        c.mode = static_cast<int>(teleop::Mode::kAutonomous);
+        break;
+      case GLFW_KEY_4:
+        c.mode = static_cast<int>(teleop::Mode::kVirtualFixture);
+        break;
+      case GLFW_KEY_P:
+        paused_ = !paused_;
+        break;
+      case GLFW_KEY_R:
+        c.X_target = op_.X_start();
+        break;  // the hand back to where it started
+      case GLFW_KEY_I:
+        inset_ = !inset_;
+        break;
+      case GLFW_KEY_S: {  // a screenshot of the window as drawn
+        window_->Draw(perceived_, inset_ ? truth_ : nullptr, "", "");
+        window_->ReadPixels(&rgb_);
+        render::WritePng(out_ / fmt::format("screenshot_{:03d}.png", screenshots_++), rgb_,
+                         window_->width(), window_->height());
+        break;
+      }
+      default:
+        break;
+    }
+  }
+  c.X_target.p += dp;
+  const Eigen::Vector3d offset = c.X_target.p - op_.X_start().p;
+  if (offset.norm() > kWorkspaceRadius) {
+    c.X_target.p = op_.X_start().p + kWorkspaceRadius / offset.norm() * offset;
+  }
+  if (rot.norm() > 0) {
+    c.X_target.q = StableNormalized(core::QuatMultiply(core::QuatExp(rot), c.X_target.q));
+  }
+}
+
+bool Session::OnTick(const experiments::TrialTick& tick) {
+  if (!window_) Open(tick);
+  const Clock::time_point entry = Clock::now();
+  worst_tick_s_ =
+      std::max(worst_tick_s_, std::chrono::duration<double>(entry - last_return_).count());
+  if (ticks_++ > 0) history_->Push(tick.t, tick.d->qpos);  // Open() pushed the first
+  const double sim = tick.t - sim_start_;
+  const double lag = Elapsed() - sim;
+  worst_lag_s_ = std::max(worst_lag_s_, lag);
+  if (lag > kDeadlineSlack) ++late_ticks_;
+
+  // grabs at fixed simulation times (tests: the delayed view at a known time)
+  while (next_grab_ < args_.grab_at.size() && tick.t >= args_.grab_at[next_grab_] - 1e-9) {
+    Grab(tick, args_.grab_at[next_grab_++]);
+  }
+  // frames and input at the frame rate; then wait for the wall clock to reach this tick
+  const auto frame = [&] {
+    const Clock::time_point f0 = Clock::now();
+    HandleInput(tick);
+    UpdateViews(tick);
+    DrawFrame(tick, inset_);
+    window_->Swap();
+    const double s = std::chrono::duration<double>(Clock::now() - f0).count();
+    frame_time_sum_s_ += s;
+    worst_frame_s_ = std::max(worst_frame_s_, s);
+    ++frames_;
+    last_frame_ = f0;
+  };
+  // behind the wall clock the simulation comes first: a frame then waits up to kMaxFrameGap
+  const double frame_period = 1.0 / args_.fps;
+  do {
+    const double since = std::chrono::duration<double>(Clock::now() - last_frame_).count();
+    const bool behind = Elapsed() - sim > kDeadlineSlack;
+    if (since >= (behind && !paused_ ? kMaxFrameGap : frame_period)) frame();
+    if (paused_) {
+      const Clock::time_point p0 = Clock::now();
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      paused_s_ += std::chrono::duration<double>(Clock::now() - p0).count();
+      continue;
+    }
+    const double ahead = sim - Elapsed();
+    if (ahead <= 0) break;
+    const double to_frame =
+        frame_period - std::chrono::duration<double>(Clock::now() - last_frame_).count();
+    std::this_thread::sleep_for(std::chrono::duration<double>(std::min(ahead, to_frame)));
+  } while (!quit_);
+  last_return_ = Clock::now();
+  return !quit_;
+}
+
+void Session::Finish(const experiments::TrialResult& r) {
+  op_.WriteRecording(out_ / "operator.csv");
+  // the batch trial that replays the recording: same config, recorded operator, hold replay
+  experiments::TrialOptions replay = o_;
+  replay.name = o_.name + "_replay";
+  replay.operator_kind = experiments::OperatorKind::kRecorded;
+  replay.recorded = operators::RecordedOptions{};
+  replay.recorded.file = std::filesystem::absolute(out_ / "operator.csv");
+  replay.recorded.hold = true;
+  replay.time_limit_s = op_.samples().empty() ? 0.0 : op_.samples().back().t;
+  replay.video.reset();
+  core::WriteFileAtomically(out_ / "replay.yaml", experiments::ResolvedConfigYaml(replay));
+  {
+    core::AtomicFile grabs(out_ / "grabs.csv");
+    grabs.stream() << grabs_.str();
+    grabs.Commit();
+  }
+  nlohmann::json j;
+  j["gl_renderer"] = gl_renderer_;
+  j["width"] = window_ ? window_->width() : 0;
+  j["height"] = window_ ? window_->height() : 0;
+  j["sim_time_s"] = r.sim_time_s;
+  j["wall_time_s"] = r.wall_time_s;
+  j["control_ticks"] = ticks_;
+  j["frames"] = frames_;
+  j["frame_rate_hz"] = r.wall_time_s > 0 ? frames_ / r.wall_time_s : 0.0;
+  j["mean_frame_ms"] = frames_ > 0 ? 1e3 * frame_time_sum_s_ / frames_ : 0.0;
+  j["worst_frame_ms"] = 1e3 * worst_frame_s_;
+  j["worst_tick_ms"] = 1e3 * worst_tick_s_;
+  j["worst_lag_ms"] = 1e3 * worst_lag_s_;
+  j["late_ticks"] = late_ticks_;
+  j["deadline_slack_ms"] = 1e3 * kDeadlineSlack;
+  j["success"] = r.success;
+  j["recorded_samples"] = op_.samples().size();
+  if (window_) {  // the view's axes in W: what a drag, the wheel and the nudges move along
+    double right[3], up[3], forward[3];
+    window_->CameraAxes(truth_, right, up, forward);
+    j["camera_right"] = {right[0], right[1], right[2]};
+    j["camera_up"] = {up[0], up[1], up[2]};
+    j["camera_forward"] = {forward[0], forward[1], forward[2]};
+  }
+  core::WriteFileAtomically(out_ / "live.json", j.dump(2) + "\n");
+  std::printf(
+      "live %s: %s, %.2f s simulated in %.2f s; %ld frames (%.1f fps, %.1f ms per frame), worst "
+      "tick %.1f ms, worst lag %.1f ms, %ld late ticks\n  outputs in %s (replay: teleassist trial "
+      "%s)\n",
+      o_.name.c_str(), r.success ? "success" : "no success", r.sim_time_s, r.wall_time_s, frames_,
+      j["frame_rate_hz"].get<double>(), j["mean_frame_ms"].get<double>(), 1e3 * worst_tick_s_,
+      1e3 * worst_lag_s_, late_ticks_, out_.c_str(), (out_ / "replay.yaml").c_str());
+  if (perceived_ != nullptr) mj_deleteData(perceived_);
+  if (truth_ != nullptr) mj_deleteData(truth_);
+  perceived_ = truth_ = nullptr;
+}
+
+// a display and a working GLFW before anything is composed
+void CheckDisplay() {
+  const char* display = std::getenv("DISPLAY");
+  if (display == nullptr || *display == '\0') {
+    throw NoDisplayError("no display: set DISPLAY or run under xvfb-run");
+  }
+  if (glfwInit() != GLFW_TRUE) {
+    throw NoDisplayError("no display: set DISPLAY or run under xvfb-run (cannot open '" +
+                         std::string(display) + "')");
+  }
+}
+
+int Run(int argc, char** argv) {
+  Args args;
+  CLI::App app{
+      "teleassist live: drive the master arm yourself and see the remote scene through the delay.\n"
+      "Mouse: left drag moves the hand in the view plane, wheel moves it in depth, right drag or\n"
+      "Shift+drag rotates. Keys: arrows / PageUp / PageDown nudge 1 cm, A/D roll, C close, O "
+      "open,\n"
+      "Space toggle gripper, 1-4 mode dc/sc/ac/vfc, P pause, R hand back to start, I inset of the\n"
+      "true scene, S screenshot, Esc/Q quit. Exit 69 without a display.",
+      "teleassist-live"};
+  app.add_option("config", args.config, "trial config (YAML)")->required();
+  app.add_option("--out", args.out, "output folder (default results/live/<name>)");
+  app.add_option("--seed", args.seed, "override the config's seed");
+  app.add_option("--time-limit", args.time_limit_s, "override time_limit_s (s)");
+  app.add_option("--camera", args.camera, "the view's model camera")->capture_default_str();
+  app.add_option("--width", args.width, "window width")->capture_default_str();
+  app.add_option("--height", args.height, "window height")->capture_default_str();
+  app.add_option("--fps", args.fps, "frame rate cap")->capture_default_str();
+  app.add_flag("--inset", args.inset, "start with the inset of the true scene");
+  app.add_option("--grab-at", args.grab_at,
+                 "simulation times at which to write grab_<t>_perceived.png and _true.png")
+      ->delimiter(',');
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    CheckDisplay();
+    experiments::TrialOptions options =
+        experiments::LoadTrialConfig(args.config, TELEASSIST_SOURCE_DIR);
+    if (!args.seed.empty()) options.seed = std::stoull(args.seed);
+    if (args.time_limit_s > 0) options.time_limit_s = args.time_limit_s;
+    options.quiet = true;
+    std::sort(args.grab_at.begin(), args.grab_at.end());
+    const std::filesystem::path out = args.out.empty() ? "results/live/" + options.name : args.out;
+    std::filesystem::create_directories(out);
+    Session session(options, args, out);
+    experiments::TrialHooks hooks;
+    hooks.make_operator = [&session](const core::Pose& X) { return session.MakeOperator(X); };
+    hooks.on_tick = [&session](const experiments::TrialTick& t) { return session.OnTick(t); };
+    const experiments::TrialResult r = experiments::RunTrial(options, out, hooks);
+    session.Finish(r);
+  } catch (const NoDisplayError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kNoDisplayExit;
+  } catch (const core::Error& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return static_cast<int>(e.code());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: internal error: %s\n", e.what());
+    return static_cast<int>(core::ExitCode::kInternal);
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace teleassist::live
+
+int main(int argc, char** argv) { return teleassist::live::Run(argc, argv); }

@@ -1,0 +1,15 @@
+# Live window tests: the real teleassist-live in a real X server (Xvfb), input injected with
+# xdotool; ctest label `live`. They skip, saying why, without GLFW (teleassist-live not built),
+# Xvfb or xdotool.
+add_executable(live_test live_test.cpp)
+target_link_libraries(live_test PRIVATE ${TELEASSIST_MODULE_TARGETS} nlohmann_json::nlohmann_json
+                      teleassist::testing GTest::gtest GTest::gtest_main teleassist::options)
+set(TELEASSIST_LIVE_PROGRAM "")
+if(TARGET teleassist-live)
+  set(TELEASSIST_LIVE_PROGRAM "$<TARGET_FILE:teleassist-live>")
+  add_dependencies(live_test teleassist-live)
+endif()
+target_compile_definitions(live_test PRIVATE TELEASSIST_PROGRAM="$<TARGET_FILE:teleassist>"
+                           TELEASSIST_LIVE_PROGRAM="${TELEASSIST_LIVE_PROGRAM}")
+add_dependencies(live_test teleassist)
+gtest_discover_tests(live_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS live TIMEOUT 120)
