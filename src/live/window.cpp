@@ -127,7 +127,8 @@ Window::Window(const mjModel* m, const WindowOptions& options)
     const bool down = action == GLFW_PRESS;
     if (button == GLFW_MOUSE_BUTTON_LEFT) s->left = down;
     if (button == GLFW_MOUSE_BUTTON_RIGHT) s->right = down;
-    glfwGetCursorPos(w, &s->last_x, &s->last_y);
+    // no glfwGetCursorPos here: it asks the server for the pointer now, ahead of the motion events
+    // still queued; the drag's base is the last motion event's position (cursor callback)
   });
   glfwSetCursorPosCallback(impl.window, [](GLFWwindow* w, double x, double y) {
     Impl* s = Impl::Of(w);
