@@ -276,7 +276,7 @@ RunSummary RunSweep(const Sweep& sweep, const RunOptions& options) {
     ++finished;
   };
 
-  progress(false);
+  if (total == 0) progress(false);  // everything was complete already
   while ((!pending.empty() || !running.empty()) && g_stop_signal == 0) {
     while (static_cast<int>(running.size()) < jobs && !pending.empty() && g_stop_signal == 0) {
       const SweepTrial* t = pending.front();
@@ -288,6 +288,7 @@ RunSummary RunSweep(const Sweep& sweep, const RunOptions& options) {
       const pid_t pid = Launch(options.program, out / "configs" / (t->id + ".yaml"), tmp);
       running[pid] = {t, tmp, Clock::now()};
     }
+    progress(false);  // after the workers are refilled: the count running is the real one
     int status = 0;
     const pid_t pid = ::waitpid(-1, &status, 0);
     if (pid < 0) {
@@ -295,7 +296,7 @@ RunSummary RunSweep(const Sweep& sweep, const RunOptions& options) {
       break;  // ECHILD: nothing left
     }
     finish(pid, status);
-    progress(false);
+    if (pending.empty() && running.empty()) progress(false);  // the last one
   }
 
   if (g_stop_signal != 0) {
