@@ -95,9 +95,9 @@ TEST(SweepExpansion, GoldenIdsStableAcrossRunsAndCheckouts) {
   // Golden IDs: they change when the resolved config changes (a new trial-config key or default,
   // which is a different trial) -- then update this list from `teleassist sweep --dry-run`.
   const std::vector<std::string> golden = {
-      "4ee87cc593520d5a", "a079e0aa299d3afd", "b3852e9546562eb9", "4fcde89a7916d3a6",
-      "7827e1373df05acb", "f351b9f819ad1fa4", "a9a8c701b5d6f062", "bee662484af89f15",
-      "250d72df65f8f641", "35fed33b2f5115fe", "18abbaf10da680f3", "1ced8c8f3a6a179c"};
+      "d7616d8fe64b8645", "d4f7ab541f2e8b20", "728ccd8752f28a04", "f83f3303cd46b9e9",
+      "cf3bc8b4599a112e", "1aac22b5895f2b97", "b54935c5fb09f04d", "fab1765c5ee0f3f8",
+      "c78458ab8fbb4e6c", "e9d3b73a6f360f61", "b0b008609536b6f6", "5a25fefdc9ca208f"};
   for (std::size_t i = 0; i < golden.size(); ++i) {
     EXPECT_EQ(a.trials[i].id, golden[i]) << "trial " << i;
   }
