@@ -150,6 +150,9 @@ class Session {
   std::ostringstream grabs_;
   // real-time margin
   long ticks_ = 0, late_ticks_ = 0, frames_ = 0;
+  // of frame_time_sum_s_: glfwSwapBuffers (llvmpipe rasterises the queued frame there, then the
+  // copy to the X server)
+  double swap_time_sum_s_ = 0;
   double worst_tick_s_ = 0, worst_lag_s_ = -1e9, frame_time_sum_s_ = 0, worst_frame_s_ = 0;
   double sim_start_ = 0;
   std::string gl_renderer_;
@@ -349,7 +352,9 @@ bool Session::OnTick(const experiments::TrialTick& tick) {
     HandleInput(tick);
     UpdateViews(tick);
     DrawFrame(tick, inset_);
+    const Clock::time_point f1 = Clock::now();
     window_->Swap();
+    swap_time_sum_s_ += std::chrono::duration<double>(Clock::now() - f1).count();
     const double s = std::chrono::duration<double>(Clock::now() - f0).count();
     frame_time_sum_s_ += s;
     worst_frame_s_ = std::max(worst_frame_s_, s);
@@ -405,6 +410,7 @@ void Session::Finish(const experiments::TrialResult& r) {
   j["frames"] = frames_;
   j["frame_rate_hz"] = r.wall_time_s > 0 ? frames_ / r.wall_time_s : 0.0;
   j["mean_frame_ms"] = frames_ > 0 ? 1e3 * frame_time_sum_s_ / frames_ : 0.0;
+  j["mean_swap_ms"] = frames_ > 0 ? 1e3 * swap_time_sum_s_ / frames_ : 0.0;
   j["worst_frame_ms"] = 1e3 * worst_frame_s_;
   j["worst_tick_ms"] = 1e3 * worst_tick_s_;
   j["worst_lag_ms"] = 1e3 * worst_lag_s_;
