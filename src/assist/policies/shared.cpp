@@ -1,6 +1,18 @@
 // Shared control (SC, paper Sec. II-D.1): GMR of the remote pose given the operator's, fused over
 // the task frames (Eq. 4–9); the tracker's LQR weighs it with Σ̂⁻¹, so low variance corrects
 // strongly. The reference twist is the GMR mean's, μ̇ = J ẋ (J the GMR Jacobian).
+//
+// Operator fusion (option fuse_operator, off by default): the reference is the GMR's Gaussian
+// times the operator's own, N(μ̂, Σ̂) · N(ξ^x, Σ_dc) (Σ_dc direct control's covariance):
+// Σ = (Σ̂⁻¹ + Σ_dc⁻¹)⁻¹, μ = A μ̂ + (I − A) ξ^x with A = Σ Σ̂⁻¹, Jacobian A J + (I − A). Why it
+// exists: the valve model gives the operator almost no say near the handle. Its demonstrations
+// have the remote where the command was, so the base frame is a copy frame (hsmm::Gmr: its output
+// marginal replaces the regression) and the handle frame, whose input is the global pose, learns
+// no input-output coupling (correlation 0.02–0.07 in states 7–13): μ̂ is the active states'
+// mean, 2–5 cm from the handle at 90° with the command on it, and the operator's corrections move
+// the command up to 16 cm without moving the reference (SC 47.6 s against DC 14.7 s at 90°, 0.5 s
+// delay). Fused, 90° takes 23.6 s, but a test angle (67.5°) and the misperceived operator miss
+// the handle by 2–3 cm (the model's pull halved, its bias kept), so it is not the default.
 #include <memory>
 #include <stdexcept>
 
@@ -15,20 +27,25 @@ namespace {
 class SharedPolicy : public Policy {
  public:
   struct Options : PolicyOptions {
-    bool feed_forward = true;  ///< track the GMR mean's twist
+    bool feed_forward = true;    ///< track the GMR mean's twist
+    bool fuse_operator = false;  ///< reference N(GMR) · N(command, direct control's covariance)
     static Options Parse(const core::ConfigNode* section) {
       Options o;
       if (section == nullptr) return o;
-      section->ExpectKeys({"feed_forward"});
+      section->ExpectKeys({"feed_forward", "fuse_operator"});
       o.feed_forward = section->GetBool("feed_forward", o.feed_forward);
+      o.fuse_operator = section->GetBool("fuse_operator", o.fuse_operator);
       return o;
     }
     void Emit(core::YamlWriter& w) const override {
       w.Bool("feed_forward", feed_forward, "track the GMR mean's twist J·ẋ as well");
+      w.Bool("fuse_operator", fuse_operator,
+             "reference: the GMR's Gaussian times the operator's (direct control's covariance)");
     }
   };
 
-  SharedPolicy(const PolicyContext& context, const Options& options) : options_(options) {
+  SharedPolicy(const PolicyContext& context, const Options& options)
+      : options_(options), operator_precision_(context.direct_covariance.inverse()) {
     bool any = false;
     for (TaskModel* task : context.tasks) {
       if (task->model) {
@@ -57,8 +74,25 @@ class SharedPolicy : public Policy {
     out->mu = r.mean;
     out->Sigma = r.covariance;
     out->V_ff.setZero();
+    jacobian_ = r.jacobian;
+    if (options_.fuse_operator) {
+      // N(μ̂, Σ̂) · N(ξ^x, Σ_dc), the command's quaternion in the hemisphere of μ̂'s
+      Vector7d xi = x;
+      if (xi.tail<4>().dot(r.mean.tail<4>()) < 0.0) xi.tail<4>() = -xi.tail<4>();
+      const Eigen::LLT<Matrix7d> model(r.covariance);
+      if (model.info() != Eigen::Success) return core::Status::kNotPositiveDefinite;
+      const Matrix7d model_precision = model.solve(Matrix7d::Identity());
+      const Eigen::LLT<Matrix7d> fused(model_precision + operator_precision_);
+      if (fused.info() != Eigen::Success) return core::Status::kNotPositiveDefinite;
+      out->Sigma = fused.solve(Matrix7d::Identity());
+      const Matrix7d A = out->Sigma * model_precision;
+      out->mu = A * r.mean + (Matrix7d::Identity() - A) * xi;
+      out->mu.tail<4>().normalize();
+      // the fused mean's Jacobian: A J + (I − A) (A taken as constant)
+      jacobian_ = A * r.jacobian + (Matrix7d::Identity() - A);
+    }
     if (options_.feed_forward) {
-      out->V_ff = MeanTwist(r.jacobian, x.tail<4>(), in.command.V, out->mu);
+      out->V_ff = MeanTwist(jacobian_, x.tail<4>(), in.command.V, out->mu);
     }
     if (!IsIdentity(in.task->site_offset)) {
       // back to the tracked site: X_tracked = X_model ⊗ offset⁻¹
@@ -71,6 +105,8 @@ class SharedPolicy : public Policy {
 
  private:
   Options options_;
+  Matrix7d operator_precision_;  // Σ_dc⁻¹
+  Matrix7d jacobian_;            // ∂μ/∂x of the reference (the GMR's, or fused)
   std::vector<std::unique_ptr<hsmm::Gmr>> gmr_;  // per task (null without a pose model)
   std::vector<hsmm::GmrResult> result_;
 };
