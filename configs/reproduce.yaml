@@ -1,0 +1,30 @@
+# The plan of `teleassist reproduce` (docs/FORMATS.md): the paper's experiments (Sec. IV-B) in
+# simulation. Paths are relative to this file. The quick default (scripts/run.sh) runs what the
+# `quick:` section keeps; `teleassist reproduce --full` runs everything listed here.
+modes: [dc, sc, ac, vfc]
+tasks:
+  - name: target
+    demos: demos_target.yaml        # 6 target poses
+    train: [1, 2, 3, 4]
+    test: [5, 6]
+    trial_configs: .                # target_<mode>.yaml: the operator and the mode's options
+    models:
+      - {name: paper, states: 2}    # the paper's K
+      - {name: testbed, states: 4}  # the committed models' K (scripts/learn_models.sh says why)
+  - name: valve
+    demos: demos_valve.yaml         # the paper's 8 initial valve angles
+    train: [1, 2, 3, 4, 5, 6]
+    test: [7, 8]
+    trial_configs: .
+    models:
+      - {name: paper, states: 7}
+      - {name: testbed, states: 14}
+table2:
+  repeats: 5       # per task and mode, from different initial conditions
+  delay_s: 1.0     # one-way, both links
+  time_limit_s: 60
+video: {enabled: true, width: 480, height: 360}
+quick:
+  models: [testbed]
+  table1_demonstrations: 2   # per test configuration: the first train and the first test demo
+  table2_repeats: 2

@@ -1,0 +1,91 @@
+#pragma once
+/// @file
+/// `teleassist reproduce`: the paper's experiments (Sec. IV-B) end to end in simulation.
+///
+///  1. Demonstrations by the scripted operator (experiments::RecordDemonstrations) for every task
+///     configuration, split into train and test sets as the paper does.
+///  2. Learning on the training set: per task one or more model variants (the paper's K and the
+///     testbed's), each with its phase-input twin for virtual fixtures; N_p printed.
+///  3. Table I: every demonstration d replayed by the recorded operator while the remote scene is
+///     in configuration c, in every mode, through the full simulation; the remote end-effector path
+///     against the demonstration recorded for c (errors.hpp: what exactly is computed).
+///  4. Table II: the closed-loop scripted operator performs each task `repeats` times per mode from
+///     different initial conditions under a stated delay: completion time and success rate.
+///  5. Tables (Markdown and CSV) beside the paper's figures and ratios to DC, plots (gnuplot),
+///     one video per task and mode, and a README that says what ran and what came out.
+///
+/// The trials run through sweep::RunSweep (parallel child processes, each finished trial renamed
+/// into place), so an interrupted reproduce resumes where it stopped. The options file is
+/// configs/reproduce.yaml (docs/FORMATS.md).
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "teleassist/teleop/task.hpp"
+
+namespace teleassist::reproduce {
+
+/// One learned model of a task: K states (the phase twin has K as well).
+struct ModelVariant {
+  std::string name;  ///< e.g. `paper`, `testbed`
+  int states = 7;
+};
+
+struct TaskPlan {
+  std::string name;  ///< `target` or `valve`
+  teleop::TaskKind task = teleop::TaskKind::kValve;
+  std::filesystem::path demos_config;  ///< a `teleassist demos` config (its configurations)
+  std::vector<int> train, test;        ///< 1-based configuration numbers
+  /// Folder of the per-mode trial configs `<name>_<mode>.yaml` (their operator, delay-free
+  /// assistance options); Table II starts from them.
+  std::filesystem::path trial_configs;
+  std::vector<ModelVariant> models;
+};
+
+struct Table2Options {
+  int repeats = 5;       ///< trials per task and mode, from different initial conditions
+  double delay_s = 1.0;  ///< one-way delay of both links
+  double time_limit_s = 60;
+};
+
+struct ReproduceOptions {
+  std::filesystem::path file;      ///< the options file (for messages)
+  std::vector<std::string> modes;  ///< assistance modes, `dc` first
+  std::vector<TaskPlan> tasks;
+  Table2Options table2;
+  int video_width = 480, video_height = 360;
+  bool videos = true;
+  // what the quick default runs (full: everything)
+  std::vector<std::string> quick_models;  ///< model variants
+  int quick_table1_demos = 2;             ///< demonstrations d per configuration c (test c only)
+  int quick_table2_repeats = 2;
+};
+
+/// Reads configs/reproduce.yaml. `quick` narrows the plan as its `quick:` section says.
+/// @throws core::ConfigError (65) naming the file, the place and the problem;
+///         core::MissingInputError (66) for a missing file.
+ReproduceOptions LoadReproduceOptions(const std::filesystem::path& file, bool quick);
+
+struct RunOptions {
+  std::filesystem::path out_dir;     ///< results/reproduce
+  std::filesystem::path program;     ///< the `teleassist` executable (trials run as children)
+  std::filesystem::path source_dir;  ///< the project (defaults, trial IDs)
+  int jobs = 0;                      ///< parallel trials; <= 0: every core
+  bool quick = true;
+  bool progress = true;
+};
+
+struct Summary {
+  int trials = 0, failed = 0;
+  int ran = 0;  ///< trials run by this call (the others were complete from an earlier run)
+  bool interrupted = false;
+  double wall_time_s = 0.0;
+};
+
+/// Runs the whole pipeline into options.out_dir (resuming what a previous run finished).
+/// @throws the errors of its inputs (config 65, missing files 66), core::IoError (74),
+///         core::InternalError (70) when demonstrations fail.
+Summary Reproduce(const ReproduceOptions& plan, const RunOptions& options);
+
+}  // namespace teleassist::reproduce

@@ -1,0 +1,89 @@
+// `teleassist reproduce` (the quick plan of configs/reproduce.yaml, without videos) run end to end
+// as a user runs it: demonstrations, learning, Tables I and II through the full simulation,
+// tables, plots, README; a second run reuses every finished trial and writes the same tables.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "teleassist/core/atomic_file.hpp"
+#include "testing.hpp"
+
+namespace teleassist::reproduce {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CommandRun {
+  int code = -1;
+  std::string out;
+};
+
+CommandRun Reproduce(const fs::path& out) {
+  const fs::path log = out.parent_path() / (out.filename().string() + ".stdout");
+  const std::string command = std::string("'") + TELEASSIST_PROGRAM +
+                              "' reproduce --no-videos --out '" + out.string() + "' > '" +
+                              log.string() + "'";
+  const int status = std::system(command.c_str());
+  CommandRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = core::ReadFile(log);
+  return r;
+}
+
+// Replaying a demonstration in its own configuration under direct control reproduces it: the
+// remote end-effector tracks the recorded path to within the tracker's lag (a few mm; bound
+// 1 cm², i.e. 1 cm RMS), the floor every other pair is measured against.
+constexpr double kOwnReplayBound_cm2 = 1.0;
+
+std::vector<std::vector<std::string>> Rows(const fs::path& csv) {
+  std::vector<std::vector<std::string>> rows;
+  std::stringstream in(core::ReadFile(csv));
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream l(line);
+    std::string cell;
+    while (std::getline(l, cell, ',')) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+TEST(ReproduceCli, QuickPlanRunsEndToEndAndResumes) {
+  const fs::path out = testing::MakeTempDir("reproduce_cli") / "quick";
+  const CommandRun first = Reproduce(out);
+  ASSERT_EQ(first.code, 0) << first.out;
+  for (const char* f :
+       {"README.md", "table1.md", "table1.csv", "table1_pairs.csv", "table2.md", "table2.csv",
+        "models.md", "plots/table1_valve.png", "plots/table2_target.png", "plots/paths_valve.png",
+        "demos/valve/demo_8.csv", "models/valve_testbed.json", "models/valve_testbed_phase.json"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  // every mode has a Table I row per set and a Table II row (header + rows)
+  EXPECT_EQ(Rows(out / "table1.csv").size(), 1u + 2 * 4 * 2);  // tasks × modes × {train, test}
+  EXPECT_EQ(Rows(out / "table2.csv").size(), 1u + 2 * 4);      // tasks × modes
+  // the own-configuration replays under direct control (task,model,mode,set,c,d,error_cm2)
+  int own = 0;
+  for (const std::vector<std::string>& row : Rows(out / "table1_pairs.csv")) {
+    if (row.size() != 7 || row[2] != "dc" || row[4] != row[5]) continue;
+    ++own;
+    EXPECT_LT(std::stod(row[6]), kOwnReplayBound_cm2) << row[0] << " configuration " << row[4];
+  }
+  EXPECT_EQ(own, 2) << "one own-configuration pair per task in the quick plan";
+  // a second run finds every trial complete and writes the same tables
+  const std::string table1 = core::ReadFile(out / "table1.csv");
+  const std::string table2 = core::ReadFile(out / "table2.csv");
+  const CommandRun second = Reproduce(out);
+  ASSERT_EQ(second.code, 0) << second.out;
+  EXPECT_NE(second.out.find("(0 run now"), std::string::npos) << second.out;
+  EXPECT_EQ(core::ReadFile(out / "table1.csv"), table1);
+  EXPECT_EQ(core::ReadFile(out / "table2.csv"), table2);
+}
+
+}  // namespace
+}  // namespace teleassist::reproduce
