@@ -198,6 +198,16 @@ TEST(LiveHeadlessTest, NoDisplayExits69SayingSo) {
                                   " live /nonexistent.yaml 2>&1; echo \"exit=$?\"");
   EXPECT_NE(out.find("no display: set DISPLAY or run under xvfb-run"), std::string::npos) << out;
   EXPECT_NE(out.find("exit=69"), std::string::npos) << out;
+  // DISPLAY set but no server there: glfwInit fails, the same exit and message
+  if (std::string(TELEASSIST_LIVE_PROGRAM).empty()) GTEST_SKIP() << "teleassist-live not built";
+  const std::string none = Capture("DISPLAY=:64999 " + std::string(TELEASSIST_PROGRAM) + " live " +
+                                   (testing::SourceDir() / "configs" / "target_dc.yaml").string() +
+                                   " --out " + (dir / "none").string() + " 2>&1; echo \"exit=$?\"");
+  EXPECT_NE(none.find("no display: set DISPLAY or run under xvfb-run (cannot open ':64999')"),
+            std::string::npos)
+      << none;
+  EXPECT_NE(none.find("exit=69"), std::string::npos) << none;
+  EXPECT_FALSE(fs::exists(dir / "none")) << "nothing is written without a display";
 }
 
 // drag right, wheel, gripper key, mode key, quit key; then the recording replays as a batch trial
