@@ -51,7 +51,7 @@ struct Args {
   std::string config, out;
   std::string seed;
   double time_limit_s = -1;
-  std::string camera = "behind_remote";
+  std::string camera = "overview";
   int width = 640, height = 480;
   double fps = 30;
   bool inset = false;
@@ -147,6 +147,7 @@ class Session {
   bool quit_ = false, paused_ = false, inset_ = false;
   std::size_t next_grab_ = 0;
   std::vector<std::uint8_t> rgb_;
+  std::vector<Marker> markers_;
   std::ostringstream grabs_;
   // real-time margin
   long ticks_ = 0, late_ticks_ = 0, frames_ = 0;
@@ -222,7 +223,19 @@ std::string Session::Values(const experiments::TrialTick& tick) const {
 
 void Session::DrawFrame(const experiments::TrialTick& tick, bool inset) {
   static const std::string kLabels = "mode\ndelay\npacket age\nengine\ntime\nsuccess\ngripper";
-  window_->Draw(perceived_, inset ? truth_ : nullptr, kLabels, Values(tick));
+  // decor in the delayed view: the hand target (green) and the command being sent now (blue),
+  // where the remote end-effector goes in direct control one uplink delay later
+  markers_.resize(2);
+  const Eigen::Vector3d& target = op_.command()->X_target.p;
+  const Eigen::Vector3d& sent = tick.command->X_cmd.p;
+  for (int i = 0; i < 3; ++i) {
+    markers_[0].pos[i] = target(i);
+    markers_[1].pos[i] = sent(i);
+  }
+  markers_[1].radius = 0.012;
+  const float blue[4] = {0.2f, 0.4f, 1.0f, 0.6f};
+  std::copy(blue, blue + 4, markers_[1].rgba);
+  window_->Draw(perceived_, inset ? truth_ : nullptr, kLabels, Values(tick), markers_);
 }
 
 void Session::Grab(const experiments::TrialTick& tick, double at) {
@@ -311,7 +324,7 @@ void Session::HandleInput(const experiments::TrialTick& tick) {
         inset_ = !inset_;
         break;
       case GLFW_KEY_S: {  // a screenshot of the window as drawn
-        window_->Draw(perceived_, inset_ ? truth_ : nullptr, "", "");
+        DrawFrame(tick, inset_);
         window_->ReadPixels(&rgb_);
         render::WritePng(out_ / fmt::format("screenshot_{:03d}.png", screenshots_++), rgb_,
                          window_->width(), window_->height());

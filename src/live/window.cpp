@@ -165,10 +165,18 @@ InputEvents Window::TakeInput() {
 }
 
 void Window::Draw(mjData* scene_data, mjData* inset_data, const std::string& labels,
-                  const std::string& values) {
+                  const std::string& values, const std::vector<Marker>& markers) {
   Impl& impl = *impl_;
   const mjrRect viewport = {0, 0, width_, height_};
   mjv_updateScene(impl.m, scene_data, &impl.option, nullptr, &impl.camera, mjCAT_ALL, &impl.scene);
+  for (const Marker& marker : markers) {
+    if (impl.scene.ngeom >= impl.scene.maxgeom) break;
+    mjvGeom* g = impl.scene.geoms + impl.scene.ngeom++;
+    const mjtNum size[3] = {marker.radius, marker.radius, marker.radius};
+    const mjtNum eye[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    mjv_initGeom(g, mjGEOM_SPHERE, size, marker.pos, eye, marker.rgba);
+    g->category = mjCAT_DECOR;
+  }
   mjr_setBuffer(mjFB_WINDOW, &impl.context);
   mjr_render(viewport, &impl.scene, &impl.context);
   if (inset_data != nullptr) {

@@ -22,7 +22,7 @@ class NoDisplayError : public std::runtime_error {
 
 struct WindowOptions {
   int width = 640, height = 480;
-  std::string camera = "behind_remote";  ///< a model camera; empty: MuJoCo's free camera
+  std::string camera = "overview";  ///< a model camera; empty: MuJoCo's free camera
   std::string title = "teleassist live";
 };
 
@@ -33,6 +33,13 @@ struct InputEvents {
   double scroll = 0;                  ///< wheel notches (+: away from the camera)
   std::vector<int> keys;              ///< GLFW key codes pressed (and repeated)
   bool close_requested = false;       ///< the window's close button
+};
+
+/// A sphere drawn into the view on top of the model (decor: the hand target, the command).
+struct Marker {
+  double pos[3] = {0, 0, 0};
+  double radius = 0.015;
+  float rgba[4] = {0.2f, 0.9f, 0.2f, 0.6f};
 };
 
 class Window {
@@ -51,7 +58,7 @@ class Window {
   /// `inset_data` (the true scene) in the lower right, and the status overlay (two columns:
   /// labels, values); does not swap.
   void Draw(mjData* scene_data, mjData* inset_data, const std::string& labels,
-            const std::string& values);
+            const std::string& values, const std::vector<Marker>& markers = {});
   void Swap();
   /// The drawn back buffer, RGB, top row first (call after Draw, before Swap).
   void ReadPixels(std::vector<std::uint8_t>* rgb);
