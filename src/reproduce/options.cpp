@@ -109,7 +109,7 @@ void Narrow(const core::ConfigNode& root, ReproduceOptions* o) {
 ReproduceOptions LoadReproduceOptions(const fs::path& file, bool quick) {
   if (!fs::exists(file)) throw core::MissingInputError(file.string(), "no such file");
   const core::ConfigNode root = core::ConfigNode::LoadFile(file);
-  root.ExpectKeys({"modes", "tasks", "table2", "video", "quick"});
+  root.ExpectKeys({"modes", "tasks", "table2", "video", "quick", "real_valve_data"});
   const fs::path base = fs::absolute(file).parent_path();
   ReproduceOptions o;
   o.file = file;
@@ -138,6 +138,13 @@ ReproduceOptions LoadReproduceOptions(const fs::path& file, bool quick) {
     o.video_height = v.GetInt("height", o.video_height);
     if (o.video_width < 2 || o.video_width % 2 || o.video_height < 2 || o.video_height % 2)
       v.Fail("width and height must be even and >= 2 (yuv420p video)");
+  }
+  if (root.Has("real_valve_data")) {
+    const core::ConfigNode real = root.Child("real_valve_data");
+    real.ExpectKeys({"folder", "states"});
+    o.real_valve_data = Resolve(base, real.GetString("folder"));
+    o.real_valve_states = real.GetInt("states", o.real_valve_states);
+    if (o.real_valve_states < 1) real.Child("states").Fail("must be >= 1");
   }
   if (root.Has("quick")) ParseQuick(root.Child("quick"), &o);
   if (quick) Narrow(root, &o);

@@ -79,17 +79,8 @@ bool InTest(const TaskPlan& t, int c) {
 
 // ---- Table I -----------------------------------------------------------------------------------
 
-struct ErrorKey {
-  std::string model, mode;
-  bool test = false;
-  bool operator<(const ErrorKey& o) const {
-    return std::tie(model, mode, test) < std::tie(o.model, o.mode, o.test);
-  }
-};
-
-std::map<ErrorKey, std::vector<double>> Table1Errors(const TaskData& data, int* missing,
-                                                     std::ostream* pairs = nullptr) {
-  std::map<ErrorKey, std::vector<double>> errors;
+ErrorMap Table1Errors(const TaskData& data, int* missing, std::ostream* pairs = nullptr) {
+  ErrorMap errors;
   for (const Job& j : data.table1) {
     const fs::path path = j.dir / "demonstration.csv";
     if (!fs::exists(path)) {
@@ -111,51 +102,59 @@ std::map<ErrorKey, std::vector<double>> Table1Errors(const TaskData& data, int* 
   return errors;
 }
 
-std::string MetricName(const TaskData& data) {
-  return data.plan->task == teleop::TaskKind::kTarget
+std::string MetricName(teleop::TaskKind task) {
+  return task == teleop::TaskKind::kTarget
              ? "squared end-point error of the remote end-effector against the demonstration "
                "recorded for the configuration (cm²)"
              : "mean squared error over time-aligned samples (0.1 s) of the remote end-effector "
                "path against the demonstration recorded for the configuration (cm²)";
 }
 
-void Table1(const ReproduceOptions& plan, const TaskData& data, std::ostream& md, std::ostream& csv,
-            std::ostream& pairs, int* missing) {
-  const auto errors = Table1Errors(data, missing, &pairs);
+// one task's Table I rows (Markdown and CSV) from its errors
+void Table1Section(const std::string& title, const std::string& metric, const std::string& task,
+                   const std::vector<LearnedModel>& models, const std::vector<std::string>& modes,
+                   const ErrorMap& errors, const std::string& table, std::ostream& md,
+                   std::ostream& csv) {
   const auto stat = [&](const std::string& model, const std::string& mode, bool test) {
     const auto it = errors.find({mode == "dc" ? "-" : model, mode, test});
     return it == errors.end() ? Stat{} : Summarise(it->second);
   };
-  md << "### " << data.plan->name << "\n\nMetric: " << MetricName(data)
+  md << "### " << title << "\n\nMetric: " << metric
      << "; mean ± std over all (configuration, demonstration) pairs of the set.\n\n"
      << "| model | K | N_p | mode | train | test | ratio to DC (train / test) | paper's ratio "
         "(train / "
         "test) |\n|---|---|---|---|---|---|---|---|\n";
-  for (const LearnedModel& m : data.models) {
+  const auto ratio = [](const Stat& s, const Stat& dc) {
+    return s.n && dc.mean > 0 ? fmt::format("{:.2f}", s.mean / dc.mean) : std::string("–");
+  };
+  for (const LearnedModel& m : models) {
     const Stat dc_train = stat(m.variant.name, "dc", false),
                dc_test = stat(m.variant.name, "dc", true);
-    for (const std::string& mode : plan.modes) {
+    for (const std::string& mode : modes) {
       const Stat train = stat(m.variant.name, mode, false), test = stat(m.variant.name, mode, true);
-      const std::string ratio = fmt::format(
-          "{} / {}",
-          train.n && dc_train.mean > 0 ? fmt::format("{:.2f}", train.mean / dc_train.mean) : "–",
-          test.n && dc_test.mean > 0 ? fmt::format("{:.2f}", test.mean / dc_test.mean) : "–");
-      md << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} / {} |\n", m.variant.name,
+      md << fmt::format("| {} | {} | {} | {} | {} | {} | {} / {} | {} / {} |\n", m.variant.name,
                         m.variant.states, m.parameters, mode, MeanStd(train, 3), MeanStd(test, 3),
-                        ratio, PaperRatio(data.plan->name, mode, false),
-                        PaperRatio(data.plan->name, mode, true));
+                        ratio(train, dc_train), ratio(test, dc_test), PaperRatio(task, mode, false),
+                        PaperRatio(task, mode, true));
       for (bool t : {false, true}) {
         const Stat s = t ? test : train, dc = t ? dc_test : dc_train;
-        csv << fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", data.plan->name, m.variant.name,
+        csv << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", table, task, m.variant.name,
                            m.variant.states, m.parameters, mode, t ? "test" : "train", s.n,
                            s.n ? core::FormatNumber(s.mean) : "",
                            s.n ? core::FormatNumber(s.std) : "",
                            s.n && dc.mean > 0 ? core::FormatNumber(s.mean / dc.mean) : "",
-                           PaperRatio(data.plan->name, mode, t));
+                           PaperRatio(task, mode, t));
       }
     }
   }
   md << "\n";
+}
+
+void Table1(const ReproduceOptions& plan, const TaskData& data, std::ostream& md, std::ostream& csv,
+            std::ostream& pairs, int* missing) {
+  const ErrorMap errors = Table1Errors(data, missing, &pairs);
+  Table1Section(data.plan->name, MetricName(data.plan->task), data.plan->name, data.models,
+                plan.modes, errors, "simulation", md, csv);
 }
 
 // ---- Table II ----------------------------------------------------------------------------------
@@ -413,11 +412,12 @@ Stat Summarise(const std::vector<double>& values) {
 }
 
 void WriteReport(const ReproduceOptions& plan, const std::vector<TaskData>& tasks,
+                 const std::vector<OfflineTable>& offline, const std::string& offline_note,
                  const RunOptions& r, const Summary& summary) {
   std::ostringstream t1md, t1csv, t1pairs, t2md, t2csv, models;
   t1pairs << "task,model,mode,set,configuration,demonstration,error_cm2\n";
-  t1csv << "task,model,states,parameters,mode,set,pairs,mse_mean_cm2,mse_std_cm2,ratio_to_dc,"
-           "paper_ratio_to_dc\n";
+  t1csv << "protocol,task,model,states,parameters,mode,set,pairs,mse_mean_cm2,mse_std_cm2,"
+           "ratio_to_dc,paper_ratio_to_dc\n";
   t2csv << "task,model,mode,trials,successes,time_mean_s,time_std_s,ratio_to_dc,paper_time_s,"
            "paper_ratio_to_dc\n";
   models << "| task | model | K | frames | N_p | N_p (phase model) | log-likelihood | EM "
@@ -432,6 +432,19 @@ void WriteReport(const ReproduceOptions& plan, const std::vector<TaskData>& task
                             m.phase_parameters, m.log_likelihood, m.iterations, m.unused_states);
     }
   }
+  std::ostringstream offmd;
+  for (const OfflineTable& t : offline) {
+    const bool real = t.name.find("real") != std::string::npos;
+    Table1Section(t.name,
+                  MetricName(t.task) +
+                      " — the model's output alone (dc: the demonstration "
+                      "itself; sc: GMR on every sample; ac: the plan from the "
+                      "first sample; vfc: GMR on the phase of normalised time)",
+                  t.task == teleop::TaskKind::kTarget ? "target" : "valve", t.models, plan.modes,
+                  t.errors, real ? "offline_real" : "offline", offmd, t1csv);
+  }
+  if (!offline_note.empty()) offmd << offline_note << "\n\n";
+  t1md << "## Offline (model output only)\n\n" << offmd.str();
   core::WriteFileAtomically(r.out_dir / "table1.md", t1md.str());
   core::WriteFileAtomically(r.out_dir / "table1.csv", t1csv.str());
   core::WriteFileAtomically(r.out_dir / "table1_pairs.csv", t1pairs.str());

@@ -4,11 +4,14 @@
 
 #include <Eigen/Core>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "teleassist/core/config.hpp"
 #include "teleassist/experiments/trial.hpp"
+#include "teleassist/hsmm/demonstration.hpp"
+#include "teleassist/hsmm/tp_hsmm.hpp"
 #include "teleassist/reproduce/reproduce.hpp"
 
 namespace teleassist::reproduce {
@@ -45,6 +48,43 @@ struct TaskData {
   std::vector<Job> table1, table2;
 };
 
+/// Table I's errors (cm²) per model (`-` for DC), mode and set (test or train).
+struct ErrorKey {
+  std::string model, mode;
+  bool test = false;
+  bool operator<(const ErrorKey& o) const {
+    return std::tie(model, mode, test) < std::tie(o.model, o.mode, o.test);
+  }
+};
+using ErrorMap = std::map<ErrorKey, std::vector<double>>;
+
+/// Table I offline: one task's errors from the models' outputs alone.
+struct OfflineTable {
+  std::string name;  ///< e.g. `valve`, `valve (real Baxter recordings)`
+  teleop::TaskKind task = teleop::TaskKind::kValve;
+  std::vector<LearnedModel> models;
+  ErrorMap errors;
+};
+struct OfflineModel {
+  LearnedModel info;
+  hsmm::TpHsmm model, phase_model;
+  double phase_steepness = 8.0;
+};
+
+/// Every (configuration c, demonstration d) pair of `demos`, per mode: dc — d itself; sc — GMR on
+/// every sample of d, adapted to c's frames; ac — the plan from d's first sample over c's length;
+/// vfc — GMR of the phase model on d's logistic phase; against demonstration c (Table I's metrics).
+/// @throws core::InternalError when a model does not adapt or a query fails.
+OfflineTable OfflineErrors(const std::string& name, teleop::TaskKind task,
+                           const std::vector<std::string>& modes,
+                           const std::vector<hsmm::Demonstration>& demos,
+                           const std::vector<int>& test, const std::vector<OfflineModel>& models);
+/// A variant learned on `train` (1-based) of `demos`, with its phase twin.
+OfflineModel LearnOffline(const std::vector<hsmm::Demonstration>& demos,
+                          const std::vector<int>& train, const ModelVariant& variant);
+/// The pipeline's learned model files, loaded.
+OfflineModel LoadOffline(const LearnedModel& learned);
+
 /// Positions (x, y, z per row) of a demonstration-format file.
 /// @throws what core::ReadCsv throws; core::FileFormatError without the x, y, z columns.
 Eigen::MatrixX3d ReadPositions(const std::filesystem::path& file);
@@ -64,6 +104,7 @@ Stat Summarise(const std::vector<double>& values);
 
 /// Writes table1.{md,csv}, table2.{md,csv}, models.md, plots/ and README.md into r.out_dir.
 void WriteReport(const ReproduceOptions& plan, const std::vector<TaskData>& tasks,
+                 const std::vector<OfflineTable>& offline, const std::string& offline_note,
                  const RunOptions& r, const Summary& summary);
 
 }  // namespace teleassist::reproduce

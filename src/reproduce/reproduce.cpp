@@ -192,16 +192,17 @@ Job Table2Job(const ReproduceOptions& plan, const TaskData& data, const LearnedM
   return job;
 }
 
-// the jobs as a sweep (the varied keys name the job), run in `dir`, resuming finished trials
-void RunJobs(const std::string& name, std::vector<Job>* jobs, const fs::path& dir,
+// The jobs as a sweep (the varied keys name the job), run in `trials_root/<name>_<hash>`, resuming
+// finished trials. The folder's name carries a hash of the jobs' IDs: a changed plan or build
+// (other configs, so other IDs) runs in a folder of its own instead of meeting the old manifest.
+void RunJobs(const std::string& name, std::vector<Job>* jobs, const fs::path& trials_root,
              const RunOptions& r, Summary* summary) {
   sweep::Sweep s;
-  s.file = dir / "jobs";
-  s.base = dir / "jobs";
   s.name = name;
   s.keys = {"task", "model", "mode", "configuration", "demonstration", "repeat"};
+  std::string ids;
   for (std::size_t i = 0; i < jobs->size(); ++i) {
-    Job& j = (*jobs)[i];
+    const Job& j = (*jobs)[i];
     sweep::SweepTrial t;
     t.index = static_cast<int>(i);
     t.config_yaml = experiments::ResolvedConfigYaml(j.options);
@@ -212,9 +213,12 @@ void RunJobs(const std::string& name, std::vector<Job>* jobs, const fs::path& di
                 {"configuration", std::to_string(j.c)},
                 {"demonstration", std::to_string(j.d)},
                 {"repeat", std::to_string(j.repeat + 1)}};
-    j.dir = dir / t.id;
+    ids += t.id;
     s.trials.push_back(std::move(t));
   }
+  const fs::path dir = trials_root / (name + "_" + sweep::Fnv1a64(ids).substr(0, 8));
+  s.file = s.base = dir / "jobs";
+  for (std::size_t i = 0; i < jobs->size(); ++i) (*jobs)[i].dir = dir / s.trials[i].id;
   sweep::RunOptions o;
   o.program = r.program;
   o.out_dir = dir;
@@ -313,6 +317,53 @@ void ReadDurations(TaskData* data) {
   }
 }
 
+// Table I offline: the simulated demonstrations with the pipeline's models, and the real Baxter
+// recordings (learned here with the paper's K) when they are present
+std::vector<OfflineTable> Offline(const ReproduceOptions& plan, const std::vector<TaskData>& tasks,
+                                  const RunOptions& r, std::string* note) {
+  std::vector<OfflineTable> out;
+  const TaskPlan* valve = nullptr;
+  for (const TaskData& data : tasks) {
+    if (data.plan->task == teleop::TaskKind::kValve) valve = data.plan;
+    std::vector<OfflineModel> models;
+    for (const LearnedModel& m : data.models) models.push_back(LoadOffline(m));
+    const std::vector<hsmm::Demonstration> demos =
+        hsmm::LoadDemonstrations(data.demo_files, data.dir / "frames.csv");
+    Say(r, fmt::format("{}: Table I offline ({} pairs per mode and model)", data.plan->name,
+                       demos.size() * demos.size()));
+    out.push_back(OfflineErrors(data.plan->name, data.plan->task, plan.modes, demos,
+                                data.plan->test, models));
+  }
+  if (plan.real_valve_data.empty() || valve == nullptr) return out;
+  if (!fs::exists(plan.real_valve_data / "frames.csv")) {
+    *note = fmt::format(
+        "The real Baxter recordings were not found at `{}` (they are not part of "
+        "this repository: ../shared/data/baxter_valve): their offline table is "
+        "skipped.",
+        plan.real_valve_data.string());
+    Say(r, note->substr(0, note->find(':')) + ": skipped");
+    return out;
+  }
+  const std::vector<hsmm::Demonstration> demos =
+      hsmm::LoadDemonstrationFolder(plan.real_valve_data);
+  for (const std::vector<int>* list : {&valve->train, &valve->test}) {
+    for (int i : *list) {
+      if (i > static_cast<int>(demos.size())) {
+        throw core::ConfigError(plan.file.string(), "real_valve_data",
+                                fmt::format("configuration {} does not exist: {} has {} recordings",
+                                            i, plan.real_valve_data.string(), demos.size()));
+      }
+    }
+  }
+  const ModelVariant paper{"paper", plan.real_valve_states};
+  Say(r,
+      fmt::format("real Baxter recordings: learning K = {} on demonstrations {}, Table I offline",
+                  paper.states, fmt::join(valve->train, " ")));
+  out.push_back(OfflineErrors("valve, real Baxter recordings", teleop::TaskKind::kValve, plan.modes,
+                              demos, valve->test, {LearnOffline(demos, valve->train, paper)}));
+  return out;
+}
+
 }  // namespace
 
 Summary Reproduce(const ReproduceOptions& plan, const RunOptions& options) {
@@ -330,24 +381,26 @@ Summary Reproduce(const ReproduceOptions& plan, const RunOptions& options) {
   }
   for (TaskData& data : tasks) {
     data.table1 = Table1Jobs(plan, data, r);
-    RunJobs(fmt::format("table1_{}_{}", data.plan->name, kind), &data.table1,
-            r.out_dir / "trials" / ("table1_" + data.plan->name + "_" + kind), r, &summary);
+    RunJobs(fmt::format("table1_{}_{}", data.plan->name, kind), &data.table1, r.out_dir / "trials",
+            r, &summary);
     if (summary.interrupted) return summary;
     data.table2 = Table2Jobs(plan, data, r);
-    RunJobs(fmt::format("table2_{}_{}", data.plan->name, kind), &data.table2,
-            r.out_dir / "trials" / ("table2_" + data.plan->name + "_" + kind), r, &summary);
+    RunJobs(fmt::format("table2_{}_{}", data.plan->name, kind), &data.table2, r.out_dir / "trials",
+            r, &summary);
     if (summary.interrupted) return summary;
     if (plan.videos) {
       std::vector<Job> videos = VideoJobs(plan, data, r);
-      RunJobs(fmt::format("videos_{}", data.plan->name), &videos,
-              r.out_dir / "trials" / ("videos_" + data.plan->name), r, &summary);
+      RunJobs(fmt::format("videos_{}", data.plan->name), &videos, r.out_dir / "trials", r,
+              &summary);
       if (summary.interrupted) return summary;
       CopyVideos(videos, r.out_dir / "videos");
     }
   }
+  std::string note;
+  const std::vector<OfflineTable> offline = Offline(plan, tasks, r, &note);
   summary.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  WriteReport(plan, tasks, r, summary);
+  WriteReport(plan, tasks, offline, note, r, summary);
   Say(r, fmt::format("done: {} trials ({} failed) in {:.0f} s; results in {}", summary.trials,
                      summary.failed, summary.wall_time_s, r.out_dir.string()));
   return summary;
