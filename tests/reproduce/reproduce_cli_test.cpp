@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -65,8 +66,17 @@ TEST(ReproduceCli, QuickPlanRunsEndToEndAndResumes) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
   // every mode has a Table I row per set and a Table II row (header + rows)
-  EXPECT_EQ(Rows(out / "table1.csv").size(), 1u + 2 * 4 * 2);  // tasks × modes × {train, test}
-  EXPECT_EQ(Rows(out / "table2.csv").size(), 1u + 2 * 4);      // tasks × modes
+  std::map<std::string, int> protocols;
+  for (const std::vector<std::string>& row : Rows(out / "table1.csv")) ++protocols[row.front()];
+  EXPECT_EQ(protocols["simulation"], 2 * 4 * 2);  // tasks × modes × {train, test}
+  EXPECT_EQ(protocols["offline"], 2 * 4 * 2);
+  if (fs::exists(testing::ValveDataDir() / "frames.csv")) {
+    EXPECT_EQ(protocols["offline_real"], 4 * 2);  // the real recordings: one task
+  } else {
+    EXPECT_EQ(protocols["offline_real"], 0);
+    EXPECT_NE(core::ReadFile(out / "table1.md").find("were not found"), std::string::npos);
+  }
+  EXPECT_EQ(Rows(out / "table2.csv").size(), 1u + 2 * 4);  // tasks × modes
   // the own-configuration replays under direct control (task,model,mode,set,c,d,error_cm2)
   int own = 0;
   for (const std::vector<std::string>& row : Rows(out / "table1_pairs.csv")) {
