@@ -53,9 +53,11 @@ class SharedPolicy : public Policy {
         g.compute_jacobian = options.feed_forward;
         gmr_.push_back(std::make_unique<hsmm::Gmr>(*task->adapted, g));
         result_.push_back(gmr_.back()->MakeResult());
+        cache_.emplace_back();
         any = true;
       } else {
         gmr_.push_back(nullptr);
+        cache_.emplace_back();
         result_.emplace_back();
       }
     }
@@ -68,8 +70,17 @@ class SharedPolicy : public Policy {
     if (gmr == nullptr) return core::Status::kNoSupport;
     hsmm::GmrResult& r = result_[static_cast<std::size_t>(in.task_index)];
     const Vector7d x = PoseTimes(in.command.X, in.task->site_offset);
-    const core::Status status = gmr->Step(x, &r);
-    if (status != core::Status::kOk) return status;
+    // GMR only when its input or the adapted model changed: commands arrive with the uplink's
+    // packets (100 Hz by default) while the engine ticks at the control rate (1 kHz), and the same
+    // input gives the same result (the hemisphere rule then keeps the previous one's)
+    Cache& cache = cache_[static_cast<std::size_t>(in.task_index)];
+    const std::uint64_t generation = in.task->adapted->generation();
+    if (!cache.valid || cache.generation != generation || cache.x != x) {
+      cache.valid = false;
+      const core::Status status = gmr->Step(x, &r);
+      if (status != core::Status::kOk) return status;
+      cache = {true, generation, x};
+    }
     out->kind = ReferenceKind::kPose;
     out->mu = r.mean;
     out->Sigma = r.covariance;
@@ -109,6 +120,12 @@ class SharedPolicy : public Policy {
   Matrix7d jacobian_;            // ∂μ/∂x of the reference (the GMR's, or fused)
   std::vector<std::unique_ptr<hsmm::Gmr>> gmr_;  // per task (null without a pose model)
   std::vector<hsmm::GmrResult> result_;
+  struct Cache {
+    bool valid = false;
+    std::uint64_t generation = 0;
+    Vector7d x = Vector7d::Zero();
+  };
+  std::vector<Cache> cache_;  // per task: the input of the result in result_
 };
 
 }  // namespace
