@@ -121,7 +121,7 @@ void ParseRemoteTracker(const core::ConfigNode& node, TrialOptions* o) {
   node.ExpectKeys({"sigma_min", "damping", "posture_frequency_rad_s", "posture_damping_ratio",
                    "limit_margin_rad", "limit_stiffness"});
   control::OperationalSpaceOptions& t = o->remote_tracker;
-  t.sigma_min = NonNegative(node, "sigma_min", t.sigma_min);
+  t.sigma_min = Positive(node, "sigma_min", t.sigma_min);
   t.damping = NonNegative(node, "damping", t.damping);
   t.posture_frequency = NonNegative(node, "posture_frequency_rad_s", t.posture_frequency);
   t.posture_damping_ratio = NonNegative(node, "posture_damping_ratio", t.posture_damping_ratio);
@@ -198,6 +198,13 @@ TrialOptions TrialOptions::Defaults(const std::filesystem::path& source_dir) {
   // stalls mid-turn against the hinge's damping and friction (docs/ARCHITECTURE.md, "Valve
   // placement")
   o.compose.workcell.valve_position = Eigen::Vector3d(0.59, -1.085, 0.26);
+  // Singularity damping of the remote tracker from σ(J M⁻¹ Jᵀ) < 0.01 on (the library's 1e-4
+  // never engages): a model's reference at the edge of the reach (SC and VFC replaying a
+  // demonstration of another valve angle, Table I) straightened the elbow to its limit, the
+  // undamped task-space inertia blew up and the arm whipped to 1.5 m height with thousands of
+  // saturated steps; with 0.01 the same trial has no saturated step and stays below 0.31 m
+  o.remote_tracker.sigma_min = 0.01;
+  o.remote_tracker.damping = 0.01;
   o.uplink.send_rate_hz = 100.0;
   o.downlink.send_rate_hz = 100.0;
   return o;

@@ -133,6 +133,35 @@ TEST(AssistTrial, RecordedOperatorInAValve30DegreesOffMissesUnderDirectControlOn
   }
 }
 
+// A model's reference at the edge of the remote arm's reach: shared control replaying a
+// demonstration recorded at 180° in a valve at 22.5° (a Table I pair) pulls the hand to where the
+// elbow straightens. The trial's singularity damping (control.remote_tracker.sigma_min 0.01)
+// keeps the arm on the task; the library's 1e-4 never engages and the undamped task-space inertia
+// whipped the hand to 1.5 m height with thousands of saturated steps (the test can tell).
+TEST(AssistTrial, ReferenceAtTheEdgeOfTheReachDoesNotWhipTheArm) {
+  TrialOptions record = Example("valve_dc.yaml");
+  record.valve_angle_rad = 180.0 * kDeg;
+  record.compose.workcell.valve_angle = record.valve_angle_rad;
+  record.demonstration_period_s = 0.1;
+  record.uplink = record.downlink = delay::ChannelOptions{};
+  ASSERT_TRUE(RunTrial(record, OutDir("edge_source")).success);
+  const auto replay = [&](double sigma_min, const std::string& name) {
+    TrialOptions o = Example("valve_sc.yaml");
+    o.valve_angle_rad = 22.5 * kDeg;
+    o.compose.workcell.valve_angle = o.valve_angle_rad;
+    o.operator_kind = OperatorKind::kRecorded;
+    o.recorded.file = OutDir("edge_source") / "demonstration.csv";
+    o.uplink = o.downlink = delay::ChannelOptions{};
+    o.time_limit_s = 12.0;
+    o.remote_tracker.sigma_min = o.remote_tracker.damping = sigma_min;
+    return RunTrial(o, OutDir(name));
+  };
+  const TrialResult damped = replay(0.01, "edge_damped");
+  EXPECT_EQ(damped.saturated_steps, 0);
+  const TrialResult undamped = replay(1e-4, "edge_undamped");
+  EXPECT_GT(undamped.saturated_steps, 100);
+}
+
 TrialOptions Switching(const std::vector<assist::ScheduledSwitch>& schedule, double blend_s) {
   TrialOptions o = Example("valve_ac.yaml");
   o.assistance.mode = "dc";

@@ -95,9 +95,9 @@ TEST(SweepExpansion, GoldenIdsStableAcrossRunsAndCheckouts) {
   // Golden IDs: they change when the resolved config changes (a new trial-config key or default,
   // which is a different trial) -- then update this list from `teleassist sweep --dry-run`.
   const std::vector<std::string> golden = {
-      "d7616d8fe64b8645", "d4f7ab541f2e8b20", "728ccd8752f28a04", "f83f3303cd46b9e9",
-      "cf3bc8b4599a112e", "1aac22b5895f2b97", "b54935c5fb09f04d", "fab1765c5ee0f3f8",
-      "c78458ab8fbb4e6c", "e9d3b73a6f360f61", "b0b008609536b6f6", "5a25fefdc9ca208f"};
+      "c0aa8f5b461221cd", "8df954177dd6eca8", "90dfcc924e48012c", "6a878293a6684591",
+      "c4af0bdd91bf1296", "6c27f62e403a5a3f", "f8a09d5c8af42af5", "3fe19937676466c0",
+      "3f59e5aa42366ad4", "0ab106ac4b69ca29", "ed621634b8d581be", "529659e96abd5af7"};
   for (std::size_t i = 0; i < golden.size(); ++i) {
     EXPECT_EQ(a.trials[i].id, golden[i]) << "trial " << i;
   }
