@@ -162,6 +162,32 @@ TEST(AssistTrial, ReferenceAtTheEdgeOfTheReachDoesNotWhipTheArm) {
   EXPECT_GT(undamped.saturated_steps, 100);
 }
 
+// The target offset of the paper's environmental difference: the operator believes the target
+// 5 cm to the side of where it is, under a 1 s delay, and does not correct (max_corrections 0).
+// Direct control reaches the target only after the operator's closed loop has crept there
+// (23-30 s on seeds 1-5); shared and autonomous control adapt to the sensed target and insert at
+// the first attempt; autonomous control, which ignores the operator's imprecision, is the same on
+// every seed.
+TEST(AssistTrial, TargetOffsetFiveCentimetresIsCorrectedBySharedAndAutonomousControl) {
+  const auto run = [](const std::string& mode, std::uint64_t seed) {
+    TrialOptions o = Example("target_" + mode + ".yaml");
+    o.scripted.perception.target_position = Eigen::Vector3d(0.0, 0.05, 0.0);
+    o.scripted.max_corrections = 0;
+    o.uplink.delay_s = o.downlink.delay_s = 1.0;
+    o.seed = seed;
+    o.name = "target_offset_" + mode + std::to_string(seed);
+    return RunTrial(o, OutDir(o.name));
+  };
+  const TrialResult dc = run("dc", 1);
+  ASSERT_TRUE(dc.success);
+  for (const std::string mode : {"sc", "ac"}) {
+    const TrialResult a = run(mode, 1), b = run(mode, 2);
+    EXPECT_TRUE(a.success && b.success) << mode;
+    EXPECT_LT(a.completion_time_s, 0.7 * dc.completion_time_s) << mode;
+    if (mode == "ac") EXPECT_EQ(a.completion_time_s, b.completion_time_s);  // seed-free
+  }
+}
+
 TrialOptions Switching(const std::vector<assist::ScheduledSwitch>& schedule, double blend_s) {
   TrialOptions o = Example("valve_ac.yaml");
   o.assistance.mode = "dc";
