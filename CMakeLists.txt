@@ -70,6 +70,7 @@ if(TELEASSIST_BUILD_TESTS)
     endif()
   endforeach()
   add_subdirectory(tests/live)  # skips, saying why, without GLFW, Xvfb or xdotool
+  add_subdirectory(tests/slurm)  # skips, saying why, without root or slurm-wlm and munge
 endif()
 if(TELEASSIST_BUILD_BENCHMARKS AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/tests/bench/CMakeLists.txt")
   add_subdirectory(tests/bench)
