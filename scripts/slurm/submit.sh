@@ -5,7 +5,7 @@
 #   e.g. scripts/slurm/submit.sh configs/sweeps/valve_delay_mode.yaml /scratch/$USER/vdm 8 \
 #          --partition=short --time=01:00:00 --account=mylab --cpus-per-task=4
 # OUT-DIR must be on a file system every node sees. The program: $TELEASSIST, else
-# build/release/src/apps/teleassist of this checkout (build it first: scripts/build.sh or cmake).
+# build/release/src/apps/teleassist of this checkout (build it first: cmake --build --preset release --target teleassist).
 # The sbatch options go to both jobs (the merge job without --cpus-per-task). Only the shards that
 # still have incomplete trials are submitted, so running the same command again after failures (a
 # failed trial, a node lost, a time limit) reruns just those trials (--resume) and then merges.
@@ -21,7 +21,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 
 command -v sbatch >/dev/null 2>&1 || { echo "submit.sh: sbatch not found: run this on a Slurm login node" >&2; exit 69; }
 program="${TELEASSIST:-$here/../../build/release/src/apps/teleassist}"
-[ -x "$program" ] || { echo "submit.sh: no program at $program: build it (scripts/build.sh) or set TELEASSIST" >&2; exit 69; }
+[ -x "$program" ] || { echo "submit.sh: no program at $program: build it (cmake --build --preset release --target teleassist) or set TELEASSIST" >&2; exit 69; }
 [ -f "$sweep" ] || { echo "submit.sh: no sweep file $sweep" >&2; exit 66; }
 # absolute paths: the jobs start in another working directory, possibly on another node
 program="$(realpath "$program")"

@@ -169,7 +169,6 @@ local_s=$(echo "$(date +%s.%N) - $start" | bc)
 # summary.csv holds no wall times (those are in each trial's run.json), so it must match byte for byte
 cmp "$tmp/slurm_out/summary.csv" "$tmp/local_out/summary.csv" ||
   fail "summary.csv through Slurm differs from the local one: $(diff "$tmp/slurm_out/summary.csv" "$tmp/local_out/summary.csv" | head)"
-cmp <(sed 1d "$tmp/slurm_out/summary.md") <(sed 1d "$tmp/local_out/summary.md") >/dev/null 2>&1 || true
 rows=$(($(wc -l <"$tmp/slurm_out/summary.csv") - 1))
 [ "$rows" -eq 8 ] || fail "summary.csv has $rows rows, expected 8"
 echo "slurm_test: 8 trials through Slurm (4 shards + merge) in ${slurm_s} s, locally (-j $cpus) in ${local_s} s; summary.csv identical"
