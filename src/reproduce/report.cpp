@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -14,6 +15,10 @@
 #include "teleassist/core/atomic_file.hpp"
 #include "teleassist/core/csv.hpp"
 #include "teleassist/core/error.hpp"
+#include "teleassist/core/quaternion.hpp"
+#include "teleassist/hsmm/demonstration_io.hpp"
+#include "teleassist/hsmm/model_file.hpp"
+#include "teleassist/sweep/runner.hpp"
 
 namespace teleassist::reproduce {
 namespace {
@@ -325,6 +330,78 @@ bool RunGnuplot(const fs::path& dir, const std::string& stem) {
   return std::system(command.c_str()) == 0;
 }
 
+// The paper's Fig. 3–4: the training demonstrations and the learned states as 1σ ellipses, seen
+// from above (x, y): the input (global pose) and the output in each task frame
+std::string ModelPlot(const TaskData& data, const fs::path& dir) {
+  if (data.models.empty()) return "";
+  const LearnedModel& learned = data.models.front();
+  const hsmm::TpHsmm m = hsmm::LoadModel(learned.model);
+  std::vector<fs::path> files;
+  for (int i : data.plan->train) files.push_back(data.demo_files[static_cast<std::size_t>(i - 1)]);
+  const std::vector<hsmm::Demonstration> demos =
+      hsmm::LoadDemonstrations(files, data.dir / "frames.csv");
+  std::ostringstream dat;
+  const auto ellipses = [&](int offset, int frame) {
+    for (int i = 0; i < m.num_states; ++i) {
+      const Eigen::Vector2d mu =
+          m.mu[static_cast<std::size_t>(frame)][static_cast<std::size_t>(i)].segment<2>(offset);
+      const Eigen::Matrix2d C =
+          m.sigma[static_cast<std::size_t>(frame)][static_cast<std::size_t>(i)].block<2, 2>(offset,
+                                                                                            offset);
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(C);
+      const Eigen::Matrix2d L =
+          eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+      for (int k = 0; k <= 48; ++k) {
+        const double a = 2.0 * 3.141592653589793 * k / 48.0;
+        const Eigen::Vector2d p = mu + L * Eigen::Vector2d(std::cos(a), std::sin(a));
+        dat << p.x() << " " << p.y() << "\n";
+      }
+      dat << "\n";
+    }
+    dat << "\n";
+  };
+  // panel 0: the input (global); panel 1 + j: the output in frame j
+  std::vector<std::string> titles = {"input: global pose"};
+  for (const hsmm::Demonstration& d : demos) {
+    for (Eigen::Index k = 0; k < d.pose.rows(); ++k)
+      dat << d.pose(k, 0) << " " << d.pose(k, 1) << "\n";
+    dat << "\n";
+  }
+  dat << "\n";
+  ellipses(0, 0);
+  for (int j = 0; j < m.num_frames; ++j) {
+    titles.push_back(fmt::format("output in frame {}", j + 1));
+    for (const hsmm::Demonstration& d : demos) {
+      const core::Pose& F = d.frames[static_cast<std::size_t>(j)];
+      const Eigen::Matrix3d R = core::QuatToRotation(F.q);
+      for (Eigen::Index k = 0; k < d.pose.rows(); ++k) {
+        const Eigen::Vector3d local = R.transpose() * (d.pose.row(k).head<3>().transpose() - F.p);
+        dat << local.x() << " " << local.y() << "\n";
+      }
+      dat << "\n";
+    }
+    dat << "\n";
+    ellipses(m.input_dim, j);
+  }
+  const std::string stem = "model_" + data.plan->name;
+  core::WriteFileAtomically(dir / (stem + ".dat"), dat.str());
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size " << 450 * titles.size() << ",480 noenhanced\nset output '"
+     << stem << ".png'\nset multiplot layout 1," << titles.size() << " title "
+     << GpString(fmt::format("{}: {} training demonstrations and the {} states of model '{}' "
+                             "(1 sigma, x-y)",
+                             data.plan->name, demos.size(), m.num_states, learned.variant.name))
+     << "\nset grid\nset size ratio -1\nunset key\nset xtics rotate by -45\n";
+  for (std::size_t p = 0; p < titles.size(); ++p) {
+    gp << "set title " << GpString(titles[p]) << "\nset xlabel 'x (m)'\nset ylabel 'y (m)'\n"
+       << "plot '" << stem << ".dat' index " << 2 * p << " with lines lc rgb '#999999', '" << stem
+       << ".dat' index " << 2 * p + 1 << " with lines lw 2 lc rgb '#cc3311'\n";
+  }
+  gp << "unset multiplot\n";
+  core::WriteFileAtomically(dir / (stem + ".gp"), gp.str());
+  return stem;
+}
+
 std::vector<std::string> Plots(const ReproduceOptions& plan, const std::vector<TaskData>& tasks,
                                const fs::path& dir) {
   fs::create_directories(dir);
@@ -363,6 +440,8 @@ std::vector<std::string> Plots(const ReproduceOptions& plan, const std::vector<T
                              "completion time (s), successful trials", t2, "time", "", dir));
     const std::string paths = PathsPlot(plan, data, dir);
     if (!paths.empty()) stems.push_back(paths);
+    const std::string model = ModelPlot(data, dir);
+    if (!model.empty()) stems.push_back(model);
   }
   std::vector<std::string> written;
   for (const std::string& stem : stems) {
@@ -466,7 +545,7 @@ void WriteReport(const ReproduceOptions& plan, const std::vector<TaskData>& task
                 summary.trials, summary.failed,
                 missing1 + missing2 ? fmt::format(", {} without results", missing1 + missing2)
                                     : std::string(),
-                summary.wall_time_s, r.jobs > 0 ? r.jobs : 0, plan.file.string())
+                summary.wall_time_s, r.jobs > 0 ? r.jobs : sweep::CoreCount(), plan.file.string())
          << "## What ran\n\n"
          << "- Demonstrations: the scripted operator in every configuration of each task's demos "
             "config (`demos/<task>/`), split as the paper does:\n";

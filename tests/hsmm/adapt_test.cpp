@@ -183,7 +183,9 @@ TEST_P(AdaptSignTest, FlippedFrameQuaternionsGiveTheSameModel) {
     const Eigen::Vector4d ref = din == 7
                                     ? Eigen::Vector4d(m.mu[0][i].segment<4>(3))
                                     : Eigen::Vector4d(reference.frame_mean(0, i).segment<4>(qo));
-    if (din != 7 && i == 0) EXPECT_EQ(core::QuatCanonical(ref), ref);
+    if (din != 7 && i == 0) {
+      EXPECT_EQ(core::QuatCanonical(ref), ref);
+    }
     if (din != 7 && i > 0) {
       EXPECT_GE(ref.dot(reference.frame_mean(0, i - 1).segment<4>(qo)), 0.0);
     }
