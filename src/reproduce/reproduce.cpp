@@ -134,6 +134,16 @@ void UseModel(const LearnedModel& m, teleop::TaskKind task, experiments::TrialOp
   o->assistance.start_task.clear();
 }
 
+// a job's identity (what the tables group by); its options come from the caller
+Job MakeJob(const TaskData& data, const LearnedModel* m, const std::string& mode, int c) {
+  Job job;
+  job.task = data.plan->name;
+  job.model = m ? m->variant.name : "-";
+  job.mode = mode;
+  job.c = c;
+  return job;
+}
+
 // Table I: demonstration d replayed in configuration c, in `mode`: the scene and timing of c's own
 // demonstration trial, the recorded operator playing d from t = 0 on the demonstrations' link (no
 // delay, as they were recorded), the remote end-effector written as demonstration.csv.
@@ -156,11 +166,7 @@ Job Table1Job(const TaskData& data, const LearnedModel* m, const std::string& mo
   o.linger_s = o.time_limit_s;
   o.demonstration_period_s = data.sample_period_s;
   o.video.reset();
-  Job job;
-  job.task = data.plan->name;
-  job.model = m ? m->variant.name : "-";
-  job.mode = mode;
-  job.c = c;
+  Job job = MakeJob(data, m, mode, c);
   job.d = d;
   o.name = fmt::format("table1_{}_{}_{}_c{}_d{}", job.task, job.model, mode, c, d);
   job.options = o;
@@ -181,11 +187,7 @@ Job Table2Job(const ReproduceOptions& plan, const TaskData& data, const LearnedM
   o.uplink.delay_s = o.downlink.delay_s = plan.table2.delay_s;
   o.time_limit_s = plan.table2.time_limit_s;
   o.video.reset();
-  Job job;
-  job.task = data.plan->name;
-  job.model = m ? m->variant.name : "-";
-  job.mode = mode;
-  job.c = c;
+  Job job = MakeJob(data, m, mode, c);
   job.repeat = repeat;
   o.name = fmt::format("table2_{}_{}_{}_r{}", job.task, job.model, mode, repeat + 1);
   job.options = o;

@@ -99,24 +99,31 @@ TEST(AssistTrial, SharedAndAutonomousControlReachTheActualHandleDirectControlMis
   EXPECT_LT(ac.completion_time_s, 0.6 * dc.completion_time_s);
 }
 
+// A demonstration recorded under direct control without delay with the valve at `angle_deg`, in
+// out folder `name` (its demonstration.csv is what a recorded operator replays)
+fs::path RecordValveDemonstration(double angle_deg, const std::string& name) {
+  TrialOptions record = Example("valve_dc.yaml");
+  record.valve_angle_rad = angle_deg * kDeg;
+  record.compose.workcell.valve_angle = record.valve_angle_rad;
+  record.demonstration_period_s = 0.1;
+  record.uplink = record.downlink = delay::ChannelOptions{};
+  EXPECT_TRUE(RunTrial(record, OutDir(name)).success) << name;
+  return OutDir(name) / "demonstration.csv";
+}
+
 // The same difference for the recorded operator: a demonstration recorded with the valve at
 // 112.5° replayed while the valve stands at 82.5° (the paper's replay of demonstration d in
 // configuration c). The recording cannot correct: under DC its close lands 9 cm from the handle and
 // the arc it then sweeps with the closed gripper passes the handle without picking it up (the
 // grasp engages only while the fingers close, grasp_window_s); SC and AC open the valve.
 TEST(AssistTrial, RecordedOperatorInAValve30DegreesOffMissesUnderDirectControlOnly) {
-  TrialOptions record = Example("valve_dc.yaml");
-  record.valve_angle_rad = 112.5 * kDeg;
-  record.compose.workcell.valve_angle = record.valve_angle_rad;
-  record.demonstration_period_s = 0.1;
-  record.uplink = record.downlink = delay::ChannelOptions{};
-  ASSERT_TRUE(RunTrial(record, OutDir("recorded_source")).success);
+  const fs::path recording = RecordValveDemonstration(112.5, "recorded_source");
   const auto replay = [&](const std::string& mode) {
     TrialOptions o = Example("valve_" + mode + ".yaml");
     o.valve_angle_rad = 82.5 * kDeg;
     o.compose.workcell.valve_angle = o.valve_angle_rad;
     o.operator_kind = OperatorKind::kRecorded;
-    o.recorded.file = OutDir("recorded_source") / "demonstration.csv";
+    o.recorded.file = recording;
     o.recorded.start_s = 0.5;
     o.uplink.delay_s = o.downlink.delay_s = 1.0;
     o.time_limit_s = 30.0;
@@ -139,18 +146,13 @@ TEST(AssistTrial, RecordedOperatorInAValve30DegreesOffMissesUnderDirectControlOn
 // keeps the arm on the task; the library's 1e-4 never engages and the undamped task-space inertia
 // whipped the hand to 1.5 m height with thousands of saturated steps (the test can tell).
 TEST(AssistTrial, ReferenceAtTheEdgeOfTheReachDoesNotWhipTheArm) {
-  TrialOptions record = Example("valve_dc.yaml");
-  record.valve_angle_rad = 180.0 * kDeg;
-  record.compose.workcell.valve_angle = record.valve_angle_rad;
-  record.demonstration_period_s = 0.1;
-  record.uplink = record.downlink = delay::ChannelOptions{};
-  ASSERT_TRUE(RunTrial(record, OutDir("edge_source")).success);
+  const fs::path recording = RecordValveDemonstration(180.0, "edge_source");
   const auto replay = [&](double sigma_min, const std::string& name) {
     TrialOptions o = Example("valve_sc.yaml");
     o.valve_angle_rad = 22.5 * kDeg;
     o.compose.workcell.valve_angle = o.valve_angle_rad;
     o.operator_kind = OperatorKind::kRecorded;
-    o.recorded.file = OutDir("edge_source") / "demonstration.csv";
+    o.recorded.file = recording;
     o.uplink = o.downlink = delay::ChannelOptions{};
     o.time_limit_s = 12.0;
     o.remote_tracker.sigma_min = o.remote_tracker.damping = sigma_min;
@@ -184,7 +186,9 @@ TEST(AssistTrial, TargetOffsetFiveCentimetresIsCorrectedBySharedAndAutonomousCon
     const TrialResult a = run(mode, 1), b = run(mode, 2);
     EXPECT_TRUE(a.success && b.success) << mode;
     EXPECT_LT(a.completion_time_s, 0.7 * dc.completion_time_s) << mode;
-    if (mode == "ac") EXPECT_EQ(a.completion_time_s, b.completion_time_s);  // seed-free
+    if (mode == "ac") {
+      EXPECT_EQ(a.completion_time_s, b.completion_time_s);  // seed-free
+    }
   }
 }
 

@@ -61,8 +61,9 @@ TEST(ReproduceCli, QuickPlanRunsEndToEndAndResumes) {
   ASSERT_EQ(first.code, 0) << first.out;
   for (const char* f :
        {"README.md", "table1.md", "table1.csv", "table1_pairs.csv", "table2.md", "table2.csv",
-        "models.md", "plots/table1_valve.png", "plots/table2_target.png", "plots/paths_valve.png", "plots/model_valve.png", "plots/model_target.png",
-        "demos/valve/demo_8.csv", "models/valve_testbed.json", "models/valve_testbed_phase.json"}) {
+        "models.md", "plots/table1_valve.png", "plots/table2_target.png", "plots/paths_valve.png",
+        "plots/model_valve.png", "plots/model_target.png", "demos/valve/demo_8.csv",
+        "models/valve_testbed.json", "models/valve_testbed_phase.json"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
   // every mode has a Table I row per set and a Table II row (header + rows)
