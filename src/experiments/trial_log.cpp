@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "teleassist/core/csv.hpp"
+#include "teleassist/core/hash.hpp"
 #include "teleassist/sim/arm.hpp"
 
 #ifndef TELEASSIST_VERSION
@@ -37,18 +38,6 @@ int PutPose(Eigen::VectorXd* row, int at, const core::Pose& X) {
 int PutVector(Eigen::VectorXd* row, int at, const Eigen::VectorXd& v) {
   row->segment(at, v.size()) = v;
   return at + static_cast<int>(v.size());
-}
-
-// FNV-1a, 64 bit: a stable hash of the resolved config (not for security)
-std::string Fnv1a(const std::string& text) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (const unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char buffer[17];
-  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(h));
-  return buffer;
 }
 
 nlohmann::ordered_json ChannelJson(const delay::ChannelStats& s) {
@@ -198,7 +187,7 @@ std::string ManifestJson(const TrialOptions& options, const std::string& resolve
   m["git_commit"] = TELEASSIST_GIT_COMMIT;
   m["mujoco_version"] = mj_versionString();
   m["seed"] = options.seed;
-  m["config_hash_fnv1a64"] = Fnv1a(resolved_config);
+  m["config_hash_fnv1a64"] = core::Fnv1a64(resolved_config);
   return m.dump(2) + "\n";
 }
 

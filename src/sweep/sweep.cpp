@@ -13,6 +13,7 @@
 #include "teleassist/core/config.hpp"
 #include "teleassist/core/csv.hpp"
 #include "teleassist/core/error.hpp"
+#include "teleassist/core/hash.hpp"
 #include "teleassist/experiments/trial.hpp"
 
 namespace teleassist::sweep {
@@ -98,16 +99,7 @@ std::string Join(const std::vector<KeyValue>& values) {
 
 }  // namespace
 
-std::string Fnv1a64(const std::string& text) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (const unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char buffer[17];
-  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(h));
-  return buffer;
-}
+std::string Fnv1a64(const std::string& text) { return core::Fnv1a64(text); }
 
 std::string TrialId(const std::string& resolved_config, const fs::path& source_dir) {
   std::string canonical = resolved_config;
