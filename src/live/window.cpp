@@ -80,17 +80,7 @@ Window::Window(const mjModel* m, const WindowOptions& options)
   }
   glfwGetFramebufferSize(impl.window, &width_, &height_);
 
-  mjv_defaultCamera(&impl.camera);
-  if (options.camera.empty()) {
-    mjv_defaultFreeCamera(m, &impl.camera);
-  } else {
-    const int id = mj_name2id(m, mjOBJ_CAMERA, options.camera.c_str());
-    if (id < 0) {
-      throw core::FileFormatError(sim::ModelLabel(m), "", "no camera '" + options.camera + "'");
-    }
-    impl.camera.type = mjCAMERA_FIXED;
-    impl.camera.fixedcamid = id;
-  }
+  impl.camera = sim::ModelCamera(m, options.camera);
   impl.inset_camera = impl.camera;
   mjv_defaultOption(&impl.option);
   mjv_defaultScene(&impl.scene);

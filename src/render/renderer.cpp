@@ -61,19 +61,7 @@ Renderer::Renderer(const mjModel* m, const RenderOptions& options)
   impl.m = m;
 
   // the camera: a named fixed camera, or MuJoCo's default free camera
-  mjv_defaultCamera(&impl.camera);
-  if (options.camera.empty()) {
-    mjv_defaultFreeCamera(m, &impl.camera);
-  } else {
-    const int id = mj_name2id(m, mjOBJ_CAMERA, options.camera.c_str());
-    if (id < 0) {
-      throw core::FileFormatError(
-          sim::ModelLabel(m), "",
-          "no camera '" + options.camera + "' (cameras: " + CameraNames(m) + ")");
-    }
-    impl.camera.type = mjCAMERA_FIXED;
-    impl.camera.fixedcamid = id;
-  }
+  impl.camera = sim::ModelCamera(m, options.camera);
 
   // an OSMesa context current on this thread
   impl.gl = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);

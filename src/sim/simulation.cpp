@@ -213,6 +213,18 @@ int ObjectId(const mjModel* m, mjtObj type, const std::string& name) {
   return id;
 }
 
+mjvCamera ModelCamera(const mjModel* m, const std::string& name) {
+  mjvCamera camera;
+  mjv_defaultCamera(&camera);
+  if (name.empty()) {
+    mjv_defaultFreeCamera(m, &camera);
+  } else {
+    camera.type = mjCAMERA_FIXED;
+    camera.fixedcamid = ObjectId(m, mjOBJ_CAMERA, name);
+  }
+  return camera;
+}
+
 core::Pose SitePose(const mjData* d, int site_id) {
   core::Pose pose;
   pose.p = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * site_id);

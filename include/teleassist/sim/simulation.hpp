@@ -72,6 +72,9 @@ std::string ModelLabel(const mjModel* m);
 int ObjectId(const mjModel* m, mjtObj type, const std::string& name);
 /// Every name of objects of `type`, comma-separated (for messages).
 std::string ObjectNames(const mjModel* m, mjtObj type);
+/// A named fixed camera of the model, or MuJoCo's default free camera when `name` is empty.
+/// @throws core::FileFormatError (see ObjectId) when the model has no such camera.
+mjvCamera ModelCamera(const mjModel* m, const std::string& name);
 
 /// Pose of a site in the world frame (site_xpos/site_xmat: current after mj_forward or
 /// mj_kinematics).
