@@ -25,30 +25,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string Quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
+using RunResult = testing::ShellResult;
+using testing::ShellQuote;
 
 /// Runs the program with `args`, capturing stdout, stderr and the exit code.
 RunResult RunCli(const std::vector<std::string>& args) {
-  static const fs::path dir = teleassist::testing::MakeTempDir("cli_run");
-  std::string command = Quote(TELEASSIST_PROGRAM);
-  for (const std::string& a : args) command.append(" ").append(Quote(a));
-  command.append(" >").append(Quote((dir / "out").string()));
-  command.append(" 2>").append(Quote((dir / "err").string()));
-  const int status = std::system(command.c_str());
-  RunResult r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = core::ReadFile(dir / "out");
-  r.err = core::ReadFile(dir / "err");
-  return r;
+  std::string command = ShellQuote(TELEASSIST_PROGRAM);
+  for (const std::string& a : args) command.append(" ").append(ShellQuote(a));
+  return testing::RunShell(command);
 }
 
 bool Contains(const std::string& text, const std::string& part) {

@@ -207,7 +207,7 @@ TEST(SupportTest, ValveDemosInsideAndOneMetreAwayOutside) {
       if (d < 6) {
         EXPECT_LT(c.min_mahalanobis, 1.2 * support.bound()) << demos[d].source << t;
       }
-      for (const Eigen::Vector3d dir :
+      for (const Eigen::Vector3d& dir :
            {Eigen::Vector3d(Eigen::Vector3d::UnitX()), Eigen::Vector3d(Eigen::Vector3d::UnitY()),
             Eigen::Vector3d(Eigen::Vector3d::UnitZ())}) {
         Eigen::VectorXd far = x;

@@ -2,7 +2,6 @@
 // as a user runs it: demonstrations, learning, Tables I and II through the full simulation,
 // tables, plots, README; a second run reuses every finished trial and writes the same tables.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -19,21 +18,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandRun {
-  int code = -1;
-  std::string out;
-};
-
-CommandRun Reproduce(const fs::path& out) {
-  const fs::path log = out.parent_path() / (out.filename().string() + ".stdout");
-  const std::string command = std::string("'") + TELEASSIST_PROGRAM +
-                              "' reproduce --no-videos --out '" + out.string() + "' > '" +
-                              log.string() + "'";
-  const int status = std::system(command.c_str());
-  CommandRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = core::ReadFile(log);
-  return r;
+testing::ShellResult Reproduce(const fs::path& out) {
+  return testing::RunShell(testing::ShellQuote(TELEASSIST_PROGRAM) +
+                           " reproduce --no-videos --out " + testing::ShellQuote(out.string()));
 }
 
 // Replaying a demonstration in its own configuration under direct control reproduces it: the
@@ -57,8 +44,8 @@ std::vector<std::vector<std::string>> Rows(const fs::path& csv) {
 
 TEST(ReproduceCli, QuickPlanRunsEndToEndAndResumes) {
   const fs::path out = testing::MakeTempDir("reproduce_cli") / "quick";
-  const CommandRun first = Reproduce(out);
-  ASSERT_EQ(first.code, 0) << first.out;
+  const testing::ShellResult first = Reproduce(out);
+  ASSERT_EQ(first.code, 0) << first.out << first.err;
   for (const char* f :
        {"README.md", "table1.md", "table1.csv", "table1_pairs.csv", "table2.md", "table2.csv",
         "models.md", "plots/table1_valve.png", "plots/table2_target.png", "plots/paths_valve.png",
@@ -89,7 +76,7 @@ TEST(ReproduceCli, QuickPlanRunsEndToEndAndResumes) {
   // a second run finds every trial complete and writes the same tables
   const std::string table1 = core::ReadFile(out / "table1.csv");
   const std::string table2 = core::ReadFile(out / "table2.csv");
-  const CommandRun second = Reproduce(out);
+  const testing::ShellResult second = Reproduce(out);
   ASSERT_EQ(second.code, 0) << second.out;
   EXPECT_NE(second.out.find("(0 run now"), std::string::npos) << second.out;
   EXPECT_EQ(core::ReadFile(out / "table1.csv"), table1);

@@ -28,34 +28,14 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-struct RunResult {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string Quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
+using RunResult = testing::ShellResult;
+using testing::RunShell;
+using testing::ShellQuote;
 
 std::string Command(const std::vector<std::string>& args) {
-  std::string command = Quote(TELEASSIST_PROGRAM);
-  for (const std::string& a : args) command.append(" ").append(Quote(a));
+  std::string command = ShellQuote(TELEASSIST_PROGRAM);
+  for (const std::string& a : args) command.append(" ").append(ShellQuote(a));
   return command;
-}
-
-/// Runs a shell command line, capturing stdout, stderr and the exit code.
-RunResult RunShell(const std::string& command_line) {
-  static const fs::path dir = teleassist::testing::MakeTempDir("sweep_cli_run");
-  const std::string command =
-      command_line + " >" + Quote((dir / "out").string()) + " 2>" + Quote((dir / "err").string());
-  const int status = std::system(command.c_str());
-  RunResult r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = core::ReadFile(dir / "out");
-  r.err = core::ReadFile(dir / "err");
-  return r;
 }
 
 RunResult RunCli(const std::vector<std::string>& args) { return RunShell(Command(args)); }
@@ -70,8 +50,9 @@ fs::path Data() { return teleassist::testing::SourceDir() / "tests/sweep/data"; 
 pid_t Spawn(const std::vector<std::string>& args, const fs::path& dir) {
   const pid_t pid = ::fork();
   if (pid == 0) {
-    const std::string line = "exec " + Command(args) + " >" + Quote((dir / "bg.out").string()) +
-                             " 2>" + Quote((dir / "bg.err").string());
+    const std::string line = "exec " + Command(args) + " >" +
+                             ShellQuote((dir / "bg.out").string()) + " 2>" +
+                             ShellQuote((dir / "bg.err").string());
     ::execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }

@@ -1,8 +1,11 @@
 #include "testing.hpp"
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdlib>
+#include <fstream>
 #include <sstream>
 
 namespace teleassist::testing {
@@ -50,6 +53,33 @@ std::filesystem::path MakeTempDir(const std::string& label) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
+}
+
+std::string ShellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+namespace {
+std::string Slurp(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+}  // namespace
+
+ShellResult RunShell(const std::string& command_line) {
+  static const std::filesystem::path dir = MakeTempDir("shell_run");
+  const std::string command = command_line + " >" + ShellQuote((dir / "out").string()) + " 2>" +
+                              ShellQuote((dir / "err").string());
+  const int status = std::system(command.c_str());
+  ShellResult r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = Slurp(dir / "out");
+  r.err = Slurp(dir / "err");
+  return r;
 }
 
 }  // namespace teleassist::testing

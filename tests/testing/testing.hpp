@@ -23,14 +23,25 @@ std::filesystem::path ValveDataDir();
 /// A fresh empty folder under the system temp dir, removed by nobody (tests may inspect it).
 std::filesystem::path MakeTempDir(const std::string& label);
 
+/// What a shell command line printed and its exit code (−1 when it did not exit normally).
+struct ShellResult {
+  int code = -1;
+  std::string out, err;
+};
+/// `s` in single quotes for /bin/sh (embedded quotes escaped).
+std::string ShellQuote(const std::string& s);
+/// Runs a command line through std::system, capturing stdout and stderr through files in a
+/// temp folder (one per process: not for concurrent calls).
+ShellResult RunShell(const std::string& command_line);
+
 }  // namespace teleassist::testing
 
 /// Skips the current test, saying why, when the real valve demonstrations are absent.
-#define TELEASSIST_REQUIRE_VALVE_DATA()                                                    \
-  do {                                                                                     \
-    if (!std::filesystem::exists(::teleassist::testing::ValveDataDir() / "frames.csv")) {  \
-      GTEST_SKIP() << "the real valve demonstrations are not at "                          \
-                   << ::teleassist::testing::ValveDataDir()                                \
-                   << " (they live in ../shared, which this checkout does not have)";      \
-    }                                                                                      \
+#define TELEASSIST_REQUIRE_VALVE_DATA()                                                   \
+  do {                                                                                    \
+    if (!std::filesystem::exists(::teleassist::testing::ValveDataDir() / "frames.csv")) { \
+      GTEST_SKIP() << "the real valve demonstrations are not at "                         \
+                   << ::teleassist::testing::ValveDataDir()                               \
+                   << " (they live in ../shared, which this checkout does not have)";     \
+    }                                                                                     \
   } while (false)
