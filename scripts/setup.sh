@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   ffmpeg gnuplot-nox                  # video, plots
   libglfw3-dev xvfb xdotool           # teleassist live: the window (GLFW), its tests (Xvfb + xdotool)
+  libspnav-dev                        # teleassist live: a 3D mouse (optional; needs spacenavd to run)
   slurm-wlm munge                     # tests/slurm: a single-node Slurm for scripts/slurm/
 )
 

@@ -155,7 +155,9 @@ class Runner {
     v.d = d_;
     v.downlink = &down_rx_;
     v.command = &op_out_;
+    v.sent = uplink_.stats().sent > 0 ? &up_tx_ : nullptr;
     v.engine = &engine_out_;
+    v.engine_setup = &engine_setup_;
     v.success = success_;
     return v;
   }
@@ -180,6 +182,7 @@ class Runner {
   delay::DelayLine<teleop::UplinkPacket> uplink_;
   delay::DelayLine<teleop::DownlinkPacket> downlink_;
   std::unique_ptr<assist::Engine> engine_;
+  assist::EngineSetup engine_setup_;
   assist::RemoteController controller_;
   control::OperationalSpaceTracker tracker_;
 
@@ -250,8 +253,8 @@ void Runner::ResetStages() {
   uplink_.Reset(o_.uplink, o_.seed * 2 + 1);
   downlink_.Reset(o_.downlink, o_.seed * 2 + 2);
   const double control_dt = 1.0 / o_.control_rate_hz;
-  engine_ =
-      std::make_unique<assist::Engine>(o_.assistance, EngineSetupOf(control_dt), o_.config_file);
+  engine_setup_ = EngineSetupOf(control_dt);
+  engine_ = std::make_unique<assist::Engine>(o_.assistance, engine_setup_, o_.config_file);
   engine_out_ = engine_->MakeOutput();
   controller_.Reset(assist::ControllerOptionsFor(o_.assistance, *engine_, control_dt, o_.lqr_r));
   tracker_.Reset(remote_.limits(), o_.remote_posture.size() == 7 ? o_.remote_posture : o_.remote_q0,

@@ -7,9 +7,18 @@ if(NOT glfw3_FOUND)
   return()
 endif()
 teleassist_add_module(live
-  SOURCES live_operator.cpp window.cpp
-  PUBLIC teleassist::operators mujoco::mujoco
+  SOURCES live_operator.cpp predictor.cpp space_mouse.cpp window.cpp
+  PUBLIC teleassist::operators teleassist::assist teleassist::delay teleassist::teleop mujoco::mujoco
   PRIVATE teleassist::sim glfw)
+# a 3D mouse through libspnav (libspnav-dev) when found; without it the support is a no-op
+find_path(TELEASSIST_SPNAV_INCLUDE_DIR spnav.h)
+find_library(TELEASSIST_SPNAV_LIBRARY spnav)
+if(TELEASSIST_SPNAV_INCLUDE_DIR AND TELEASSIST_SPNAV_LIBRARY)
+  message(STATUS "teleassist: libspnav found, teleassist-live reads a 3D mouse (spacenavd)")
+  target_compile_definitions(teleassist_live PRIVATE TELEASSIST_HAVE_SPNAV)
+  target_include_directories(teleassist_live PRIVATE ${TELEASSIST_SPNAV_INCLUDE_DIR})
+  target_link_libraries(teleassist_live PRIVATE ${TELEASSIST_SPNAV_LIBRARY})
+endif()
 add_executable(teleassist-live live_main.cpp)
 target_link_libraries(teleassist-live PRIVATE teleassist::live teleassist::experiments glfw
                       CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json teleassist::options)

@@ -23,6 +23,8 @@
 #include "teleassist/core/error.hpp"
 #include "teleassist/experiments/trial.hpp"
 #include "teleassist/live/live_operator.hpp"
+#include "teleassist/live/predictor.hpp"
+#include "teleassist/live/space_mouse.hpp"
 #include "teleassist/live/window.hpp"
 #include "teleassist/render/image.hpp"
 #include "teleassist/teleop/task.hpp"
@@ -39,6 +41,11 @@ constexpr double kRadiansPerPixel = 4e-3;
 constexpr double kWheelStep = 0.01;
 constexpr double kNudge = 0.01;
 constexpr double kNudgeAngle = 0.05;
+// a 3D mouse at full deflection moves the hand target at 0.3 m/s and turns it at 1 rad/s
+constexpr double kSpaceMouseSpeed = 0.3;
+constexpr double kSpaceMouseAngularSpeed = 1.0;
+// the longest interval one 3D-mouse reading is integrated over (a stalled frame does not jump)
+constexpr double kSpaceMouseMaxDt = 0.1;
 // the hand target stays within this distance of its start (a runaway drag cannot fling the arm)
 constexpr double kWorkspaceRadius = 0.6;
 // a control tick counts as late (a missed real-time deadline) when the simulation is behind the
@@ -55,6 +62,7 @@ struct Args {
   int width = 640, height = 480;
   double fps = 30;
   bool inset = false;
+  bool ghost = false;
   std::vector<double> grab_at;
 };
 
@@ -122,13 +130,24 @@ class Session {
 
   bool OnTick(const experiments::TrialTick& tick);
   void Finish(const experiments::TrialResult& result);
+  /// The person asked for a restart (R): the trial that just ended is run again from the start.
+  bool restart_requested() const { return restart_; }
+  /// Before the restarted trial: its first tick opens the views again (the window stays).
+  void Restart() { opened_ = false; }
+  ~Session() { FreeData(); }
 
  private:
   void Open(const experiments::TrialTick& tick);
+  void FreeData() {
+    if (perceived_ != nullptr) mj_deleteData(perceived_);
+    if (truth_ != nullptr) mj_deleteData(truth_);
+    perceived_ = truth_ = nullptr;
+  }
   void HandleInput(const experiments::TrialTick& tick);
   void UpdateViews(const experiments::TrialTick& tick);
   void DrawFrame(const experiments::TrialTick& tick, bool inset);
   void Grab(const experiments::TrialTick& tick, double at);
+  void GhostMarkers();
   std::string Values(const experiments::TrialTick& tick) const;
   double Elapsed() const {
     return std::chrono::duration<double>(Clock::now() - wall0_).count() - paused_s_;
@@ -144,10 +163,17 @@ class Session {
   mjData* truth_ = nullptr;      // the true scene now (inset, grabs)
   Clock::time_point wall0_, last_frame_, last_return_;
   double paused_s_ = 0;
-  bool quit_ = false, paused_ = false, inset_ = false;
+  bool quit_ = false, paused_ = false, inset_ = false, restart_ = false, opened_ = false;
   std::size_t next_grab_ = 0;
   std::vector<std::uint8_t> rgb_;
   std::vector<Marker> markers_;
+  // the predictive display (--ghost): the engine copy and its latest output; G shows/hides it
+  std::unique_ptr<Predictor> predictor_;
+  PredictorOutput ghost_;
+  bool show_ghost_ = false;
+  SpaceMouse space_mouse_;
+  SpaceMouseInput space_input_;
+  Clock::time_point last_input_{};
   std::ostringstream grabs_;
   // real-time margin
   long ticks_ = 0, late_ticks_ = 0, frames_ = 0;
@@ -160,20 +186,45 @@ class Session {
   int screenshots_ = 0;
 };
 
+// the window once (it keeps its own copy of the model), the rest at the start of every trial
+// (a restart runs a fresh trial with a fresh model)
 void Session::Open(const experiments::TrialTick& tick) {
-  WindowOptions wo;
-  wo.width = args_.width;
-  wo.height = args_.height;
-  wo.camera = args_.camera;
-  wo.title = "teleassist live: " + o_.name;
-  window_ = std::make_unique<Window>(tick.m, wo);
-  gl_renderer_ = window_->gl_renderer();
+  if (!window_) {
+    WindowOptions wo;
+    wo.width = args_.width;
+    wo.height = args_.height;
+    wo.camera = args_.camera;
+    wo.title = "teleassist live: " + o_.name;
+    window_ = std::make_unique<Window>(tick.m, wo);
+    gl_renderer_ = window_->gl_renderer();
+    inset_ = args_.inset;
+    show_ghost_ = args_.ghost;
+    space_mouse_.Open();  // no-op without libspnav or spacenavd
+  }
+  FreeData();
+  opened_ = true;
+  restart_ = false;
+  paused_ = false;
+  paused_s_ = 0;
+  ticks_ = late_ticks_ = frames_ = 0;
+  swap_time_sum_s_ = frame_time_sum_s_ = worst_frame_s_ = worst_tick_s_ = 0;
+  worst_lag_s_ = -1e9;
+  next_grab_ = 0;
+  grabs_.str("");
   const double longest_delay =
       o_.downlink.delay_s + o_.downlink.jitter_s + 1.0;  // + 1 s for the stream period and loss
   history_.emplace(tick.m->nq, static_cast<std::size_t>(longest_delay * o_.control_rate_hz) + 16);
   perceived_ = mj_makeData(tick.m);
   truth_ = mj_makeData(tick.m);
-  inset_ = args_.inset;
+  predictor_.reset();
+  ghost_ = PredictorOutput{};
+  if (args_.ghost) {
+    PredictorOptions po;
+    po.uplink_delay_s = o_.uplink.delay_s;
+    po.perception = o_.scripted.perception;
+    po.queue_capacity = static_cast<int>(longest_delay * o_.control_rate_hz) + 16;
+    predictor_ = std::make_unique<Predictor>(o_.assistance, *tick.engine_setup, o_.config_file, po);
+  }
   sim_start_ = tick.t;
   // a first frame before the clock starts: llvmpipe compiles its shaders on it (about 1 s)
   history_->Push(tick.t, tick.d->qpos);
@@ -199,6 +250,23 @@ void Session::UpdateViews(const experiments::TrialTick& tick) {
     const int hinge = mj_name2id(m, mjOBJ_JOINT, "valve_hinge");
     if (hinge >= 0) perceived_->qpos[m->jnt_qposadr[hinge]] = seen.valve_angle;
   }
+  const teleop::PerceptionError& error = o_.scripted.perception;
+  if (rx.has_packet && (!error.target_position.isZero(0.0) || !error.target_rotation.isZero(0.0))) {
+    // the target (a mocap body) where the operator believes it: the perceived site pose moved
+    // back to the body's origin by the site's pose in the body
+    const teleop::TaskObjects seen = teleop::Perceive(rx.packet.objects, error);
+    const int site = mj_name2id(m, mjOBJ_SITE, "target_site");
+    const int mocap = site >= 0 ? m->body_mocapid[m->site_bodyid[site]] : -1;
+    if (mocap >= 0) {
+      const core::Quat4 q_local(m->site_quat[4 * site], m->site_quat[4 * site + 1],
+                                m->site_quat[4 * site + 2], m->site_quat[4 * site + 3]);
+      const core::Quat4 q_body = core::QuatMultiply(seen.X_target.q, core::QuatConjugate(q_local));
+      const Eigen::Vector3d p_body =
+          seen.X_target.p - core::QuatToRotation(q_body) * V3(m->site_pos + 3 * site);
+      for (int i = 0; i < 3; ++i) perceived_->mocap_pos[3 * mocap + i] = p_body(i);
+      for (int i = 0; i < 4; ++i) perceived_->mocap_quat[4 * mocap + i] = q_body(i);
+    }
+  }
   mj_kinematics(m, perceived_);
   mj_camlight(m, perceived_);
   mju_copy(truth_->qpos, tick.d->qpos, m->nq);
@@ -213,16 +281,24 @@ std::string Session::Values(const experiments::TrialTick& tick) const {
   const assist::EngineOutput& e = *tick.engine;
   const LiveCommand& c = op_.command();
   return fmt::format(
-      "{} (requested {})\n{:.3f} s up + {:.3f} s down\n{}\ntask {} state {}{}\n{:.2f} s{}\n{}\n{}",
+      "{} (requested {})\n{:.3f} s up + {:.3f} s down\n{}\ntask {} state {}{}\n{:.2f} "
+      "s{}\n{}\n{}\n{}",
       assist::Engine::ModeName(e.mode), teleop::ModeName(static_cast<teleop::Mode>(c.mode)),
       o_.uplink.delay_s, o_.downlink.delay_s,
       rx.has_packet ? fmt::format("{:.3f} s", rx.age_s) : std::string("no packet yet"), e.task,
       e.state, e.fallback ? " (fallback: direct)" : "", tick.t, paused_ ? "  PAUSED" : "",
-      rx.has_packet && rx.packet.success ? "yes" : "no", c.gripper_closed ? "closed" : "open");
+      rx.has_packet && rx.packet.success ? "yes" : "no", c.gripper_closed ? "closed" : "open",
+      !predictor_    ? std::string("off (start with --ghost)")
+      : !show_ghost_ ? std::string("hidden (G)")
+      : ghost_.valid
+          ? fmt::format("{:.3f} s ahead, {}{}", o_.uplink.delay_s,
+                        assist::Engine::ModeName(ghost_.mode), ghost_.fallback ? " (fallback)" : "")
+          : std::string("waiting for the downlink"));
 }
 
 void Session::DrawFrame(const experiments::TrialTick& tick, bool inset) {
-  static const std::string kLabels = "mode\ndelay\npacket age\nengine\ntime\nsuccess\ngripper";
+  static const std::string kLabels =
+      "mode\ndelay\npacket age\nengine\ntime\nsuccess\ngripper\nghost";
   // decor in the delayed view: the hand target (green) and the command being sent now (blue),
   // where the remote end-effector goes in direct control one uplink delay later
   markers_.resize(2);
@@ -232,10 +308,34 @@ void Session::DrawFrame(const experiments::TrialTick& tick, bool inset) {
     markers_[0].pos[i] = target(i);
     markers_[1].pos[i] = sent(i);
   }
-  markers_[1].radius = 0.012;
+  markers_[1].size[0] = 0.012;
   const float blue[4] = {0.2f, 0.4f, 1.0f, 0.6f};
   std::copy(blue, blue + 4, markers_[1].rgba);
+  GhostMarkers();
   window_->Draw(perceived_, inset ? truth_ : nullptr, kLabels, Values(tick), markers_);
+}
+
+// the ghost (translucent orange): the hand where the remote side will be asked to hold it when
+// the newest command arrives, a box in the hand's orientation (long along the tool's z, the
+// approach) around a small sphere at the tracked site
+void Session::GhostMarkers() {
+  if (!show_ghost_ || !ghost_.valid) return;
+  const Eigen::Matrix3d R = core::QuatToRotation(ghost_.X_ghost.q);
+  Marker box, centre;
+  for (int i = 0; i < 3; ++i) box.pos[i] = centre.pos[i] = ghost_.X_ghost.p(i);
+  box.type = mjGEOM_BOX;
+  box.size[0] = 0.035;
+  box.size[1] = 0.012;
+  box.size[2] = 0.05;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) box.mat[3 * r + c] = R(r, c);
+  const float orange[4] = {1.0f, 0.55f, 0.1f, 0.35f};
+  std::copy(orange, orange + 4, box.rgba);
+  centre.size[0] = 0.01;
+  std::copy(orange, orange + 3, centre.rgba);
+  centre.rgba[3] = 0.8f;
+  markers_.push_back(box);
+  markers_.push_back(centre);
 }
 
 void Session::Grab(const experiments::TrialTick& tick, double at) {
@@ -245,6 +345,13 @@ void Session::Grab(const experiments::TrialTick& tick, double at) {
   window_->Draw(perceived_, nullptr, "", "");
   window_->ReadPixels(&rgb_);
   render::WritePng(out_ / (stem + "_perceived.png"), rgb_, window_->width(), window_->height());
+  if (show_ghost_ && ghost_.valid) {  // the same view with the ghost alone
+    markers_.clear();
+    GhostMarkers();
+    window_->Draw(perceived_, nullptr, "", "", markers_);
+    window_->ReadPixels(&rgb_);
+    render::WritePng(out_ / (stem + "_ghost.png"), rgb_, window_->width(), window_->height());
+  }
   window_->Draw(truth_, nullptr, "", "");
   window_->ReadPixels(&rgb_);
   render::WritePng(out_ / (stem + "_true.png"), rgb_, window_->width(), window_->height());
@@ -263,6 +370,19 @@ void Session::HandleInput(const experiments::TrialTick& tick) {
   Eigen::Vector3d dp =
       kMetresPerPixel * (in.drag_x * R - in.drag_y * U) + kWheelStep * in.scroll * F;
   Eigen::Vector3d rot = kRadiansPerPixel * (in.rotate_x * U + in.rotate_y * R);
+  const Clock::time_point now = Clock::now();
+  if (space_mouse_.open()) {  // deflection × time since the last frame
+    space_mouse_.Poll(&space_input_);
+    const double dt =
+        std::clamp(std::chrono::duration<double>(now - last_input_).count(), 0.0, kSpaceMouseMaxDt);
+    const Eigen::Vector3d& a = space_input_.translate;
+    const Eigen::Vector3d& b = space_input_.rotate;
+    dp += kSpaceMouseSpeed * dt * (a(0) * R + a(1) * U + a(2) * F);
+    rot += kSpaceMouseAngularSpeed * dt * (b(0) * R + b(1) * U + b(2) * F);
+    if (space_input_.toggle_gripper) c.gripper_closed = !c.gripper_closed;
+    if (space_input_.home) c.X_target = op_.X_start();
+  }
+  last_input_ = now;
   for (const int key : in.keys) {
     switch (key) {
       case GLFW_KEY_ESCAPE:
@@ -317,11 +437,17 @@ void Session::HandleInput(const experiments::TrialTick& tick) {
       case GLFW_KEY_P:
         paused_ = !paused_;
         break;
-      case GLFW_KEY_R:
+      case GLFW_KEY_H:
         c.X_target = op_.X_start();
-        break;  // the hand back to where it started
+        break;          // the hand back to where it started
+      case GLFW_KEY_R:  // restart the trial: ends this one, runs it again from time 0
+        restart_ = true;
+        break;
       case GLFW_KEY_I:
         inset_ = !inset_;
+        break;
+      case GLFW_KEY_G:
+        if (predictor_) show_ghost_ = !show_ghost_;
         break;
       case GLFW_KEY_S: {  // a screenshot of the window as drawn
         DrawFrame(tick, inset_);
@@ -345,11 +471,18 @@ void Session::HandleInput(const experiments::TrialTick& tick) {
 }
 
 bool Session::OnTick(const experiments::TrialTick& tick) {
-  if (!window_) Open(tick);
+  if (!opened_) Open(tick);
   const Clock::time_point entry = Clock::now();
   worst_tick_s_ =
       std::max(worst_tick_s_, std::chrono::duration<double>(entry - last_return_).count());
   if (ticks_++ > 0) history_->Push(tick.t, tick.d->qpos);  // Open() pushed the first
+  if (predictor_) {
+    PredictorInput pin;
+    pin.time = tick.t;
+    pin.sent = tick.sent;
+    pin.downlink = tick.downlink;
+    predictor_->Step(pin, &ghost_);  // kStale only after a start queue overflow: still drawn
+  }
   const double sim = tick.t - sim_start_;
   const double lag = Elapsed() - sim;
   worst_lag_s_ = std::max(worst_lag_s_, lag);
@@ -391,9 +524,9 @@ bool Session::OnTick(const experiments::TrialTick& tick) {
     const double to_frame =
         frame_period - std::chrono::duration<double>(Clock::now() - last_frame_).count();
     std::this_thread::sleep_for(std::chrono::duration<double>(std::min(ahead, to_frame)));
-  } while (!quit_);
+  } while (!quit_ && !restart_);
   last_return_ = Clock::now();
-  return !quit_;
+  return !quit_ && !restart_;
 }
 
 void Session::Finish(const experiments::TrialResult& r) {
@@ -431,6 +564,10 @@ void Session::Finish(const experiments::TrialResult& r) {
   j["deadline_slack_ms"] = 1e3 * kDeadlineSlack;
   j["success"] = r.success;
   j["recorded_samples"] = op_.samples().size();
+  j["space_mouse"] = !SpaceMouse::Supported() ? "not built (libspnav-dev absent)"
+                     : space_mouse_.open()    ? "connected (spacenavd)"
+                                              : "no spacenavd";
+  j["ghost"] = args_.ghost;
   if (window_) {  // the view's axes in W: what a drag, the wheel and the nudges move along
     double right[3], up[3], forward[3];
     window_->CameraAxes(truth_, right, up, forward);
@@ -446,9 +583,7 @@ void Session::Finish(const experiments::TrialResult& r) {
       o_.name.c_str(), r.success ? "success" : "no success", r.sim_time_s, r.wall_time_s, frames_,
       j["frame_rate_hz"].get<double>(), j["mean_frame_ms"].get<double>(), 1e3 * worst_tick_s_,
       1e3 * worst_lag_s_, late_ticks_, out_.c_str(), (out_ / "replay.yaml").c_str());
-  if (perceived_ != nullptr) mj_deleteData(perceived_);
-  if (truth_ != nullptr) mj_deleteData(truth_);
-  perceived_ = truth_ = nullptr;
+  FreeData();
 }
 
 // a display and a working GLFW before anything is composed
@@ -470,8 +605,9 @@ int Run(int argc, char** argv) {
       "Mouse: left drag moves the hand in the view plane, wheel moves it in depth, right drag or\n"
       "Shift+drag rotates. Keys: arrows / PageUp / PageDown nudge 1 cm, A/D roll, C close, O "
       "open,\n"
-      "Space toggle gripper, 1-4 mode dc/sc/ac/vfc, P pause, R hand back to start, I inset of the\n"
-      "true scene, S screenshot, Esc/Q quit. Exit 69 without a display.",
+      "Space toggle gripper, 1-4 mode dc/sc/ac/vfc, P pause, H hand back to start, R restart the\n"
+      "trial, I inset of the "
+      "true scene, G ghost (with --ghost), S screenshot, Esc/Q quit. Exit 69 without a display.",
       "teleassist-live"};
   app.add_option("config", args.config, "trial config (YAML)")->required();
   app.add_option("--out", args.out, "output folder (default results/live/<name>)");
@@ -482,6 +618,10 @@ int Run(int argc, char** argv) {
   app.add_option("--height", args.height, "window height")->capture_default_str();
   app.add_option("--fps", args.fps, "frame rate cap")->capture_default_str();
   app.add_flag("--inset", args.inset, "start with the inset of the true scene");
+  app.add_flag("--ghost", args.ghost,
+               "predictive display: a ghost of the hand where the remote side will be asked to "
+               "go when the newest command arrives (the assistance engine's reference, from a copy "
+               "of the engine on the operator side); G hides/shows it");
   app.add_option("--grab-at", args.grab_at,
                  "simulation times at which to write grab_<t>_perceived.png and _true.png")
       ->delimiter(',');
@@ -504,8 +644,17 @@ int Run(int argc, char** argv) {
     experiments::TrialHooks hooks;
     hooks.make_operator = [&session](const core::Pose& X) { return session.MakeOperator(X); };
     hooks.on_tick = [&session](const experiments::TrialTick& t) { return session.OnTick(t); };
-    const experiments::TrialResult r = experiments::RunTrial(options, out, hooks);
-    session.Finish(r);
+    // R restarts: the trial runs again into the same folder (the window stays open)
+    for (;;) {
+      const experiments::TrialResult r = experiments::RunTrial(options, out, hooks);
+      if (!session.restart_requested()) {
+        session.Finish(r);
+        break;
+      }
+      std::printf("live %s: restarted at %.2f s (R)\n", options.name.c_str(), r.sim_time_s);
+      std::fflush(stdout);
+      session.Restart();
+    }
   } catch (const NoDisplayError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kNoDisplayExit;

@@ -19,7 +19,7 @@ constexpr int kMaxGeoms = 10000;  // visual geoms per scene
 }  // namespace
 
 struct Window::Impl {
-  const mjModel* m = nullptr;
+  mjModel* m = nullptr;  // the window's own copy (a restarted trial composes a new model)
   GLFWwindow* window = nullptr;
   bool glfw_initialised = false;
   mjvScene scene, inset_scene;
@@ -38,6 +38,7 @@ struct Window::Impl {
       mjv_freeScene(&scene);
       mjv_freeScene(&inset_scene);
     }
+    if (m != nullptr) mj_deleteModel(m);
     if (window != nullptr) glfwDestroyWindow(window);
     if (glfw_initialised) glfwTerminate();
   }
@@ -53,7 +54,6 @@ Window::Window(const mjModel* m, const WindowOptions& options)
     throw NoDisplayError("no display: set DISPLAY or run under xvfb-run");
   }
   Impl& impl = *impl_;
-  impl.m = m;
   glfwSetErrorCallback(nullptr);
   if (glfwInit() != GLFW_TRUE) {
     throw NoDisplayError("no display: set DISPLAY or run under xvfb-run (glfwInit failed on '" +
@@ -101,7 +101,7 @@ Window::Window(const mjModel* m, const WindowOptions& options)
     mj_deleteModel(copy);
     throw;
   }
-  mj_deleteModel(copy);
+  impl.m = copy;
   impl.made = true;
   impl.scene.flags[mjRND_SHADOW] = 0;
   impl.inset_scene.flags[mjRND_SHADOW] = 0;
@@ -162,9 +162,7 @@ void Window::Draw(mjData* scene_data, mjData* inset_data, const std::string& lab
   for (const Marker& marker : markers) {
     if (impl.scene.ngeom >= impl.scene.maxgeom) break;
     mjvGeom* g = impl.scene.geoms + impl.scene.ngeom++;
-    const mjtNum size[3] = {marker.radius, marker.radius, marker.radius};
-    const mjtNum eye[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-    mjv_initGeom(g, mjGEOM_SPHERE, size, marker.pos, eye, marker.rgba);
+    mjv_initGeom(g, marker.type, marker.size, marker.pos, marker.mat, marker.rgba);
     g->category = mjCAT_DECOR;
   }
   mjr_setBuffer(mjFB_WINDOW, &impl.context);

@@ -13,3 +13,18 @@ target_compile_definitions(live_test PRIVATE TELEASSIST_PROGRAM="$<TARGET_FILE:t
                            TELEASSIST_LIVE_PROGRAM="${TELEASSIST_LIVE_PROGRAM}")
 add_dependencies(live_test teleassist)
 gtest_discover_tests(live_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS live TIMEOUT 120)
+
+# the predictive display's engine copy against the remote engine of batch trials (no window)
+if(TARGET teleassist::live)
+  add_executable(predictor_test predictor_test.cpp)
+  target_link_libraries(predictor_test PRIVATE teleassist::live teleassist::experiments
+                        teleassist::testing GTest::gtest GTest::gtest_main teleassist::options)
+  gtest_discover_tests(predictor_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS live TIMEOUT 120)
+  # teleassist demos --from on live runs recorded through the live operator (no window)
+  add_executable(live_demos_test live_demos_test.cpp)
+  target_link_libraries(live_demos_test PRIVATE teleassist::live teleassist::experiments
+                        teleassist::testing GTest::gtest GTest::gtest_main teleassist::options)
+  target_compile_definitions(live_demos_test PRIVATE TELEASSIST_PROGRAM="$<TARGET_FILE:teleassist>")
+  add_dependencies(live_demos_test teleassist)
+  gtest_discover_tests(live_demos_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS live TIMEOUT 120)
+endif()

@@ -126,8 +126,8 @@ class LiveTest : public ::testing::Test {
     if (!skip_.empty()) GTEST_SKIP() << skip_;
   }
 
-  // a target-task config with the given one-way delay, in direct control
-  static fs::path WriteConfig(const fs::path& dir, double delay_s) {
+  // a target-task config with the given one-way delay, in direct control (+ `extra` YAML)
+  static fs::path WriteConfig(const fs::path& dir, double delay_s, const std::string& extra = "") {
     const fs::path file = dir / "live.yaml";
     const fs::path models = testing::SourceDir() / "models" / "tp_hsmm";
     std::ofstream(file)
@@ -135,7 +135,8 @@ class LiveTest : public ::testing::Test {
         << "uplink: {delay_s: " << delay_s << "}\ndownlink: {delay_s: " << delay_s
         << "}\ntime_limit_s: 20\nassistance:\n  mode: dc\n  models: [{task: target, "
         << "model: " << (models / "target.json").string()
-        << ", phase_model: " << (models / "target_phase.json").string() << "}]\n";
+        << ", phase_model: " << (models / "target_phase.json").string() << "}]\n"
+        << extra;
     return file;
   }
 
@@ -298,6 +299,82 @@ TEST_F(LiveTest, GrabbedFrameShowsTheSceneOneDelayAgo) {
   ASSERT_FALSE(png("grab_2.000_true.png").empty());
   EXPECT_EQ(png("grab_2.500_perceived.png"), png("grab_2.000_true.png"));
   EXPECT_NE(png("grab_2.500_perceived.png"), png("grab_2.500_true.png"));
+  EXPECT_FALSE(fs::exists(out / "grab_2.000_ghost.png"));  // no ghost without --ghost
+}
+
+// waits (at most 20 s) until the run has written `file`, then quits it with Escape
+void QuitAfter(const fs::path& file) {
+  for (int i = 0; i < 1000 && !fs::exists(file); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  Xdo("key Escape");
+}
+
+// the screwdriver target drawn where the operator believes it: without delay the perceived view
+// is the true scene pixel for pixel, but for the target moved by the perception error
+TEST_F(LiveTest, TheViewShowsTheTargetWhereTheOperatorPerceivesIt) {
+  for (const bool misperceived : {false, true}) {
+    SCOPED_TRACE(misperceived);
+    const fs::path dir = testing::MakeTempDir("live_target");
+    const fs::path out = dir / "run";
+    const std::string perception =
+        misperceived ? "operator: {scripted: {perception: {target_position: [0.06, 0.04, 0]}}}\n"
+                     : "";
+    const std::string window = Start(WriteConfig(dir, 0.0, perception), out, {"--grab-at", "0.5"});
+    ASSERT_FALSE(window.empty()) << ReadText(dir / "run.log");
+    QuitAfter(out / "grab_0.500_true.png");
+    ASSERT_EQ(WaitExit(pid_, 20), 0) << ReadText(dir / "run.log");
+    const std::string perceived = ReadText(out / "grab_0.500_perceived.png");
+    const std::string truth = ReadText(out / "grab_0.500_true.png");
+    ASSERT_FALSE(truth.empty());
+    if (misperceived) {
+      EXPECT_NE(perceived, truth);
+    } else {
+      EXPECT_EQ(perceived, truth);
+    }
+  }
+}
+
+// --ghost: the predictive display's marker is drawn into the delayed view (the grab with the
+// ghost differs from the same view without it); live.json says the ghost was on
+TEST_F(LiveTest, TheGhostIsDrawnIntoTheDelayedView) {
+  const fs::path dir = testing::MakeTempDir("live_ghost");
+  const fs::path out = dir / "run";
+  const std::string window = Start(WriteConfig(dir, 0.3), out, {"--ghost", "--grab-at", "1.0"});
+  ASSERT_FALSE(window.empty()) << ReadText(dir / "run.log");
+  QuitAfter(out / "grab_1.000_true.png");
+  ASSERT_EQ(WaitExit(pid_, 20), 0) << ReadText(dir / "run.log");
+  const std::string ghost = ReadText(out / "grab_1.000_ghost.png");
+  ASSERT_FALSE(ghost.empty());
+  EXPECT_NE(ghost, ReadText(out / "grab_1.000_perceived.png"));
+  EXPECT_TRUE(nlohmann::json::parse(ReadText(out / "live.json"))["ghost"].get<bool>());
+}
+
+// R restarts the trial: the run that is written is the restarted one, without the input given
+// before the restart (the hand moved 5 cm and shared control requested)
+TEST_F(LiveTest, ResetRestartsTheTrialFromTheStart) {
+  const fs::path dir = testing::MakeTempDir("live_reset");
+  const fs::path out = dir / "run";
+  const std::string window = Start(WriteConfig(dir, 0.1), out, {"--grab-at", "0.8"});
+  ASSERT_FALSE(window.empty()) << ReadText(dir / "run.log");
+  for (int i = 0; i < 5; ++i) Xdo("key Right");
+  Xdo("key 2");
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  fs::remove(out / "grab_0.800_true.png");  // written again by the restarted trial
+  Xdo("key r");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  fs::remove(out / "grab_0.800_true.png");
+  QuitAfter(out / "grab_0.800_true.png");
+  ASSERT_EQ(WaitExit(pid_, 20), 0) << ReadText(dir / "run.log");
+  const core::CsvTable rec = core::ReadCsv(out / "operator.csv");
+  ASSERT_GT(rec.values.rows(), 700);
+  EXPECT_NEAR(rec.values(0, 0), 0.0, 2e-3);  // from time 0 again
+  for (Eigen::Index r = 0; r < rec.values.rows(); ++r) {
+    ASSERT_EQ(Column3(rec, "", static_cast<int>(r)), Column3(rec, "", 0)) << r;  // not moved
+    ASSERT_EQ(rec.values(r, rec.ColumnIndex("mode")), 0.0) << r;                 // dc
+  }
+  EXPECT_EQ(ReadText(out / "events.csv").find("operator request"), std::string::npos);
+  EXPECT_NE(ReadText(dir / "run.log").find("live live_target: restarted at"), std::string::npos)
+      << ReadText(dir / "run.log");
 }
 
 }  // namespace

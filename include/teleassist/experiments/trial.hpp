@@ -176,7 +176,11 @@ struct TrialTick {
   /// The newest downlink packet on the operator side: what the operator perceives now.
   const delay::Received<teleop::DownlinkPacket>* downlink = nullptr;
   const operators::OperatorOutput* command = nullptr;  ///< this tick's operator output
-  const assist::EngineOutput* engine = nullptr;        ///< mode, task, state, fallback
+  /// The newest uplink packet the operator side has sent (nullptr before the first send).
+  const teleop::UplinkPacket* sent = nullptr;
+  const assist::EngineOutput* engine = nullptr;  ///< mode, task, state, fallback
+  /// What the remote engine was built with (an operator-side copy of it: live::Predictor).
+  const assist::EngineSetup* engine_setup = nullptr;
   bool success = false;
 };
 

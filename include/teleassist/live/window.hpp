@@ -35,16 +35,22 @@ struct InputEvents {
   bool close_requested = false;       ///< the window's close button
 };
 
-/// A sphere drawn into the view on top of the model (decor: the hand target, the command).
+/// A geom drawn into the view on top of the model (decor: the hand target, the command, the
+/// predictive display's ghost): a sphere of `size[0]` by default, or any mjtGeom with its
+/// half-sizes and orientation.
 struct Marker {
   double pos[3] = {0, 0, 0};
-  double radius = 0.015;
+  int type = mjGEOM_SPHERE;                     ///< mjtGeom
+  double size[3] = {0.015, 0.015, 0.015};       ///< MuJoCo's geom sizes (sphere: radius first)
+  double mat[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  ///< orientation in W (row-major)
   float rgba[4] = {0.2f, 0.9f, 0.2f, 0.6f};
 };
 
 class Window {
  public:
-  /// @throws NoDisplayError; std::runtime_error (core::InternalError) on a MuJoCo/GL failure.
+  /// Keeps its own copy of `m`: it draws the mjData of any model of the same structure (a
+  /// restarted trial's fresh model). @throws NoDisplayError; std::runtime_error
+  /// (core::InternalError) on a MuJoCo/GL failure.
   Window(const mjModel* m, const WindowOptions& options);
   ~Window();
   Window(const Window&) = delete;
