@@ -1,9 +1,9 @@
 # The assistance engine against the math it calls, mode switching, fallback, blend (engine_test);
 # the policies beyond the paper's first three (virtual fixtures, linear blending) and the phase
-# dynamics of Eq. (12) (assist_policies_test); all without a simulator.
+# dynamics of Eq. (12), shared control's valve hold (assist_policies_test); all without a simulator.
 teleassist_add_test(assist_test SOURCES engine_test.cpp LIBS teleassist::assist)
 teleassist_add_test(assist_policies_test
-  SOURCES phase_dynamics_test.cpp virtual_fixture_test.cpp blend_test.cpp
+  SOURCES phase_dynamics_test.cpp virtual_fixture_test.cpp blend_test.cpp shared_test.cpp
   LIBS teleassist::assist)
 
 # Allocation check of the engine's and the remote controller's Step (see tests/hsmm).

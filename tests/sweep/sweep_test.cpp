@@ -95,9 +95,9 @@ TEST(SweepExpansion, GoldenIdsStableAcrossRunsAndCheckouts) {
   // Golden IDs: they change when the resolved config changes (a new trial-config key or default,
   // which is a different trial) -- then update this list from `teleassist sweep --dry-run`.
   const std::vector<std::string> golden = {
-      "c0aa8f5b461221cd", "8df954177dd6eca8", "90dfcc924e48012c", "6a878293a6684591",
-      "c4af0bdd91bf1296", "6c27f62e403a5a3f", "f8a09d5c8af42af5", "3fe19937676466c0",
-      "3f59e5aa42366ad4", "0ab106ac4b69ca29", "ed621634b8d581be", "529659e96abd5af7"};
+      "c5f20ddfb5461573", "c0b697812780cb72", "3add0152bfdfffe6", "7d9f95f7a8b544b7",
+      "f7f2879e48ee1088", "ed0c2345e2208f35", "6985f27dadd127bb", "cd52bb11da2845aa",
+      "effe201f2a3e45ee", "7b08ed5c87c4214f", "096c146846601190", "57d4015af6eaeecd"};
   for (std::size_t i = 0; i < golden.size(); ++i) {
     EXPECT_EQ(a.trials[i].id, golden[i]) << "trial " << i;
   }

@@ -13,13 +13,19 @@
 // the command up to 16 cm without moving the reference (SC 47.6 s against DC 14.7 s at 90°, 0.5 s
 // delay). Fused, 90° takes 23.6 s, but a test angle (67.5°) and the misperceived operator miss
 // the handle by 2–3 cm (the model's pull halved, its bias kept), so it is not the default.
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 
 #include "teleassist/assist/registry.hpp"
 #include "teleassist/core/config.hpp"
 #include "teleassist/core/yaml_writer.hpp"
+#include "teleassist/hsmm/adapt.hpp"
 #include "teleassist/hsmm/gmr.hpp"
+#include "teleassist/teleop/task.hpp"
 
 namespace teleassist::assist {
 namespace {
@@ -29,52 +35,97 @@ class SharedPolicy : public Policy {
   struct Options : PolicyOptions {
     bool feed_forward = true;    ///< track the GMR mean's twist
     bool fuse_operator = false;  ///< reference N(GMR) · N(command, direct control's covariance)
+    /// valve: not holding the handle, GMR on the states up to the grasp state (its hand at the
+    /// sensed handle); holding it, the command's turn about the sensed valve axis
+    bool valve_grasp = true;
+    /// valve, holding: the reference leads the hand on the arc by at most this (as AC's)
+    double turn_lead_deg = 10.0;
     static Options Parse(const core::ConfigNode* section) {
       Options o;
       if (section == nullptr) return o;
-      section->ExpectKeys({"feed_forward", "fuse_operator"});
+      section->ExpectKeys({"feed_forward", "fuse_operator", "valve_grasp", "turn_lead_deg"});
       o.feed_forward = section->GetBool("feed_forward", o.feed_forward);
       o.fuse_operator = section->GetBool("fuse_operator", o.fuse_operator);
+      o.valve_grasp = section->GetBool("valve_grasp", o.valve_grasp);
+      o.turn_lead_deg = section->GetDouble("turn_lead_deg", o.turn_lead_deg);
+      if (!(o.turn_lead_deg > 0.0 && o.turn_lead_deg <= 90.0)) {
+        section->Child("turn_lead_deg").Fail("must be in (0, 90]");
+      }
       return o;
     }
     void Emit(core::YamlWriter& w) const override {
       w.Bool("feed_forward", feed_forward, "track the GMR mean's twist J·ẋ as well");
       w.Bool("fuse_operator", fuse_operator,
              "reference: the GMR's Gaussian times the operator's (direct control's covariance)");
+      w.Bool("valve_grasp", valve_grasp,
+             "valve: reach on the states up to the grasp (at the sensed handle); held, the "
+             "command's turn about the sensed axis");
+      w.Number("turn_lead_deg", turn_lead_deg,
+               "valve, holding: the reference leads the hand on the arc by at most this (deg)");
     }
   };
 
   SharedPolicy(const PolicyContext& context, const Options& options)
-      : options_(options), operator_precision_(context.direct_covariance.inverse()) {
+      : options_(options),
+        operator_precision_(context.direct_covariance.inverse()),
+        hold_covariance_(context.direct_covariance) {
     bool any = false;
+    hsmm::GmrOptions g;
+    g.compute_jacobian = options.feed_forward;
     for (TaskModel* task : context.tasks) {
-      if (task->model) {
-        hsmm::GmrOptions g;
-        g.compute_jacobian = options.feed_forward;
-        gmr_.push_back(std::make_unique<hsmm::Gmr>(*task->adapted, g));
-        result_.push_back(gmr_.back()->MakeResult());
-        cache_.emplace_back();
-        any = true;
-      } else {
-        gmr_.push_back(nullptr);
-        cache_.emplace_back();
-        result_.emplace_back();
-      }
+      gmr_.push_back(task->model ? std::make_unique<hsmm::Gmr>(*task->adapted, g) : nullptr);
+      result_.push_back(task->model ? gmr_.back()->MakeResult() : hsmm::GmrResult{});
+      cache_.emplace_back();
+      reach_.push_back(task->model && task->kind == teleop::TaskKind::kValve && options.valve_grasp
+                           ? MakeReach(*task->model, g)
+                           : nullptr);
+      any = any || task->model != nullptr;
     }
     if (!any)
       throw std::invalid_argument("shared control needs a pose-input model (assistance.models)");
   }
 
+  core::Status Activate(const PolicyInput& in) override {
+    held_ = false;
+    (void)in;
+    return core::Status::kOk;
+  }
+
   core::Status Step(const PolicyInput& in, PolicyOutput* out) override {
-    hsmm::Gmr* gmr = gmr_[static_cast<std::size_t>(in.task_index)].get();
+    const std::size_t k = static_cast<std::size_t>(in.task_index);
+    hsmm::Gmr* gmr = gmr_[k].get();
     if (gmr == nullptr) return core::Status::kNoSupport;
-    hsmm::GmrResult& r = result_[static_cast<std::size_t>(in.task_index)];
+    Reach* reach = reach_[k].get();
+    const bool was_held = held_;
+    held_ = reach != nullptr && Holding(in);
+    out->gripper = -1;
+    out->V_ff.setZero();
+    if (held_) {
+      Turn(in, !was_held, out);
+      return core::Status::kOk;
+    }
     const Vector7d x = PoseTimes(in.command.X, in.task->site_offset);
+    const std::uint64_t generation = in.task->adapted->generation();
+    if (reach != nullptr) {
+      // the reach model follows the engine's adaptation (the same frames)
+      if (!reach->adapted_once || reach->generation != generation) {
+        for (int j = 0; j < in.task->adapted->num_frames(); ++j) {
+          const hsmm::TaskFrame& f = in.task->adapted->frame(j);
+          reach->frames[static_cast<std::size_t>(j)].A = f.A;
+          reach->frames[static_cast<std::size_t>(j)].b = f.b;
+        }
+        const core::Status status = reach->adapted->Adapt(reach->frames);
+        if (status != core::Status::kOk) return status;
+        reach->adapted_once = true;
+        reach->generation = generation;
+      }
+      gmr = reach->gmr.get();
+    }
+    hsmm::GmrResult& r = reach != nullptr ? reach->result : result_[k];
     // GMR only when its input or the adapted model changed: commands arrive with the uplink's
     // packets (100 Hz by default) while the engine ticks at the control rate (1 kHz), and the same
     // input gives the same result (the hemisphere rule then keeps the previous one's)
-    Cache& cache = cache_[static_cast<std::size_t>(in.task_index)];
-    const std::uint64_t generation = in.task->adapted->generation();
+    Cache& cache = reach != nullptr ? reach->cache : cache_[k];
     if (!cache.valid || cache.generation != generation || cache.x != x) {
       cache.valid = false;
       const core::Status status = gmr->Step(x, &r);
@@ -84,7 +135,6 @@ class SharedPolicy : public Policy {
     out->kind = ReferenceKind::kPose;
     out->mu = r.mean;
     out->Sigma = r.covariance;
-    out->V_ff.setZero();
     jacobian_ = r.jacobian;
     if (options_.fuse_operator) {
       // N(μ̂, Σ̂) · N(ξ^x, Σ_dc), the command's quaternion in the hemisphere of μ̂'s
@@ -110,22 +160,132 @@ class SharedPolicy : public Policy {
       const core::Pose inverse = PoseInverse(in.task->site_offset);
       out->mu = PoseTimes(core::Pose::FromVector(out->mu), inverse);
     }
-    out->gripper = -1;
     return core::Status::kOk;
   }
 
  private:
-  Options options_;
-  Matrix7d operator_precision_;  // Σ_dc⁻¹
-  Matrix7d jacobian_;            // ∂μ/∂x of the reference (the GMR's, or fused)
-  std::vector<std::unique_ptr<hsmm::Gmr>> gmr_;  // per task (null without a pose model)
-  std::vector<hsmm::GmrResult> result_;
   struct Cache {
     bool valid = false;
     std::uint64_t generation = 0;
     Vector7d x = Vector7d::Zero();
   };
-  std::vector<Cache> cache_;  // per task: the input of the result in result_
+  // The valve's reach model: the task model's states 0..g (g the grasp state), the grasp state's
+  // hand at the handle of frame 0, with its own adaptation (the engine's frames) and GMR.
+  struct Reach {
+    std::unique_ptr<hsmm::TpHsmm> model;
+    std::unique_ptr<hsmm::AdaptedModel> adapted;
+    std::unique_ptr<hsmm::Gmr> gmr;
+    hsmm::GmrResult result;
+    std::vector<hsmm::TaskFrame> frames;
+    bool adapted_once = false;
+    std::uint64_t generation = 0;
+    Cache cache;
+  };
+
+  // The grasp state g: the state whose output mean lies nearest the origin of frame 0, the handle
+  // at the initial angle (AC's rule).
+  static int GraspState(const hsmm::TpHsmm& model) {
+    int best = 0;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < model.num_states; ++i) {
+      const double d = model.mu[0][static_cast<std::size_t>(i)].segment<3>(model.input_dim).norm();
+      if (d < nearest) {
+        nearest = d;
+        best = i;
+      }
+    }
+    return best;
+  }
+
+  // States 0..g of `model` (left-right: the reach and the grasp, before any turn), the grasp
+  // state's frame-0 hand position moved onto the frame's origin (the handle), π and Π renormalised.
+  static std::unique_ptr<Reach> MakeReach(const hsmm::TpHsmm& model, const hsmm::GmrOptions& g) {
+    auto reach = std::make_unique<Reach>();
+    const int n = GraspState(model) + 1;
+    auto m = std::make_unique<hsmm::TpHsmm>(model);
+    m->num_states = n;
+    for (int j = 0; j < m->num_frames; ++j) {
+      m->mu[static_cast<std::size_t>(j)].resize(static_cast<std::size_t>(n));
+      m->sigma[static_cast<std::size_t>(j)].resize(static_cast<std::size_t>(n));
+    }
+    // the grasp state in frame 0: the hand at the handle, within the learner's floor λ (its learned
+    // spread, 11–24 mm, is the turn's first samples, which the reach model leaves out)
+    const int o = m->input_dim;
+    m->mu[0][static_cast<std::size_t>(n - 1)].segment<3>(o).setZero();
+    const double floor = model.training.reg_absolute;
+    if (floor > 0.0) {
+      Eigen::MatrixXd& sigma = m->sigma[0][static_cast<std::size_t>(n - 1)];
+      sigma.middleRows(o, 3).setZero();
+      sigma.middleCols(o, 3).setZero();
+      sigma.block(o, o, 3, 3) = floor * Eigen::Matrix3d::Identity();
+    }
+    m->initial = model.initial.head(n) / model.initial.head(n).sum();
+    m->mixing = model.mixing.head(n) / model.mixing.head(n).sum();
+    m->transition = model.transition.topLeftCorner(n, n);
+    for (int i = 0; i < n; ++i) {
+      const double row = m->transition.row(i).sum();
+      if (row > 0.0) m->transition.row(i) /= row;
+    }
+    m->duration_mean = model.duration_mean.head(n);
+    m->duration_std = model.duration_std.head(n);
+    reach->model = std::move(m);
+    reach->adapted = std::make_unique<hsmm::AdaptedModel>(*reach->model);
+    reach->gmr = std::make_unique<hsmm::Gmr>(*reach->adapted, g);
+    reach->result = reach->gmr->MakeResult();
+    // one query here, so that the GMR's caches have their sizes before the first tick
+    (void)reach->gmr->Step(reach->model->mu[0][0].head(reach->model->input_dim), &reach->result);
+    reach->frames.resize(static_cast<std::size_t>(model.num_frames));
+    for (auto& f : reach->frames) {
+      f.A = Eigen::MatrixXd::Identity(model.dim, model.dim);
+      f.b = Eigen::VectorXd::Zero(model.dim);
+    }
+    return reach;
+  }
+
+  // valve: the hand holds the handle (the operator's gripper closed, the hand at the handle)
+  static bool Holding(const PolicyInput& in) {
+    if (!in.command.gripper_closed || in.objects == nullptr || in.arm == nullptr) return false;
+    return (in.arm->X_WE.p - in.objects->X_handle.p).norm() <= kHoldRadius_m;
+  }
+
+  // Holding: the hand rotated about the sensed valve axis by δ, the command's turn since the hold
+  // began (the signed angle from the hand to the command about the axis, less that angle at the
+  // start), within ±turn_lead_deg, tracked with direct control's covariance.
+  void Turn(const PolicyInput& in, bool start, PolicyOutput* out) {
+    const core::Pose& X_valve = in.objects->X_valve;
+    const Eigen::Vector3d axis = -(core::QuatToRotation(X_valve.q).col(2));
+    const auto in_plane = [&](const Eigen::Vector3d& p) {
+      const Eigen::Vector3d r = p - X_valve.p;
+      return Eigen::Vector3d(r - axis.dot(r) * axis);
+    };
+    const Eigen::Vector3d u = in_plane(in.arm->X_WE.p);
+    const Eigen::Vector3d v = in_plane(in.command.X.p);
+    const double angle = std::atan2(axis.dot(u.cross(v)), u.dot(v));
+    if (start) hold_offset_ = angle;
+    const double lead = options_.turn_lead_deg * kDegree;
+    const double delta = std::clamp(std::remainder(angle - hold_offset_, 2.0 * kPi), -lead, lead);
+    const core::Pose X = teleop::RotateAboutValveAxis(X_valve, in.arm->X_WE, delta);
+    out->kind = ReferenceKind::kPose;
+    out->plan = nullptr;
+    out->mu << X.p, X.q;
+    out->Sigma = hold_covariance_;
+  }
+
+  static constexpr double kPi = 3.14159265358979323846;
+  static constexpr double kDegree = kPi / 180.0;
+  // a hand holding the handle stays at it (the grasp weld); twice the grasp tolerance (2 cm)
+  static constexpr double kHoldRadius_m = 0.04;
+
+  Options options_;
+  Matrix7d operator_precision_;  // Σ_dc⁻¹
+  Matrix7d hold_covariance_;     // Σ_dc: the held hand's reference on the arc
+  Matrix7d jacobian_;            // ∂μ/∂x of the reference (the GMR's, or fused)
+  std::vector<std::unique_ptr<hsmm::Gmr>> gmr_;  // per task (null without a pose model)
+  std::vector<hsmm::GmrResult> result_;
+  std::vector<Cache> cache_;                   // per task: the input of the result in result_
+  std::vector<std::unique_ptr<Reach>> reach_;  // per task: the valve's reach model, or null
+  bool held_ = false;
+  double hold_offset_ = 0.0;  // the command's angle from the hand at the start of the hold (rad)
 };
 
 }  // namespace
