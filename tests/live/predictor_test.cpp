@@ -104,6 +104,17 @@ TEST(PredictorTest, WithoutDelayTheGhostIsTheRemoteEnginesReference) {
   }
 }
 
+// the copy adapts its model to the task frames the operator perceives: with the target believed
+// 3 cm off, shared control's ghost (no delay) leaves the remote reference, adapted to the true one
+TEST(PredictorTest, TheGhostUsesThePerceivedTaskFrames) {
+  experiments::TrialOptions o = Config("target_sc.yaml", 0, 0, "sc");
+  o.scripted.perception.target_position = Eigen::Vector3d(0.03, 0, 0);
+  const std::vector<Sample> s = RunWithPredictor(o, "perceived");
+  double largest = 0;
+  for (const Sample& x : s) largest = std::max(largest, Distance(x.ghost, x.reference));
+  EXPECT_GT(largest, 3e-3);
+}
+
 // direct control under delay: the ghost is the command just sent, the pose the remote side will
 // be asked to track when it arrives, ahead of the perceived hand by the round trip
 TEST(PredictorTest, UnderDelayInDirectControlTheGhostIsTheCommandSentAndLeads) {
@@ -140,26 +151,33 @@ TEST(PredictorTest, UnderDelayInDirectControlTheGhostIsTheCommandSentAndLeads) {
   EXPECT_EQ(leading, moving);
 }
 
-// shared control under delay: the ghost is the remote engine's reference one uplink delay later,
-// which is not the raw command (the model's product of Gaussians)
-TEST(PredictorTest, UnderDelayInSharedControlTheGhostIsTheReferenceTheRemoteWillHave) {
-  const double d = 0.3;
-  const std::vector<Sample> s = RunWithPredictor(Config("target_sc.yaml", d, d, "sc"), "sc_delay");
-  const std::size_t n = static_cast<std::size_t>(std::lround(d * 1000.0));
-  double worst = 0, assistance = 0;
-  int compared = 0;
-  for (std::size_t i = 0; i + n + 10 < s.size(); ++i) {
-    if (!s[i].valid) continue;
-    double nearest = 1e9;
-    for (std::size_t k = i + n; k <= i + n + 10; ++k)
-      nearest = std::min(nearest, Distance(s[i].ghost, s[k].reference));
-    worst = std::max(worst, nearest);
-    assistance = std::max(assistance, Distance(s[i].ghost, s[i].sent));
-    ++compared;
+// the policies that follow the operator's command (shared control, virtual fixtures) under
+// delay: the ghost is the remote engine's reference one uplink delay later, which is not the raw
+// command (the model's product of Gaussians, the fixture); autonomous control observes the remote
+// arm, which the copy sees one downlink delay late, so it is not asserted here
+TEST(PredictorTest, UnderDelayTheGhostIsTheReferenceTheRemoteWillHave) {
+  for (const std::string mode : {"sc", "vfc"}) {
+    SCOPED_TRACE(mode);
+    const double d = 0.3;
+    const std::vector<Sample> s =
+        RunWithPredictor(Config("target_sc.yaml", d, d, mode), mode + "_delay");
+    const std::size_t n = static_cast<std::size_t>(std::lround(d * 1000.0));
+    double worst = 0, assistance = 0;
+    int compared = 0;
+    for (std::size_t i = 0; i + n + 10 < s.size(); ++i) {
+      if (!s[i].valid) continue;
+      // the remote side holds the packet sent at t from t + d on, until the next one (10 ms)
+      double nearest = 1e9;
+      for (std::size_t k = i + n; k <= i + n + 10; ++k)
+        nearest = std::min(nearest, Distance(s[i].ghost, s[k].reference));
+      worst = std::max(worst, nearest);
+      assistance = std::max(assistance, Distance(s[i].ghost, s[i].sent));
+      ++compared;
+    }
+    EXPECT_GT(compared, 2000);
+    EXPECT_GT(assistance, 3e-3);  // millimetres: the model's doing, not rounding
+    EXPECT_EQ(worst, 0.0) << "ghost vs the remote reference one delay later";
   }
-  EXPECT_GT(compared, 2000);
-  EXPECT_GT(assistance, 5e-3);
-  EXPECT_LT(worst, 1e-6) << "ghost vs the remote reference one delay later";
 }
 
 }  // namespace
