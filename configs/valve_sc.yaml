@@ -13,7 +13,3 @@ time_limit_s: 60
 assistance:
   mode: sc
   models: [{task: valve, model: ../models/tp_hsmm/valve.json, phase_model: ../models/tp_hsmm/valve_phase.json}]
-  # the operator's command as a second expert (its Gaussian with direct control's covariance): the
-  # model's reach states sit about 1 cm off the approach and grasp poses (the frames share the
-  # valve axis; the grasp state's spread), which the operator's corrections could not move
-  sc: {fuse_operator: true}

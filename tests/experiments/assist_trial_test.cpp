@@ -8,6 +8,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "teleassist/assist/registry.hpp"
 #include "teleassist/core/atomic_file.hpp"
 #include "teleassist/core/config.hpp"
 #include "teleassist/experiments/trial.hpp"
@@ -149,6 +150,11 @@ TEST(AssistTrial, ReferenceAtTheEdgeOfTheReachDoesNotWhipTheArm) {
   const fs::path recording = RecordValveDemonstration(180.0, "edge_source");
   const auto replay = [&](double sigma_min, const std::string& name) {
     TrialOptions o = Example("valve_sc.yaml");
+    // the paper's GMR reference (the valve's reach-and-hold rule keeps this pair off the edge)
+    const int sc = assist::FindPolicy("sc");
+    const core::ConfigNode paper = core::ConfigNode::Parse("{valve_grasp: false}", "test.yaml");
+    o.assistance.policies[static_cast<std::size_t>(sc)] =
+        assist::Policies()[static_cast<std::size_t>(sc)].parse(&paper);
     o.valve_angle_rad = 22.5 * kDeg;
     o.compose.workcell.valve_angle = o.valve_angle_rad;
     o.operator_kind = OperatorKind::kRecorded;
