@@ -359,9 +359,11 @@ TEST_F(LiveTest, ResetRestartsTheTrialFromTheStart) {
   for (int i = 0; i < 5; ++i) Xdo("key Right");
   Xdo("key 2");
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  fs::remove(out / "grab_0.800_true.png");  // written again by the restarted trial
   Xdo("key r");
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // the restart is announced on stdout; the restarted trial grabs at 0.8 s again
+  for (int i = 0; i < 1000 && ReadText(dir / "run.log").find("restarted at") == std::string::npos;
+       ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   fs::remove(out / "grab_0.800_true.png");
   QuitAfter(out / "grab_0.800_true.png");
   ASSERT_EQ(WaitExit(pid_, 20), 0) << ReadText(dir / "run.log");
