@@ -25,6 +25,7 @@
 #include "teleassist/core/yaml_writer.hpp"
 #include "teleassist/hsmm/adapt.hpp"
 #include "teleassist/hsmm/gmr.hpp"
+#include "teleassist/hsmm/task_frame.hpp"
 #include "teleassist/teleop/task.hpp"
 
 namespace teleassist::assist {
@@ -95,7 +96,7 @@ class SharedPolicy : public Policy {
     const std::size_t k = static_cast<std::size_t>(in.task_index);
     hsmm::Gmr* gmr = gmr_[k].get();
     if (gmr == nullptr) return core::Status::kNoSupport;
-    Reach* reach = reach_[k].get();
+    Reach* reach = in.objects != nullptr ? reach_[k].get() : nullptr;
     const bool was_held = held_;
     held_ = reach != nullptr && Holding(in);
     out->gripper = -1;
@@ -107,17 +108,25 @@ class SharedPolicy : public Policy {
     const Vector7d x = PoseTimes(in.command.X, in.task->site_offset);
     const std::uint64_t generation = in.task->adapted->generation();
     if (reach != nullptr) {
-      // the reach model follows the engine's adaptation (the same frames)
-      if (!reach->adapted_once || reach->generation != generation) {
+      // The reach model has the engine's frames; its grasp state's hand follows the handle where
+      // the remote side senses it now. Before the grasp the demonstrations' valve stood still, so
+      // the handle at θ0 (frame 0) was where the grasp happened; a valve that turns by itself (at
+      // 180° it sinks 0.36°/s under the handle's weight) moves the handle 6 mm off frame 0 by the
+      // end of the approach. The approach states stay in frame 0 (the operator planned them there).
+      if (!reach->adapted_once || reach->generation != generation ||
+          Moved(reach->handle, in.objects->X_handle)) {
         for (int j = 0; j < in.task->adapted->num_frames(); ++j) {
           const hsmm::TaskFrame& f = in.task->adapted->frame(j);
           reach->frames[static_cast<std::size_t>(j)].A = f.A;
           reach->frames[static_cast<std::size_t>(j)].b = f.b;
         }
+        GraspAtHandle(in.objects->X_handle, reach);
         const core::Status status = reach->adapted->Adapt(reach->frames);
         if (status != core::Status::kOk) return status;
         reach->adapted_once = true;
         reach->generation = generation;
+        reach->handle = in.objects->X_handle;
+        reach->cache.valid = false;
       }
       gmr = reach->gmr.get();
     }
@@ -179,8 +188,34 @@ class SharedPolicy : public Policy {
     std::vector<hsmm::TaskFrame> frames;
     bool adapted_once = false;
     std::uint64_t generation = 0;
+    core::Pose handle;  // the sensed handle of the adaptation
+    int grasp = 0;      // the grasp state
+    core::Quat4 grip;   // its learned frame-0 orientation (the grip on the handle)
     Cache cache;
   };
+
+  // The grasp state's frame-0 hand: the sensed handle X_h in frame 0 (the handle at θ0:
+  // p = R₀ᵀ(p_h − p₀), q = q₀* ⊗ q_h), the learned grip orientation carried with it (q ⊗ q_grip).
+  // The position covariance is isotropic (the floor), so the frame's small turn leaves it.
+  static void GraspAtHandle(const core::Pose& X_h, Reach* reach) {
+    const int o = reach->model->input_dim;
+    const hsmm::TaskFrame& f0 = reach->frames[0];
+    const Eigen::Vector3d p0 = f0.b.segment<3>(o);
+    const Eigen::Matrix3d R0 = f0.A.block<3, 3>(o, o);
+    const core::Quat4 q0 = f0.A.block<4, 1>(o + 3, o + 3);  // E(q₀)'s first column
+    Eigen::VectorXd& mu = reach->model->mu[0][static_cast<std::size_t>(reach->grasp)];
+    mu.segment<3>(o) = R0.transpose() * (X_h.p - p0);
+    const core::Quat4 local = core::QuatMultiply(core::QuatConjugate(q0), X_h.q);
+    core::Quat4 q = core::QuatMultiply(local, reach->grip);
+    if (q.dot(reach->grip) < 0.0) q = -q;
+    mu.segment<4>(o + 3) = q;
+  }
+
+  // the handle moved from `a` to `b` by more than the re-adaptation tolerances
+  static bool Moved(const core::Pose& a, const core::Pose& b) {
+    return (a.p - b.p).norm() > kHandleMove_m ||
+           std::abs(std::abs(a.q.dot(b.q)) - 1.0) > kHandleTurn;
+  }
 
   // The grasp state g: the state whose output mean lies nearest the origin of frame 0, the handle
   // at the initial angle (AC's rule).
@@ -228,6 +263,8 @@ class SharedPolicy : public Policy {
     }
     m->duration_mean = model.duration_mean.head(n);
     m->duration_std = model.duration_std.head(n);
+    reach->grasp = n - 1;
+    reach->grip = m->mu[0][static_cast<std::size_t>(n - 1)].segment<4>(o + 3);
     reach->model = std::move(m);
     reach->adapted = std::make_unique<hsmm::AdaptedModel>(*reach->model);
     reach->gmr = std::make_unique<hsmm::Gmr>(*reach->adapted, g);
@@ -275,6 +312,10 @@ class SharedPolicy : public Policy {
   static constexpr double kDegree = kPi / 180.0;
   // a hand holding the handle stays at it (the grasp weld); twice the grasp tolerance (2 cm)
   static constexpr double kHoldRadius_m = 0.04;
+  // re-adapt the reach model when the sensed handle moves by more than 0.1 mm or turns by more
+  // than about 0.1° (1 − |q·q'| ≈ θ²/8), far below the grasp tolerance (2 cm)
+  static constexpr double kHandleMove_m = 1e-4;
+  static constexpr double kHandleTurn = 4e-7;
 
   Options options_;
   Matrix7d operator_precision_;  // Σ_dc⁻¹
