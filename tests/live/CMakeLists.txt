@@ -27,4 +27,13 @@ if(TARGET teleassist::live)
   target_compile_definitions(live_demos_test PRIVATE TELEASSIST_PROGRAM="$<TARGET_FILE:teleassist>")
   add_dependencies(live_demos_test teleassist)
   gtest_discover_tests(live_demos_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS live TIMEOUT 120)
+  # no heap allocation in the predictor's and the live operator's Step() (counting malloc: not with
+  # a sanitizer, whose allocator it would conflict with)
+  if(NOT TELEASSIST_SANITIZE)
+    add_executable(live_noalloc_test live_noalloc_test.cpp)
+    target_link_libraries(live_noalloc_test PRIVATE teleassist::live teleassist::experiments
+                          teleassist::malloc_counter teleassist::testing GTest::gtest
+                          GTest::gtest_main teleassist::options)
+    gtest_discover_tests(live_noalloc_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS live TIMEOUT 120)
+  endif()
 endif()

@@ -69,9 +69,11 @@ class Predictor {
   Predictor(const Predictor&) = delete;
   Predictor& operator=(const Predictor&) = delete;
 
-  /// One operator tick. No allocation, no throw. Statuses: kOk (output valid or not yet started);
-  /// kSizeMismatch (a null input pointer); kNotFinite (non-finite time or perceived pose: output
-  /// unchanged); kStale (the queue filled before the first downlink packet: the copy started
+  /// One operator tick. No throw; no allocation but in the starting call (the first with a
+  /// downlink packet), which runs the engine copy's first Step (assist::Engine sizes its filter
+  /// inputs there, as on the remote engine's first tick). Statuses: kOk (output valid or not yet
+  /// started); kSizeMismatch (a null input pointer); kNotFinite (non-finite time or perceived pose:
+  /// output unchanged); kStale (the queue filled before the first downlink packet: the copy started
   /// without its oldest ticks; output valid).
   core::Status Step(const PredictorInput& input, PredictorOutput* output);
 
