@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "fixed_cholesky.hpp"
 #include "teleassist/core/quaternion.hpp"
 #include "teleassist/gauss/gaussian.hpp"
 #include "teleassist/gauss/logsumexp.hpp"
@@ -34,6 +35,7 @@ Gmr::Gmr(const AdaptedModel& adapted, const GmrOptions& options)
   }
   const int n = K_ * P_;
   llt_in_.assign(n, Eigen::LLT<Eigen::MatrixXd>(din_));
+  inv_diag_in_.assign(n, Eigen::VectorXd::Zero(din_));
   log_norm_.assign(n, 0.0);
   mu_in_.assign(n, Eigen::VectorXd::Zero(din_));
   mu_out_.assign(n, Eigen::VectorXd::Zero(dout_));
@@ -96,6 +98,7 @@ core::Status Gmr::Refresh() {
       if (llt_in_[n].info() != Eigen::Success || !std::isfinite(log_det)) {
         return core::Status::kNotPositiveDefinite;
       }
+      inv_diag_in_[n] = llt_in_[n].matrixLLT().diagonal().cwiseInverse();
       log_norm_[n] =
           gauss::SafeLog(model_->mixing(k) / mix_sum) + gauss::LogNormalizer(din_) - 0.5 * log_det;
       if (options_.marginal_in_copy_frames && copy_[n]) {
@@ -132,8 +135,11 @@ GmrResult Gmr::MakeResult() const {
 }
 
 // The same computation as StepDynamic() with compile-time sizes (the valve layout, D_in = 7 or 1,
-// D_out = 7): Eigen unrolls the 7×7 products and solves, and the per-frame factorisations live on
-// the stack. Reads the dynamic caches through fixed-size maps, so both paths share one cache.
+// D_out = 7): Eigen unrolls the 7×7 products and solves. Two savings that change nothing beyond
+// round-off: a state whose responsibility is negligible (kNegligibleResponsibility) adds nothing
+// to Eq. (5)–(6) nor to the Jacobian and is skipped there, and two frames take the closed form of
+// the product (ProductOfTwo). Reads the dynamic caches through fixed-size maps, so both paths share
+// one cache.
 template <int DI, int DO>
 core::Status Gmr::StepFixed(GmrResult* result) {
   using VI = Eigen::Matrix<double, DI, 1>;
@@ -143,130 +149,224 @@ core::Status Gmr::StepFixed(GmrResult* result) {
   using MOO = Eigen::Matrix<double, DO, DO>;
   const bool jac = options_.compute_jacobian;
   const VI x = Eigen::Map<const VI>(x_.data());
-  std::array<Eigen::LLT<MOO>, kMaxFixedFrames> llt_frame;
   for (int j = 0; j < P_; ++j) {
-    // Eq. (7): h_k ∝ π_k N(x | μ_k^I, Σ_k^II), in the log domain
+    // Eq. (7): h_k ∝ π_k N(x | μ_k^I, Σ_k^II), in the log domain; g_[n] keeps L⁻¹ (x − μ^I)
     for (int k = 0; k < K_; ++k) {
       const int n = j * K_ + k;
-      VI r = x - Eigen::Map<const VI>(mu_in_[n].data());
+      Eigen::Map<VI> z(g_[n].data());
+      z = x - Eigen::Map<const VI>(mu_in_[n].data());
+      detail::SolveLowerFixed<DI>(Eigen::Map<const MII>(llt_in_[n].matrixLLT().data()),
+                                  Eigen::Map<const VI>(inv_diag_in_[n].data()), z);
+      logw_(k) = log_norm_[n] - 0.5 * z.squaredNorm();
+    }
+    const double mx = logw_.maxCoeff();
+    double total = 0.0;
+    for (int k = 0; k < K_; ++k) {
+      const double d = logw_(k) - mx;
+      logw_(k) = d < kLogNegligibleResponsibility ? 0.0 : std::exp(d);
+      total += logw_(k);
+    }
+    logw_ /= total;
+    result->responsibility.col(j) = logw_;
+    // Eq. (5)–(6), and J_j = Σ_k [h_k A_k + m_k (h_k (g_k − ḡ))ᵀ], over the states that count
+    VO mu_j = VO::Zero();
+    MOO S_j = MOO::Zero();
+    VI gbar = VI::Zero();
+    for (int k = 0; k < K_; ++k) {
+      const double h = logw_(k);
+      if (h == 0.0) continue;
+      const int n = j * K_ + k;
       // Eq. (8): m_k = μ_k^O + A_k (x − μ_k^I)
       Eigen::Map<VO> m(m_[n].data());
       m = Eigen::Map<const VO>(mu_out_[n].data());
-      m.noalias() += Eigen::Map<const MOI>(gain_[n].data()) * r;
-      const Eigen::Map<const MII> L(llt_in_[n].matrixLLT().data());
-      L.template triangularView<Eigen::Lower>().solveInPlace(r);
-      logw_(k) = log_norm_[n] - 0.5 * r.squaredNorm();
+      m.noalias() +=
+          Eigen::Map<const MOI>(gain_[n].data()) * (x - Eigen::Map<const VI>(mu_in_[n].data()));
+      mu_j.noalias() += h * m;
+      // the lower triangle of h (Σ_k + m mᵀ); the upper one is mirrored below
+      const Eigen::Map<const MOO> C(cond_cov_[n].data());
+#pragma GCC unroll 8
+      for (int c = 0; c < DO; ++c) {
+        const double hm = h * m(c);
+#pragma GCC unroll 8
+        for (int r = c; r < DO; ++r) S_j(r, c) += h * C(r, c) + hm * m(r);
+      }
       if (jac) {
         // g_k = −Σ^II⁻¹ (x − μ^I) = −L⁻ᵀ (L⁻¹ (x − μ^I))
         Eigen::Map<VI> g(g_[n].data());
-        g = -r;
-        L.transpose().template triangularView<Eigen::Upper>().solveInPlace(g);
+        g = -g;
+        detail::SolveUpperFixed<DI>(Eigen::Map<const MII>(llt_in_[n].matrixLLT().data()),
+                                    Eigen::Map<const VI>(inv_diag_in_[n].data()), g);
+        gbar.noalias() += h * g;
       }
     }
-    const double mx = logw_.maxCoeff();
-    logw_ = (logw_.array() - mx).exp();
-    logw_ /= logw_.sum();
-    result->responsibility.col(j) = logw_;
-    // Eq. (5)–(6)
-    VO mu_j = VO::Zero();
-    MOO S_j = MOO::Zero();
-    for (int k = 0; k < K_; ++k) {
-      const int n = j * K_ + k;
-      const double h = logw_(k);
-      const Eigen::Map<const VO> m(m_[n].data());
-      mu_j.noalias() += h * m;
-      S_j.noalias() += h * Eigen::Map<const MOO>(cond_cov_[n].data());
-      S_j.noalias() += (h * m) * m.transpose();
+#pragma GCC unroll 8
+    for (int c = 0; c < DO; ++c) {
+#pragma GCC unroll 8
+      for (int r = c; r < DO; ++r) {
+        S_j(r, c) -= mu_j(r) * mu_j(c);
+        S_j(c, r) = S_j(r, c);
+      }
     }
-    S_j.noalias() -= mu_j * mu_j.transpose();
-    gauss::Symmetrize(S_j);
     Eigen::Map<VO>(result->frame_mean[j].data()) = mu_j;
     Eigen::Map<MOO>(result->frame_covariance[j].data()) = S_j;
     if (jac) {
-      // J_j = Σ_k [h_k A_k + m_k (h_k (g_k − ḡ))ᵀ]
-      VI gbar = VI::Zero();
-      for (int k = 0; k < K_; ++k)
-        gbar.noalias() += logw_(k) * Eigen::Map<const VI>(g_[j * K_ + k].data());
       MOI J_j = MOI::Zero();
       for (int k = 0; k < K_; ++k) {
+        const double h = logw_(k);
+        if (h == 0.0) continue;
         const int n = j * K_ + k;
-        J_j.noalias() += logw_(k) * Eigen::Map<const MOI>(gain_[n].data());
-        const VI r = logw_(k) * (Eigen::Map<const VI>(g_[n].data()) - gbar);
+        J_j.noalias() += h * Eigen::Map<const MOI>(gain_[n].data());
+        const VI r = h * (Eigen::Map<const VI>(g_[n].data()) - gbar);
         J_j.noalias() += Eigen::Map<const VO>(m_[n].data()) * r.transpose();
       }
       Eigen::Map<MOI>(result->frame_jacobian[j].data()) = J_j;
     }
   }
-  Eigen::Map<VO> mean(result->mean.data());
-  Eigen::Map<MOO> cov(result->covariance.data());
-  Eigen::Map<MOI> jacobian(result->jacobian.data());
-  // product over frames: Σ̂ = (Σ_j Λ_j)⁻¹, μ̂ = Σ̂ Σ_j Λ_j μ_j
   if (P_ == 1) {
-    mean = Eigen::Map<const VO>(result->frame_mean[0].data());
-    cov = Eigen::Map<const MOO>(result->frame_covariance[0].data());
-    if (jac) jacobian = Eigen::Map<const MOI>(result->frame_jacobian[0].data());
+    result->mean = result->frame_mean[0];
+    result->covariance = result->frame_covariance[0];
+    if (jac) result->jacobian = result->frame_jacobian[0];
     return core::Status::kOk;
   }
+  if (P_ == 2) return ProductOfTwo<DI, DO>(result);
+  return ProductOfMany<DI, DO>(result);
+}
+
+// Two frames: Σ̂ = (Λ_1 + Λ_2)⁻¹ = S_1 W S_2 and μ̂ = μ_1 + S_1 y, with W = (S_1 + S_2)⁻¹ and
+// y = W (μ_2 − μ_1): one factorisation instead of three. For the Jacobian (as ProductOfMany), Σ̂ Λ_1
+// = S_2 W, Σ̂ Λ_2 = S_1 W, v_1 = Λ_1 (μ_1 − μ̂) = −y and v_2 = y. S_1 W S_2 keeps the tighter
+// covariance's precision when the two differ by orders of magnitude (no S_1 − S_1 W S_1).
+template <int DI, int DO>
+core::Status Gmr::ProductOfTwo(GmrResult* result) {
+  using VO = Eigen::Matrix<double, DO, 1>;
+  using MOI = Eigen::Matrix<double, DO, DI>;
+  using MOO = Eigen::Matrix<double, DO, DO>;
+  const Eigen::Map<const MOO> S1(result->frame_covariance[0].data());
+  const Eigen::Map<const MOO> S2(result->frame_covariance[1].data());
+  const Eigen::Map<const VO> mu1(result->frame_mean[0].data());
+  const Eigen::Map<const VO> mu2(result->frame_mean[1].data());
+  detail::FixedCholesky<DO> llt;
+  // the per-frame covariances must be PD themselves (their precisions enter the product)
+  if (!llt.Compute(S1) || !llt.Compute(S2)) return core::Status::kNotPositiveDefinite;
+  if (!llt.Compute(S1 + S2)) return core::Status::kNotPositiveDefinite;
+  // with W = L⁻ᵀ L⁻¹: S_1 W S_2 = (L⁻¹ S_1)ᵀ (L⁻¹ S_2) = Aᵀ B, symmetric
+  MOO A = S1, B = S2;
+  llt.SolveLowerInPlace(A);
+  llt.SolveLowerInPlace(B);
+  Eigen::Map<MOO> cov(result->covariance.data());
+#pragma GCC unroll 8
+  for (int c = 0; c < DO; ++c) {
+#pragma GCC unroll 8
+    for (int r = c; r < DO; ++r) {
+      const double v = A.col(r).dot(B.col(c));
+      cov(r, c) = v;
+      cov(c, r) = v;
+    }
+  }
+  // y = W (μ_2 − μ_1); μ̂ = μ_1 + S_1 y = μ_1 + Aᵀ (L⁻¹ (μ_2 − μ_1))
+  VO z = mu2 - mu1;
+  llt.SolveLowerInPlace(z);
+  VO mhat = mu1;
+  mhat.noalias() += A.transpose() * z;
+  Eigen::Map<VO>(result->mean.data()) = mhat;
+  if (!options_.compute_jacobian) return core::Status::kOk;
+  VO y = z;
+  llt.SolveUpperInPlace(y);
+  // S_2 W T_1 + S_1 W T_2 = Bᵀ (L⁻¹ T_1) + Aᵀ (L⁻¹ T_2), T_j = J_j − M_j
+  MOI total = MOI::Zero();
+  for (int j = 0; j < 2; ++j) {
+    const VO v = j == 0 ? VO(-y) : VO(y);
+    MOI t = Eigen::Map<const MOI>(result->frame_jacobian[j].data()) -
+            FrameCovarianceDerivative<DI, DO>(j, v, result);
+    llt.SolveLowerInPlace(t);
+    total.noalias() += (j == 0 ? B : A).transpose() * t;
+  }
+  Eigen::Map<MOI>(result->jacobian.data()) = total;
+  return core::Status::kOk;
+}
+
+// M_j: column l is (∂Σ_j/∂x_l) v with ∂Σ_j = Σ_k [∂h_k (Σ̂_k + m_k m_kᵀ) + h_k (∂m_k m_kᵀ +
+// m_k ∂m_kᵀ)] − (∂μ_j μ_jᵀ + μ_j ∂μ_jᵀ), over the states that count (h_k > 0).
+template <int DI, int DO>
+Eigen::Matrix<double, DO, DI> Gmr::FrameCovarianceDerivative(int j,
+                                                             const Eigen::Matrix<double, DO, 1>& v,
+                                                             const GmrResult* result) const {
+  using VI = Eigen::Matrix<double, DI, 1>;
+  using VO = Eigen::Matrix<double, DO, 1>;
+  using MOI = Eigen::Matrix<double, DO, DI>;
+  using MOO = Eigen::Matrix<double, DO, DO>;
+  const VO mu_j = Eigen::Map<const VO>(result->frame_mean[j].data());
+  const Eigen::Map<const MOI> J_j(result->frame_jacobian[j].data());
+  VI gbar = VI::Zero();
+  for (int k = 0; k < K_; ++k) {
+    const double h = result->responsibility(k, j);
+    if (h != 0.0) gbar.noalias() += h * Eigen::Map<const VI>(g_[j * K_ + k].data());
+  }
+  MOI M = MOI::Zero();
+  for (int k = 0; k < K_; ++k) {
+    const double h = result->responsibility(k, j);
+    if (h == 0.0) continue;
+    const int n = j * K_ + k;
+    const Eigen::Map<const VO> m(m_[n].data());
+    const Eigen::Map<const MOI> G(gain_[n].data());
+    const double mv = m.dot(v);
+    VO t = Eigen::Map<const MOO>(cond_cov_[n].data()) * v;
+    t += mv * m;
+    VI r = h * (Eigen::Map<const VI>(g_[n].data()) - gbar);
+    M.noalias() += t * r.transpose();
+    M.noalias() += (h * mv) * G;
+    r.noalias() = G.transpose() * v;
+    M.noalias() += (h * m) * r.transpose();
+  }
+  M.noalias() -= mu_j.dot(v) * J_j;
+  const VI r = J_j.transpose() * v;
+  M.noalias() -= mu_j * r.transpose();
+  return M;
+}
+
+// More than two frames: Σ̂ = (Σ_j Λ_j)⁻¹, μ̂ = Σ̂ Σ_j Λ_j μ_j, and as StepDynamic():
+// ∂μ̂/∂x_l = Σ̂ Σ_j Λ_j [J_j e_l − (∂Σ_j/∂x_l) v_j], v_j = Λ_j (μ_j − μ̂).
+template <int DI, int DO>
+core::Status Gmr::ProductOfMany(GmrResult* result) {
+  using VO = Eigen::Matrix<double, DO, 1>;
+  using MOI = Eigen::Matrix<double, DO, DI>;
+  using MOO = Eigen::Matrix<double, DO, DO>;
+  std::array<detail::FixedCholesky<DO>, kMaxFixedFrames> llt_frame;
   MOO sum_precision = MOO::Zero();
   VO eta = VO::Zero();
   for (int j = 0; j < P_; ++j) {
-    llt_frame[j].compute(Eigen::Map<const MOO>(result->frame_covariance[j].data()));
-    if (llt_frame[j].info() != Eigen::Success) return core::Status::kNotPositiveDefinite;
+    if (!llt_frame[j].Compute(Eigen::Map<const MOO>(result->frame_covariance[j].data()))) {
+      return core::Status::kNotPositiveDefinite;
+    }
     MOO lambda = MOO::Identity();
-    llt_frame[j].solveInPlace(lambda);
+    llt_frame[j].SolveInPlace(lambda);
     sum_precision += lambda;
     VO t = Eigen::Map<const VO>(result->frame_mean[j].data());
-    llt_frame[j].solveInPlace(t);
+    llt_frame[j].SolveInPlace(t);
     eta += t;
   }
   gauss::Symmetrize(sum_precision);
-  const Eigen::LLT<MOO> llt_sum(sum_precision);
-  if (llt_sum.info() != Eigen::Success) return core::Status::kNotPositiveDefinite;
+  detail::FixedCholesky<DO> llt_sum;
+  if (!llt_sum.Compute(sum_precision)) return core::Status::kNotPositiveDefinite;
   MOO c = MOO::Identity();
-  llt_sum.solveInPlace(c);
+  llt_sum.SolveInPlace(c);
   gauss::Symmetrize(c);
-  cov = c;
+  Eigen::Map<MOO>(result->covariance.data()) = c;
   VO mhat = eta;
-  llt_sum.solveInPlace(mhat);
-  mean = mhat;
-  if (jac) {
-    // as StepDynamic(): ∂μ̂/∂x_l = Σ̂ Σ_j Λ_j [J_j e_l − (∂Σ_j/∂x_l) v_j]
-    MOI total = MOI::Zero();
-    for (int j = 0; j < P_; ++j) {
-      const VO mu_j = Eigen::Map<const VO>(result->frame_mean[j].data());
-      const MOI J_j = Eigen::Map<const MOI>(result->frame_jacobian[j].data());
-      VO v = mu_j - mhat;
-      llt_frame[j].solveInPlace(v);
-      VI gbar = VI::Zero();
-      for (int k = 0; k < K_; ++k) {
-        gbar.noalias() +=
-            result->responsibility(k, j) * Eigen::Map<const VI>(g_[j * K_ + k].data());
-      }
-      MOI M = MOI::Zero();
-      for (int k = 0; k < K_; ++k) {
-        const int n = j * K_ + k;
-        const double h = result->responsibility(k, j);
-        const Eigen::Map<const VO> m(m_[n].data());
-        const Eigen::Map<const MOI> G(gain_[n].data());
-        const double mv = m.dot(v);
-        VO t = Eigen::Map<const MOO>(cond_cov_[n].data()) * v;
-        t += mv * m;
-        VI r = h * (Eigen::Map<const VI>(g_[n].data()) - gbar);
-        M.noalias() += t * r.transpose();
-        M.noalias() += (h * mv) * G;
-        r.noalias() = G.transpose() * v;
-        M.noalias() += (h * m) * r.transpose();
-      }
-      M.noalias() -= mu_j.dot(v) * J_j;
-      const VI r = J_j.transpose() * v;
-      M.noalias() -= mu_j * r.transpose();
-      MOI t = J_j - M;
-      llt_frame[j].solveInPlace(t);  // Λ_j (J_j − M_j)
-      total += t;
-    }
-    llt_sum.solveInPlace(total);  // Σ̂ ·
-    jacobian = total;
+  llt_sum.SolveInPlace(mhat);
+  Eigen::Map<VO>(result->mean.data()) = mhat;
+  if (!options_.compute_jacobian) return core::Status::kOk;
+  MOI total = MOI::Zero();
+  for (int j = 0; j < P_; ++j) {
+    VO v = Eigen::Map<const VO>(result->frame_mean[j].data()) - mhat;
+    llt_frame[j].SolveInPlace(v);
+    MOI t = Eigen::Map<const MOI>(result->frame_jacobian[j].data()) -
+            FrameCovarianceDerivative<DI, DO>(j, v, result);
+    llt_frame[j].SolveInPlace(t);  // Λ_j (J_j − M_j)
+    total += t;
   }
+  llt_sum.SolveInPlace(total);  // Σ̂ ·
+  Eigen::Map<MOI>(result->jacobian.data()) = total;
   return core::Status::kOk;
 }
 

@@ -9,6 +9,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "teleassist/core/error.hpp"
 #include "teleassist/gauss/gaussian.hpp"
@@ -25,6 +26,7 @@ constexpr double kMinStateWeight = 1e-8;
 /// Relative change of the total log-likelihood that summation round-off explains (about 1e3
 /// samples of |log b| ~ 1e2 summed in double give ~1e-13 relative; 1e-10 leaves margin).
 constexpr double kEmRoundOff = 1e-10;
+
 /// A sample whose responsibility is below this fraction of the state's largest adds less than
 /// round-off to the state's covariance (N·1e-17 ≪ 1e-16 relative for N ~ 1e3): skipped.
 constexpr double kNegligibleWeight = 1e-17;
@@ -114,7 +116,12 @@ bool RunForwardBackwardScaled(const Eigen::MatrixXd& log_b, const Eigen::VectorX
     if (t == 0) {
       pred = initial;
     } else {
-      pred.noalias() = A.transpose() * alpha.col(t - 1);
+      // pred(i) = Σ_j a_ji α_{t−1}(j), as loops (K ≈ 10: cheaper than a library product call)
+      for (int i = 0; i < K; ++i) {
+        double p = 0.0;
+        for (int j = 0; j < K; ++j) p += A(j, i) * alpha(j, t - 1);
+        pred(i) = p;
+      }
     }
     double m = kNegInf;
     for (int i = 0; i < K; ++i) {
@@ -135,9 +142,17 @@ bool RunForwardBackwardScaled(const Eigen::MatrixXd& log_b, const Eigen::VectorX
   Eigen::VectorXd w(K);
   for (int t = T - 2; t >= 0; --t) {
     w = b.col(t + 1).cwiseProduct(beta.col(t + 1)) / c(t + 1);
-    beta.col(t).noalias() = A * w;
-    // ξ_t(i, j) = α_t(i) a_ij b_j(t+1) β_{t+1}(j) / c_{t+1}
-    out->xi_sum.noalias() += (alpha.col(t) * w.transpose()).cwiseProduct(A);
+    // β_t(i) = Σ_j a_ij w_j and ξ_t(i, j) = α_t(i) a_ij b_j(t+1) β_{t+1}(j) / c_{t+1}
+    for (int i = 0; i < K; ++i) {
+      double s = 0.0;
+      const double a_t = alpha(i, t);
+      for (int j = 0; j < K; ++j) {
+        const double aw = A(i, j) * w(j);
+        s += aw;
+        out->xi_sum(i, j) += a_t * aw;
+      }
+      beta(i, t) = s;
+    }
   }
   out->gamma = alpha.cwiseProduct(beta);
   for (int t = 0; t < T; ++t) out->gamma.col(t) /= out->gamma.col(t).sum();
@@ -200,8 +215,7 @@ void FitGaussian(const Eigen::MatrixXd& X, const Eigen::Ref<const Eigen::VectorX
                  Eigen::MatrixXd* sigma) {
   const double total = w.sum();
   *mu = X * w / total;
-  // Y = (X − μ) diag(√w) over the samples whose weight is not negligible, Σ = Y Yᵀ / Σw as a
-  // symmetric rank update (half the products of a full Y Yᵀ)
+  // Y = (X − μ) diag(√w) over the samples whose weight is not negligible, Σ = Y Yᵀ / Σw
   const double cut = kNegligibleWeight * w.maxCoeff();
   scratch->resize(X.rows(), X.cols());
   Eigen::Index n = 0;
@@ -209,28 +223,79 @@ void FitGaussian(const Eigen::MatrixXd& X, const Eigen::Ref<const Eigen::VectorX
     if (!(w(c) > cut)) continue;
     scratch->col(n++) = (X.col(c) - *mu) * std::sqrt(w(c));
   }
-  sigma->setZero(X.rows(), X.rows());
-  sigma->selfadjointView<Eigen::Lower>().rankUpdate(scratch->leftCols(n), 1.0 / total);
+  // as a plain product: for D = 14 the general kernel beats the symmetric rank update (which
+  // spends its time on 14-row blocks) although it forms both triangles; the lower one is mirrored
+  sigma->noalias() = scratch->leftCols(n) * scratch->leftCols(n).transpose();
+  *sigma /= total;
   sigma->triangularView<Eigen::StrictlyUpper>() = sigma->transpose();
   sigma->diagonal() += reg_diag;
 }
 
+/// Where the samples of the concatenated data come from: demonstration d owns the columns
+/// [offset[d], offset[d + 1]).
+struct SampleIndex {
+  const std::vector<Demonstration>* demos;
+  const std::vector<int>* offset;
+  /// (demonstration, 1-based sample) of column c
+  std::pair<size_t, int> Locate(Eigen::Index c) const {
+    size_t d = 0;
+    while (d + 1 < demos->size() && (*offset)[d + 1] <= c) ++d;
+    return {d, static_cast<int>(c - (*offset)[d]) + 1};
+  }
+};
+
+/// A state's fitted Gaussian must be usable (finite, positive definite) for the next E-step. When
+/// it is not, the data is bad (exit 65), not the program: a sample far from all others (a jump or
+/// an outlier) has blown up a spread. Names the sample farthest from the data's per-coordinate
+/// median (the regularisation scales with the data's variance, so the outlier need not be the
+/// state's).
+void CheckFit(const Eigen::MatrixXd& X, const Eigen::VectorXd& mu, const Eigen::MatrixXd& sigma,
+              int state, int frame, const SampleIndex& index) {
+  const Eigen::LLT<Eigen::MatrixXd> llt(sigma);
+  if (mu.allFinite() && sigma.allFinite() && llt.info() == Eigen::Success &&
+      llt.matrixLLT().diagonal().allFinite()) {
+    return;
+  }
+  Eigen::VectorXd median(X.rows());
+  std::vector<double> row(static_cast<size_t>(X.cols()));
+  for (Eigen::Index r = 0; r < X.rows(); ++r) {
+    for (Eigen::Index c = 0; c < X.cols(); ++c) row[static_cast<size_t>(c)] = X(r, c);
+    std::nth_element(row.begin(), row.begin() + row.size() / 2, row.end());
+    median(r) = row[row.size() / 2];
+  }
+  Eigen::Index worst = 0;
+  (X.colwise() - median).cwiseAbs().colwise().maxCoeff().maxCoeff(&worst);
+  const auto [d, n] = index.Locate(worst);
+  throw core::FileFormatError(
+      DemoName((*index.demos)[d], d), "sample " + std::to_string(n),
+      "state " + std::to_string(state + 1) + " (frame " + std::to_string(frame + 1) +
+          ") has no usable Gaussian during EM (covariance not finite or not positive definite); "
+          "this sample is the farthest from the others: check the demonstration for jumps or "
+          "outliers");
+}
+
 /// log b_i(ξ_n) of every sample of every demonstration at once (the frames' data concatenated,
 /// X[j] is D × N): one factorisation per state and frame per E-step instead of one per
-/// demonstration. `R` (D × N) is scratch.
+/// demonstration. `Y` and `R` (D × N) are scratch.
 void TpLogEmissionAll(const TpHsmm& model, const std::vector<Eigen::MatrixXd>& X,
-                      Eigen::MatrixXd* R, Eigen::MatrixXd* log_b) {
+                      Eigen::MatrixXd* Y, Eigen::MatrixXd* R, Eigen::MatrixXd* log_b) {
   const int K = model.num_states, P = model.num_frames;
   const double c = gauss::LogNormalizer(model.dim);
+  const int D = model.dim;
   log_b->setZero(K, X.front().cols());
-  Eigen::LLT<Eigen::MatrixXd> llt(model.dim);
+  Eigen::LLT<Eigen::MatrixXd> llt(D);
+  Eigen::MatrixXd l_inv(D, D);
   for (int i = 0; i < K; ++i) {
     for (int j = 0; j < P; ++j) {
-      // b_i(ξ) = Π_j N(ξ^(j) | μ_i^(j), Σ_i^(j)), through the Cholesky factor
+      // b_i(ξ) = Π_j N(ξ^(j) | μ_i^(j), Σ_i^(j)), through the Cholesky factor: L⁻¹ (ξ − μ) as one
+      // triangular product with the D × D inverse (a blocked solve over N columns costs more:
+      // 1.07M against 0.73M instructions per state and frame on the valve data)
       llt.compute(model.sigma[j][i]);
       const double log_det = 2.0 * llt.matrixLLT().diagonal().array().log().sum();
-      *R = X[j].colwise() - model.mu[j][i];
-      llt.matrixL().solveInPlace(*R);
+      l_inv.setIdentity();
+      llt.matrixL().solveInPlace(l_inv);
+      *Y = X[j].colwise() - model.mu[j][i];
+      R->noalias() = l_inv.triangularView<Eigen::Lower>() * *Y;
       log_b->row(i).array() += c - 0.5 * log_det - 0.5 * R->colwise().squaredNorm().array();
     }
   }
@@ -498,11 +563,14 @@ TpHsmm LearnTpHsmm(const std::vector<Demonstration>& demos, const LearnOptions& 
   Eigen::MatrixXd scratch(D, Ntot);
   model.mu.assign(P, std::vector<Eigen::VectorXd>(K));
   model.sigma.assign(P, std::vector<Eigen::MatrixXd>(K));
+  const SampleIndex index{&demos, &offset};
   for (int i = 0; i < K; ++i) {
     Eigen::VectorXd w = (labels.array() == i).cast<double>().matrix();
     if (w.sum() == 0.0) w.setOnes();  // an empty bin or cluster starts from all the data
-    for (int j = 0; j < P; ++j)
+    for (int j = 0; j < P; ++j) {
       FitGaussian(X[j], w, reg[j], &scratch, &model.mu[j][i], &model.sigma[j][i]);
+      CheckFit(X[j], model.mu[j][i], model.sigma[j][i], i, j, index);
+    }
   }
   // left-right HMM: π = [1, 0, ...], a_ii = 1 − K/N, a_i,i+1 = K/N (N = samples per demo)
   const double n_mean = static_cast<double>(Ntot) / M;
@@ -518,7 +586,7 @@ TpHsmm LearnTpHsmm(const std::vector<Demonstration>& demos, const LearnOptions& 
 
   // EM (Baum–Welch, rescaled)
   ForwardBackward fb;
-  Eigen::MatrixXd residual(D, Ntot), log_b_all(K, Ntot);
+  Eigen::MatrixXd centred(D, Ntot), residual(D, Ntot), log_b_all(K, Ntot);
   Eigen::MatrixXd gamma(K, Ntot);
   Eigen::MatrixXd xi_sum(K, K);
   Eigen::VectorXd gamma_first(K);
@@ -526,7 +594,7 @@ TpHsmm LearnTpHsmm(const std::vector<Demonstration>& demos, const LearnOptions& 
     double ll = 0.0;
     xi_sum.setZero();
     gamma_first.setZero();
-    TpLogEmissionAll(model, X, &residual, &log_b_all);
+    TpLogEmissionAll(model, X, &centred, &residual, &log_b_all);
     for (int d = 0; d < M; ++d) {
       const Eigen::MatrixXd log_b = log_b_all.middleCols(offset[d], demos[d].size());
       if (!RunForwardBackwardScaled(log_b, initial, A, &fb)) {
@@ -571,6 +639,7 @@ TpHsmm LearnTpHsmm(const std::vector<Demonstration>& demos, const LearnOptions& 
       if (w.sum() < kMinStateWeight) continue;
       for (int j = 0; j < P; ++j) {
         FitGaussian(X[j], w, reg[j], &scratch, &model.mu[j][i], &model.sigma[j][i]);
+        CheckFit(X[j], model.mu[j][i], model.sigma[j][i], i, j, index);
       }
     }
     ll_prev = ll;

@@ -10,6 +10,15 @@
 #include "teleassist/hsmm/task_frame.hpp"
 
 namespace teleassist::hsmm {
+namespace {
+
+/// Mass entering a state below this (of a total of 1) is not propagated: it changes no argmax of
+/// Eq. (11) and no occupancy by more than 1e-18 per step, below the round-off of the occupancies
+/// that matter (ε ≈ 2.2e-16 of values of order one). In a left-right model it keeps the update
+/// to the two or three states the mass is passing through instead of all K.
+constexpr double kNegligibleMass = 1e-18;
+
+}  // namespace
 
 Planner::Planner(const AdaptedModel& adapted, int horizon)
     : adapted_(&adapted),
@@ -95,13 +104,21 @@ void Planner::Propagate(PlanResult* result) {
     if (t > 0) {
       // Eq. (10) with emission 1 after t_o: the mass ending a segment enters the successors
       ended_ = ring_.col(head_);
-      entry_.noalias() = transition_.transpose() * ended_;
+      // u(i) = Σ_j F(j, 1) a_ji, as loops: a 7×7 product is cheaper than a library call
+      for (int i = 0; i < K; ++i) {
+        double u = 0.0;
+        for (int j = 0; j < K; ++j) u += transition_(j, i) * ended_(j);
+        entry_(i) = u;
+      }
       ring_.col(head_).setZero();  // becomes d = s_max, empty before the entries below
       head_ = head_ + 1 == smax ? 0 : head_ + 1;
       const int first = smax - head_;  // slots head_..smax−1 hold d = 1..first
       for (int i = 0; i < K; ++i) {
+        if (entry_(i) < kNegligibleMass) {
+          occupancy_(i) -= ended_(i);
+          continue;
+        }
         occupancy_(i) += entry_(i) - ended_(i);
-        if (entry_(i) == 0.0) continue;
         // F(i, d) += u(i) p_i(d), over the two contiguous pieces of the ring
         ring_.row(i).segment(head_, first) += entry_(i) * pmf_.row(i).head(first);
         if (head_ > 0) {

@@ -128,6 +128,64 @@ TEST(GmrTest, OneStateTwoFramesIsProductOfConditionals) {
   EXPECT_TRUE(testing::CompareMatrices(r.covariance, p.covariance(), kTol));
 }
 
+// Eq. (5)–(9) and the product over frames written out with the gauss module (conditioning,
+// mixture moments, product of Gaussians) for 7 mixed states: the fixed-size path's skipped
+// negligible states and its closed-form two-frame product (three frames: the precision sum) agree
+TEST(GmrTest, MixedStatesAgreeWithTheDirectFormulas) {
+  for (int P : {2, 3}) {
+    std::mt19937 rng(54 + P);
+    const TpHsmm m = test::RandomModel(7, P, 7, rng, 0.4, 0.002);
+    AdaptedModel adapted(m);
+    std::vector<core::Pose> frames;
+    for (int j = 0; j < P; ++j) frames.push_back(test::RandomPose(rng));
+    adapted.Adapt(frames);
+    GmrOptions options;
+    options.normalize_quaternion = false;
+    options.marginal_in_copy_frames = false;
+    Gmr gmr(adapted, options);
+    GmrResult r = gmr.MakeResult();
+    int mixed = 0, skipped = 0;
+    for (int query = 0; query < 4; ++query) {
+      // between two states' inputs: several responsibilities matter, others are negligible
+      const Eigen::VectorXd x =
+          0.5 * (adapted.frame_mean(0, query).head(7) + adapted.frame_mean(0, query + 1).head(7));
+      ASSERT_EQ(gmr.Step(x, &r), core::Status::kOk);
+      std::vector<gauss::Gaussian> per_frame;
+      for (int j = 0; j < P; ++j) {
+        Eigen::VectorXd h(7);
+        std::vector<gauss::Gaussian> cond;
+        for (int k = 0; k < 7; ++k) {
+          const gauss::Gaussian joint(adapted.frame_mean(j, k), adapted.frame_covariance(j, k));
+          h(k) = std::log(m.mixing(k)) + gauss::Marginal(joint, 0, 7).LogDensity(x);
+          cond.push_back(gauss::Condition(joint, 7, x));
+        }
+        h = (h.array() - h.maxCoeff()).exp();
+        h /= h.sum();
+        EXPECT_TRUE(testing::CompareMatrices(r.responsibility.col(j), h, 1e-12));
+        Eigen::VectorXd mean = Eigen::VectorXd::Zero(7);
+        Eigen::MatrixXd second = Eigen::MatrixXd::Zero(7, 7);
+        for (int k = 0; k < 7; ++k) {
+          mean += h(k) * cond[k].mean();
+          second += h(k) * (cond[k].covariance() + cond[k].mean() * cond[k].mean().transpose());
+        }
+        per_frame.emplace_back(mean, second - mean * mean.transpose());
+        EXPECT_TRUE(testing::CompareMatrices(r.frame_mean[j], mean, kTol));
+        EXPECT_TRUE(
+            testing::CompareMatrices(r.frame_covariance[j], per_frame.back().covariance(), kTol));
+      }
+      const gauss::Gaussian product = gauss::Product(per_frame);
+      EXPECT_TRUE(testing::CompareMatrices(r.mean, product.mean(), kTol)) << "P = " << P;
+      EXPECT_TRUE(testing::CompareMatrices(r.covariance, product.covariance(), kTol))
+          << "P = " << P;
+      mixed += r.responsibility.maxCoeff() < 0.999;
+      skipped += (r.responsibility.array() == 0.0).count();
+    }
+    // the queries exercised both the mixture and the skipping of negligible states
+    EXPECT_GT(mixed, 0) << "P = " << P;
+    EXPECT_GT(skipped, 0) << "P = " << P;
+  }
+}
+
 TEST(GmrTest, ResponsibilitiesAreEquationSeven) {
   std::mt19937 rng(53);
   TpHsmm m = test::RandomModel(3, 1, 7, rng);

@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "random_model.hpp"
+#include "teleassist/core/error.hpp"
 #include "teleassist/hsmm/task_frame.hpp"
 #include "testing.hpp"
 
@@ -221,6 +223,52 @@ TEST(LearnTest, ErrorsNameTheDemonstration) {
   wrong[1].frames.push_back(core::Pose());
   expect_message(wrong, options,
                  "LearnTpHsmm(): synthetic_2: 2 task frames, expected 1 as in synthetic_1");
+}
+
+// EM never lowers the likelihood; a regularisation that dominates the states' spread (λ = 1 on
+// data of a few cm) breaks that guarantee, and EM must say so instead of calling it convergence
+TEST(LearnTest, LikelihoodDecreaseIsReported) {
+  LearnOptions options;
+  options.num_states = 5;
+  options.reg_absolute = 1.0;
+  options.max_iterations = 60;
+  options.tolerance = 0.0;
+  LearnReport report;
+  LearnTpHsmm(SyntheticDemos(3, 91), options, &report);
+  ASSERT_EQ(report.stop, EmStop::kLikelihoodDecreased);
+  EXPECT_FALSE(report.converged);
+  const std::vector<double>& ll = report.log_likelihood;
+  ASSERT_GE(ll.size(), 2u);
+  const double fall = ll[ll.size() - 2] - ll.back();
+  EXPECT_DOUBLE_EQ(report.likelihood_decrease, fall);
+  EXPECT_GT(fall, 1e-6 * std::abs(ll.back()));  // far beyond the 1e-10 round-off allowance
+  EXPECT_LT(static_cast<int>(ll.size()) - 1, options.max_iterations);  // it stopped there
+  // the same data with the default regularisation rises to convergence
+  LearnOptions normal;
+  normal.num_states = 5;
+  LearnTpHsmm(SyntheticDemos(3, 91), normal, &report);
+  EXPECT_NE(report.stop, EmStop::kLikelihoodDecreased);
+}
+
+// a sample that jumped far from all others leaves no usable Gaussian: bad data (exit 65) naming the
+// demonstration and the sample, not an internal error
+TEST(LearnTest, AJumpInTheDataIsADataErrorNamingTheSample) {
+  const std::vector<Demonstration> demos = SyntheticDemos(2, 94);
+  LearnOptions options;
+  options.num_states = 3;
+  for (double jump : {1e100, 1e160}) {  // a blown-up covariance; an infinite regularisation
+    std::vector<Demonstration> bad = demos;
+    bad[1].pose(40, 0) = jump;
+    try {
+      LearnTpHsmm(bad, options);
+      FAIL() << "expected a FileFormatError for a jump to " << jump;
+    } catch (const core::FileFormatError& e) {
+      EXPECT_EQ(e.code(), core::ExitCode::kDataError);
+      EXPECT_EQ(e.file(), "synthetic_2");
+      EXPECT_EQ(e.place(), "sample 41");
+      EXPECT_NE(e.problem().find("jumps or outliers"), std::string::npos) << e.problem();
+    }
+  }
 }
 
 }  // namespace

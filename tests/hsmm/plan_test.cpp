@@ -62,5 +62,36 @@ TEST(PlanTest, FromFilterKeepsElapsedDuration) {
   EXPECT_THROW(Planner(adapted, 0), std::invalid_argument);
 }
 
+// the plan's duration-only forward (Eq. 10 with emission 1, sparse, negligible entries dropped)
+// against the filter's dense prediction of the same lattice, on a valve-sized model whose
+// durations spread over the whole s_max window
+TEST(PlanTest, OccupancyEqualsTheDenseForward) {
+  std::mt19937 rng(83);
+  TpHsmm m = test::RandomModel(7, 2, 7, rng, 0.3, 0.05);
+  m.duration_mean = Eigen::VectorXd::LinSpaced(7, 12.0, 30.0);
+  m.duration_std = Eigen::VectorXd::LinSpaced(7, 2.0, 8.0);
+  m.s_max = 60;
+  AdaptedModel adapted(m);
+  adapted.Adapt(std::vector<core::Pose>{test::RandomPose(rng), test::RandomPose(rng)});
+  OccupancyFilter filter(m);
+  ASSERT_EQ(filter.Reset(adapted, adapted.mean(1)), core::Status::kOk);
+  const int horizon = 200;
+  Planner planner(adapted, horizon);
+  PlanResult plan = planner.MakeResult();
+  ASSERT_EQ(planner.Step(filter, &plan), core::Status::kOk);
+  double worst = 0.0;
+  for (int t = 0; t < horizon; ++t) {
+    if (t > 0) filter.Predict();
+    worst = std::max(worst, (plan.occupancy.col(t) - filter.occupancy()).cwiseAbs().maxCoeff());
+    Eigen::Index z = 0;
+    filter.occupancy().maxCoeff(&z);
+    EXPECT_EQ(plan.states(t), z) << "t = " << t;
+  }
+  // dropped entries (< 1e-18 each) and summation order: far below any occupancy that matters
+  EXPECT_LT(worst, 1e-14);
+  // the chain ran through: the last state holds the mass at the end
+  EXPECT_EQ(plan.states(horizon - 1), 6);
+}
+
 }  // namespace
 }  // namespace teleassist::hsmm

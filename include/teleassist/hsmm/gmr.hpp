@@ -122,9 +122,23 @@ class Gmr {
   /// time for the pose layouts, dynamic otherwise; the same arithmetic.
   template <int DI, int DO>
   core::Status StepFixed(GmrResult* result);
+  /// The product over frames of the fixed-size path: closed form for two frames, precisions for
+  /// more; and M_j = (∂Σ_j/∂x) v of the Jacobian (class comment of the .cpp).
+  template <int DI, int DO>
+  core::Status ProductOfTwo(GmrResult* result);
+  template <int DI, int DO>
+  core::Status ProductOfMany(GmrResult* result);
+  template <int DI, int DO>
+  Eigen::Matrix<double, DO, DI> FrameCovarianceDerivative(int j,
+                                                          const Eigen::Matrix<double, DO, 1>& v,
+                                                          const GmrResult* result) const;
   core::Status StepDynamic(GmrResult* result);
   /// Frames the fixed-size path keeps on the stack; more go through StepDynamic().
   static constexpr int kMaxFixedFrames = 4;
+  /// log of the responsibility, relative to the largest, below which a state is skipped in the
+  /// fixed-size path: h_k < 1e-18 h_max adds less than 1e-18 of its |m_k|, |Σ_k + m_k m_kᵀ| to
+  /// Eq. (5)–(6), below the round-off of the sums themselves (ε ≈ 2.2e-16 of terms of order one).
+  static constexpr double kLogNegligibleResponsibility = -41.44653167389282;  // log(1e-18)
 
   const AdaptedModel* adapted_;
   const TpHsmm* model_;
@@ -134,7 +148,8 @@ class Gmr {
   bool cached_ = false;
   // per frame j, state k (index j*K + k)
   std::vector<Eigen::LLT<Eigen::MatrixXd>> llt_in_;
-  std::vector<double> log_norm_;  // log π_k − ½(D_in log 2π + log|Σ^II|)
+  std::vector<Eigen::VectorXd> inv_diag_in_;  // 1 / diag(L) of llt_in_ (the fixed-size solves)
+  std::vector<double> log_norm_;              // log π_k − ½(D_in log 2π + log|Σ^II|)
   std::vector<Eigen::VectorXd> mu_in_, mu_out_;
   std::vector<Eigen::MatrixXd> gain_;      // A_k = Σ^OI Σ^II⁻¹ (D_out × D_in)
   std::vector<Eigen::MatrixXd> cond_cov_;  // Eq. (9), or Σ^OO of a copy (frame, state)

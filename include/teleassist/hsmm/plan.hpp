@@ -70,7 +70,8 @@ class Planner {
   const TpHsmm* model_;
   int horizon_;
   int head_ = 0;
-  Eigen::MatrixXd pmf_;                                                          // K × s_max
+  // K × s_max, row-major like the ring: Propagate() adds rows of one to rows of the other
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> pmf_;
   Eigen::MatrixXd transition_;                                                   // effective a_ij
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> ring_;  // K × s_max
   Eigen::VectorXd occupancy_, ended_, entry_, log_b_;
