@@ -334,6 +334,24 @@ TEST_F(LiveTest, TheViewShowsTheTargetWhereTheOperatorPerceivesIt) {
   }
 }
 
+// the valve drawn at the angle the operator perceives (30 degrees off): without delay the
+// perceived view differs from the true scene only by that
+TEST_F(LiveTest, TheViewShowsTheValveAtItsPerceivedAngle) {
+  const fs::path dir = testing::MakeTempDir("live_valve");
+  const fs::path out = dir / "run";
+  const fs::path config = dir / "valve.yaml";
+  std::ofstream(config) << "name: live_valve\nseed: 3\ntask: {kind: valve, valve_angle_deg: 90}\n"
+                        << "operator: {scripted: {perception: {valve_angle_deg: 30}}}\n"
+                        << "time_limit_s: 20\nassistance: {mode: dc}\n";
+  const std::string window = Start(config, out, {"--grab-at", "0.5"});
+  ASSERT_FALSE(window.empty()) << ReadText(dir / "run.log");
+  QuitAfter(out / "grab_0.500_true.png");
+  ASSERT_EQ(WaitExit(pid_, 20), 0) << ReadText(dir / "run.log");
+  const std::string truth = ReadText(out / "grab_0.500_true.png");
+  ASSERT_FALSE(truth.empty());
+  EXPECT_NE(ReadText(out / "grab_0.500_perceived.png"), truth);
+}
+
 // --ghost: the predictive display's marker is drawn into the delayed view (the grab with the
 // ghost differs from the same view without it); live.json says the ghost was on
 TEST_F(LiveTest, TheGhostIsDrawnIntoTheDelayedView) {
