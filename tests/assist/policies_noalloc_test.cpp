@@ -62,7 +62,7 @@ TEST(PoliciesNoAllocTest, SharedControlOnTheValve) {
   task.adapted = std::make_unique<hsmm::AdaptedModel>(*task.model);
   PolicyContext context;
   context.tasks = {&task};
-  auto sc = test::MakePolicy("sc", context);
+  auto sc = test::MakePolicy("sc", context, "{valve_grasp: true}");
   teleop::TaskObjects objects;
   objects.X_handle.p = Eigen::Vector3d(0.1, 0.0, 0.0);
   core::ArmState arm;

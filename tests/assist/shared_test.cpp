@@ -61,7 +61,7 @@ struct HeldValve {
 
 TEST(SharedValve, HeldHandFollowsTheCommandsTurnSinceTheHoldWithinTheLead) {
   HeldValve v;
-  auto sc = test::MakePolicy("sc", v.context);
+  auto sc = test::MakePolicy("sc", v.context, "{valve_grasp: true}");
   ASSERT_NE(sc, nullptr);
   PolicyOutput out;
   // the hold starts with the command 30° behind the hand (a misperceived valve): no turn
@@ -84,9 +84,9 @@ TEST(SharedValve, HeldHandFollowsTheCommandsTurnSinceTheHoldWithinTheLead) {
   EXPECT_GT((out.mu.head<3>() - v.arm.X_WE.p).norm(), 1e-6);
 }
 
-TEST(SharedValve, OptionOffKeepsThePapersReference) {
+TEST(SharedValve, ByDefaultThePapersReference) {
   HeldValve v;
-  auto plain = test::MakePolicy("sc", v.context, "{valve_grasp: false}");
+  auto plain = test::MakePolicy("sc", v.context);
   PolicyOutput out;
   v.CommandAt(0.0);
   ASSERT_EQ(plain->Step(v.in, &out), core::Status::kOk);

@@ -95,9 +95,9 @@ TEST(SweepExpansion, GoldenIdsStableAcrossRunsAndCheckouts) {
   // Golden IDs: they change when the resolved config changes (a new trial-config key or default,
   // which is a different trial) -- then update this list from `teleassist sweep --dry-run`.
   const std::vector<std::string> golden = {
-      "c5f20ddfb5461573", "c0b697812780cb72", "3add0152bfdfffe6", "7d9f95f7a8b544b7",
-      "f7f2879e48ee1088", "ed0c2345e2208f35", "6985f27dadd127bb", "cd52bb11da2845aa",
-      "effe201f2a3e45ee", "7b08ed5c87c4214f", "096c146846601190", "57d4015af6eaeecd"};
+      "79b27aac027d879e", "b852df8b5d964391", "90aca992b571a73d", "6c4c05d1c106fd5a",
+      "fa8c4534887e19e7", "b5736efd1678e7e0", "07d3d8d4c8c03606", "61ca4e355b4d6949",
+      "86d3f850d5b729c5", "0e91337c47777b92", "fe919f485ff350af", "8cb1d062e7119478"};
   for (std::size_t i = 0; i < golden.size(); ++i) {
     EXPECT_EQ(a.trials[i].id, golden[i]) << "trial " << i;
   }

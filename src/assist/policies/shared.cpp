@@ -2,17 +2,33 @@
 // the task frames (Eq. 4–9); the tracker's LQR weighs it with Σ̂⁻¹, so low variance corrects
 // strongly. The reference twist is the GMR mean's, μ̇ = J ẋ (J the GMR Jacobian).
 //
+// Valve, beyond the paper (option valve_grasp, on in valve_sc.yaml). The valve model gives the
+// operator almost no say near the handle: the base frame (the open pose) is a copy frame
+// (hsmm::Gmr: its output marginal replaces the regression) and the handle frame, whose input is
+// the global pose, learns no input-output coupling there (correlation 0.02–0.07 in states 7–13),
+// so μ̂ is the active states' mean; and because GMR's responsibilities (Eq. 7) see the pose only,
+// the hand at the handle at 90° also activates the turn states of the demonstrations from 135° and
+// 180°, whose arc passes there: μ̂ sat 48 mm off the handle and the operator's corrections did not
+// move it (Table II, 1 s delay: 2 of 5 opened, 40 s against direct control's 20 s). The rule, as
+// autonomous control's: (1) while the hand does not hold the handle, GMR runs on the reach model,
+// the states up to the grasp state g (the state nearest the handle in frame 0): a hand that does
+// not hold the handle is not turning it. State g's frame-0 hand is the sensed handle (its learned
+// mean sits 16 mm off, spread 11–24 mm, from the turn's first samples; it takes the learner's floor
+// λI instead, no input coupling) — the handle where it is now, since the valves sink toward 90°
+// under the handle's weight (0.13–0.36°/s), carried into frame 0 with the learned grip
+// orientation. (2) While the operator's gripper is closed with the hand at the handle, the
+// reference is the hand rotated about the sensed valve axis by the command's turn since the hold
+// began (its angle about the axis from the hand, less that angle at the start), within
+// ±turn_lead_deg, with direct control's covariance: the operator drives the turn, the valve's
+// hinge is the constraint, and a misperceived operator (whose arc is 30° off) turns the valve
+// from where it is held.
+//
 // Operator fusion (option fuse_operator, off by default): the reference is the GMR's Gaussian
 // times the operator's own, N(μ̂, Σ̂) · N(ξ^x, Σ_dc) (Σ_dc direct control's covariance):
-// Σ = (Σ̂⁻¹ + Σ_dc⁻¹)⁻¹, μ = A μ̂ + (I − A) ξ^x with A = Σ Σ̂⁻¹, Jacobian A J + (I − A). Why it
-// exists: the valve model gives the operator almost no say near the handle. Its demonstrations
-// have the remote where the command was, so the base frame is a copy frame (hsmm::Gmr: its output
-// marginal replaces the regression) and the handle frame, whose input is the global pose, learns
-// no input-output coupling (correlation 0.02–0.07 in states 7–13): μ̂ is the active states'
-// mean, 2–5 cm from the handle at 90° with the command on it, and the operator's corrections move
-// the command up to 16 cm without moving the reference (SC 47.6 s against DC 14.7 s at 90°, 0.5 s
-// delay). Fused, 90° takes 23.6 s, but a test angle (67.5°) and the misperceived operator miss
-// the handle by 2–3 cm (the model's pull halved, its bias kept), so it is not the default.
+// Σ = (Σ̂⁻¹ + Σ_dc⁻¹)⁻¹, μ = A μ̂ + (I − A) ξ^x with A = Σ Σ̂⁻¹, Jacobian A J + (I − A). With the
+// valve rule it opens all 8 paper angles at 1 s delay (Table II 27.3 s), but the misperceived
+// operator's grasp then lands 2–3.5 cm from the handle (the model's pull halved) at 135° and,
+// with round-off, at 90°, so it is off in valve_sc.yaml.
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
@@ -38,7 +54,7 @@ class SharedPolicy : public Policy {
     bool fuse_operator = false;  ///< reference N(GMR) · N(command, direct control's covariance)
     /// valve: not holding the handle, GMR on the states up to the grasp state (its hand at the
     /// sensed handle); holding it, the command's turn about the sensed valve axis
-    bool valve_grasp = true;
+    bool valve_grasp = false;
     /// valve, holding: the reference leads the hand on the arc by at most this (as AC's)
     double turn_lead_deg = 10.0;
     static Options Parse(const core::ConfigNode* section) {
