@@ -15,13 +15,14 @@
 // not hold the handle is not turning it. State g's frame-0 hand is the sensed handle (its learned
 // mean sits 16 mm off, spread 11–24 mm, from the turn's first samples; it takes the learner's floor
 // λI instead, no input coupling) — the handle where it is now, since the valves sink toward 90°
-// under the handle's weight (0.13–0.36°/s), carried into frame 0 with the learned grip
-// orientation. (2) While the operator's gripper is closed with the hand at the handle, the
-// reference is the hand rotated about the sensed valve axis by the command's turn since the hold
-// began (its angle about the axis from the hand, less that angle at the start), within
-// ±turn_lead_deg, with direct control's covariance: the operator drives the turn, the valve's
-// hinge is the constraint, and a misperceived operator (whose arc is 30° off) turns the valve
-// from where it is held.
+// under the handle's weight (0.13–0.36°/s), carried into frame 0 with the grip: the final state's
+// hand orientation in frame 1 (the open pose, where the turned handle and that frame coincide; a
+// held hand keeps its grip), as state g's own is rolled 7–11° about the axis toward the turn. (2)
+// While the operator's gripper is closed with the hand at the handle, the reference is the hand
+// rotated about the sensed valve axis by the command's turn since the hold began (its angle about
+// the axis from the hand, less that angle at the start), within ±turn_lead_deg, with direct
+// control's covariance: the operator drives the turn, the valve's hinge is the constraint, and a
+// misperceived operator (whose arc is 30° off) turns the valve from where it is held.
 //
 // Operator fusion (option fuse_operator, off by default): the reference is the GMR's Gaussian
 // times the operator's own, N(μ̂, Σ̂) · N(ξ^x, Σ_dc) (Σ_dc direct control's covariance):
@@ -248,6 +249,21 @@ class SharedPolicy : public Policy {
     return best;
   }
 
+  // The final state: the state whose output mean lies nearest the origin of frame 1, the handle
+  // at the open angle (the demonstrations end holding it there).
+  static int FinalState(const hsmm::TpHsmm& model) {
+    int best = 0;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < model.num_states; ++i) {
+      const double d = model.mu[1][static_cast<std::size_t>(i)].segment<3>(model.input_dim).norm();
+      if (d < nearest) {
+        nearest = d;
+        best = i;
+      }
+    }
+    return best;
+  }
+
   // States 0..g of `model` (left-right: the reach and the grasp, before any turn), the grasp
   // state's frame-0 hand position moved onto the frame's origin (the handle), π and Π renormalised.
   static std::unique_ptr<Reach> MakeReach(const hsmm::TpHsmm& model, const hsmm::GmrOptions& g) {
@@ -281,6 +297,14 @@ class SharedPolicy : public Policy {
     m->duration_std = model.duration_std.head(n);
     reach->grasp = n - 1;
     reach->grip = m->mu[0][static_cast<std::size_t>(n - 1)].segment<4>(o + 3);
+    if (m->num_frames >= 2) {
+      // the grip: the final state's hand orientation in frame 1, the open pose, where the turned
+      // handle and that frame coincide (the hand held the handle the same way since the grasp);
+      // the grasp state's own is rolled 7–11° about the valve axis toward the turn
+      core::Quat4 grip = model.mu[1][static_cast<std::size_t>(FinalState(model))].segment<4>(o + 3);
+      if (grip.dot(reach->grip) < 0.0) grip = -grip;
+      reach->grip = grip.normalized();
+    }
     reach->model = std::move(m);
     reach->adapted = std::make_unique<hsmm::AdaptedModel>(*reach->model);
     reach->gmr = std::make_unique<hsmm::Gmr>(*reach->adapted, g);
