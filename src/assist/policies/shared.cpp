@@ -15,14 +15,17 @@
 // not hold the handle is not turning it. State g's frame-0 hand is the sensed handle (its learned
 // mean sits 16 mm off, spread 11–24 mm, from the turn's first samples; it takes the learner's floor
 // λI instead, no input coupling) — the handle where it is now, since the valves sink toward 90°
-// under the handle's weight (0.13–0.36°/s), carried into frame 0 with the grip: the final state's
-// hand orientation in frame 1 (the open pose, where the turned handle and that frame coincide; a
-// held hand keeps its grip), as state g's own is rolled 7–11° about the axis toward the turn. (2)
-// While the operator's gripper is closed with the hand at the handle, the reference is the hand
-// rotated about the sensed valve axis by the command's turn since the hold began (its angle about
-// the axis from the hand, less that angle at the start), within ±turn_lead_deg, with direct
-// control's covariance: the operator drives the turn, the valve's hinge is the constraint, and a
-// misperceived operator (whose arc is 30° off) turns the valve from where it is held.
+// under the handle's weight (0.13–0.36°/s) — with the grip: the final state's hand orientation in
+// frame 1 (the open pose, where the turned handle and that frame coincide; a held hand keeps its
+// grip), as state g's own is rolled 7–11° about the axis toward the turn. In the other frames its
+// position is uninformative: its open-pose marginal is the spread of the demonstrations' initial
+// angles, which pulled the reference 1 cm toward their average (four ignored corrections a reach).
+// (2) While the operator's gripper is closed with the hand at the handle, the
+// reference is the hand rotated about the sensed valve axis by the command's turn since the hold
+// began (its angle about the axis from the hand, less that angle at the start), within
+// ±turn_lead_deg, with direct control's covariance: the operator drives the turn, the valve's hinge
+// is the constraint, and a misperceived operator (whose arc is 30° off) turns the valve from where
+// it is held.
 //
 // Operator fusion (option fuse_operator, off by default): the reference is the GMR's Gaussian
 // times the operator's own, N(μ̂, Σ̂) · N(ξ^x, Σ_dc) (Σ_dc direct control's covariance):
@@ -286,6 +289,16 @@ class SharedPolicy : public Policy {
       sigma.middleCols(o, 3).setZero();
       sigma.block(o, o, 3, 3) = floor * Eigen::Matrix3d::Identity();
     }
+    // the grasp state in the other frames: no evidence of where the hand grasps (their marginal is
+    // the spread of the demonstrations' initial angles, which pulled the reference 1 cm toward
+    // their average), so their output position is uninformative
+    for (int j = 1; j < m->num_frames; ++j) {
+      Eigen::MatrixXd& sigma =
+          m->sigma[static_cast<std::size_t>(j)][static_cast<std::size_t>(n - 1)];
+      sigma.middleRows(o, 3).setZero();
+      sigma.middleCols(o, 3).setZero();
+      sigma.block(o, o, 3, 3) = kUninformative_m2 * Eigen::Matrix3d::Identity();
+    }
     m->initial = model.initial.head(n) / model.initial.head(n).sum();
     m->mixing = model.mixing.head(n) / model.mixing.head(n).sum();
     m->transition = model.transition.topLeftCorner(n, n);
@@ -352,6 +365,8 @@ class SharedPolicy : public Policy {
   static constexpr double kDegree = kPi / 180.0;
   // a hand holding the handle stays at it (the grasp weld); twice the grasp tolerance (2 cm)
   static constexpr double kHoldRadius_m = 0.04;
+  // variance of an uninformative position (m²): (10 m)², 10⁶ times the learner's floor
+  static constexpr double kUninformative_m2 = 100.0;
   // re-adapt the reach model when the sensed handle moves by more than 0.1 mm or turns by more
   // than about 0.1° (1 − |q·q'| ≈ θ²/8), far below the grasp tolerance (2 cm)
   static constexpr double kHandleMove_m = 1e-4;
