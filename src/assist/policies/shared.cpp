@@ -17,11 +17,9 @@
 // λI instead, no input coupling) — the handle where it is now, since the valves sink toward 90°
 // under the handle's weight (0.13–0.36°/s) — with the grip: the final state's hand orientation in
 // frame 1 (the open pose, where the turned handle and that frame coincide; a held hand keeps its
-// grip), as state g's own is rolled 7–11° about the axis toward the turn. In the other frames the
-// position of g, and of every reach state whose demonstrations agree better in frame 0 than in
-// the open pose (tr Σ_pos, the approach from state 5 on), is uninformative: its open-pose
-// marginal is the spread of the demonstrations' initial angles, which pulled the reference
-// 1–1.5 cm toward their average (four ignored corrections at each via-point).
+// grip), as state g's own is rolled 7–11° about the axis toward the turn. In the other frames its
+// position is uninformative: its open-pose marginal is the spread of the demonstrations' initial
+// angles, which pulled the reference 1 cm toward their average (four ignored corrections a reach).
 // (2) While the operator's gripper is closed with the hand at the handle, the
 // reference is the hand rotated about the sensed valve axis by the command's turn since the hold
 // began (its angle about the axis from the hand, less that angle at the start), within
@@ -291,19 +289,15 @@ class SharedPolicy : public Policy {
       sigma.middleCols(o, 3).setZero();
       sigma.block(o, o, 3, 3) = floor * Eigen::Matrix3d::Identity();
     }
-    // the grasp state, and the reach states that the handle's frame holds tighter than the open
-    // pose, in the other frames: no evidence of where the hand is (their marginal is the spread of
-    // the demonstrations' initial angles, which pulled the reference toward their average), so
-    // their output position is uninformative
-    for (int i = 0; i < n; ++i) {
-      const double local = m->sigma[0][static_cast<std::size_t>(i)].block(o, o, 3, 3).trace();
-      for (int j = 1; j < m->num_frames; ++j) {
-        Eigen::MatrixXd& sigma = m->sigma[static_cast<std::size_t>(j)][static_cast<std::size_t>(i)];
-        if (i < n - 1 && !(local < sigma.block(o, o, 3, 3).trace())) continue;
-        sigma.middleRows(o, 3).setZero();
-        sigma.middleCols(o, 3).setZero();
-        sigma.block(o, o, 3, 3) = kUninformative_m2 * Eigen::Matrix3d::Identity();
-      }
+    // the grasp state in the other frames: no evidence of where the hand grasps (their marginal is
+    // the spread of the demonstrations' initial angles, which pulled the reference 1 cm toward
+    // their average), so their output position is uninformative
+    for (int j = 1; j < m->num_frames; ++j) {
+      Eigen::MatrixXd& sigma =
+          m->sigma[static_cast<std::size_t>(j)][static_cast<std::size_t>(n - 1)];
+      sigma.middleRows(o, 3).setZero();
+      sigma.middleCols(o, 3).setZero();
+      sigma.block(o, o, 3, 3) = kUninformative_m2 * Eigen::Matrix3d::Identity();
     }
     m->initial = model.initial.head(n) / model.initial.head(n).sum();
     m->mixing = model.mixing.head(n) / model.mixing.head(n).sum();
