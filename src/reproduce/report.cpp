@@ -570,7 +570,8 @@ void WriteReport(const ReproduceOptions& plan, const std::vector<TaskData>& task
                 plan.table2.repeats, plan.table2.delay_s, plan.table2.time_limit_s)
          << "The paper's numbers are from a person on a real Baxter; compare through the ratios to "
             "DC on the same protocol. Its \"cm\" are mean squared errors: ours are in cm², "
-            "stated per table.\n\n"
+            "stated per table. Where an ordering of the paper does not appear here, "
+            "`docs/RESULTS.md` in the source tree says why, with the measurements.\n\n"
          << "## Table I\n\n"
          << t1md.str() << "## Table II\n\n"
          << t2md.str() << "## Plots\n\n";
