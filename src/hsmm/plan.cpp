@@ -1,5 +1,6 @@
 #include "teleassist/hsmm/plan.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -14,8 +15,8 @@ namespace {
 
 /// Mass entering a state below this (of a total of 1) is not propagated: it changes no argmax of
 /// Eq. (11) and no occupancy by more than 1e-18 per step, below the round-off of the occupancies
-/// that matter (ε ≈ 2.2e-16 of values of order one). In a left-right model it keeps the update
-/// to the two or three states the mass is passing through instead of all K.
+/// that matter (ε ≈ 2.2e-16 of values of order one). In a left-right model it keeps the sums to
+/// the states the mass is passing through instead of all K.
 constexpr double kNegligibleMass = 1e-18;
 
 }  // namespace
@@ -24,9 +25,12 @@ Planner::Planner(const AdaptedModel& adapted, int horizon)
     : adapted_(&adapted),
       model_(&adapted.model()),
       horizon_(horizon),
-      pmf_(DurationPmf(*model_)),
+      reversed_pmf_(DurationPmf(*model_).rowwise().reverse()),
       transition_(EffectiveTransition(*model_)),
-      ring_(model_->num_states, model_->s_max),
+      start_(model_->num_states, model_->s_max),
+      entries_(RowMajor::Zero(model_->num_states, std::max(horizon, 1))),
+      first_(model_->num_states),
+      last_(model_->num_states),
       occupancy_(model_->num_states),
       ended_(model_->num_states),
       entry_(model_->num_states),
@@ -34,6 +38,11 @@ Planner::Planner(const AdaptedModel& adapted, int horizon)
   if (horizon < 1) {
     throw std::invalid_argument("Planner(): horizon is " + std::to_string(horizon) +
                                 ", expected >= 1");
+  }
+  for (int j = 0; j < transition_.rows(); ++j) {
+    for (int i = 0; i < transition_.cols(); ++i) {
+      if (transition_(j, i) != 0.0) transitions_.push_back({j, i, transition_(j, i)});
+    }
   }
 }
 
@@ -73,21 +82,19 @@ core::Status Planner::Step(const Eigen::Ref<const Eigen::VectorXd>& xi, PlanResu
     for (int i = 0; i < K; ++i) occupancy_(i) = model_->mixing(i) * std::exp(log_b_(i) - m);
   }
   occupancy_ /= occupancy_.sum();
-  for (int i = 0; i < K; ++i) ring_.row(i) = occupancy_(i) * pmf_.row(i);
-  head_ = 0;
+  for (int i = 0; i < K; ++i) start_.row(i) = occupancy_(i) * reversed_pmf_.row(i).reverse();
   result->start_offset_s = 0.0;
   Propagate(result);
   return status;
 }
 
 core::Status Planner::Step(const OccupancyFilter& belief, PlanResult* result) {
-  if (!SizesMatch(*result) || belief.lattice().rows() != ring_.rows() ||
-      belief.lattice().cols() != ring_.cols()) {
+  if (!SizesMatch(*result) || belief.lattice().rows() != start_.rows() ||
+      belief.lattice().cols() != start_.cols()) {
     return core::Status::kSizeMismatch;
   }
   if (!belief.is_reset() || !adapted_->valid()) return core::Status::kNotReset;
-  ring_ = belief.lattice();
-  head_ = 0;
+  start_ = belief.lattice();
   occupancy_ = belief.occupancy();
   result->start_offset_s = belief.since_grid_s();
   Propagate(result);
@@ -99,31 +106,36 @@ void Planner::Propagate(PlanResult* result) {
   const int dout = model_->output_dim();
   const bool pose_out = dout == kPoseDim;
   result->dt_s = model_->dt;
+  first_.setConstant(-1);
+  last_.setConstant(-1);
   Eigen::Vector4d previous = Eigen::Vector4d::Zero();
   for (int t = 0; t < horizon_; ++t) {
     if (t > 0) {
-      // Eq. (10) with emission 1 after t_o: the mass ending a segment enters the successors
-      ended_ = ring_.col(head_);
-      // u(i) = Σ_j F(j, 1) a_ji, as loops: a 7×7 product is cheaper than a library call
+      // Eq. (10) with emission 1 after t_o: e_t(i) = F_0(i, t) + Σ_τ u_τ(i) p_i(t − τ), over the
+      // entries with 1 ≤ t − τ ≤ s_max (p_i(t − τ) is reversed_pmf_(i, s_max − t + τ))
       for (int i = 0; i < K; ++i) {
-        double u = 0.0;
-        for (int j = 0; j < K; ++j) u += transition_(j, i) * ended_(j);
-        entry_(i) = u;
+        double e = t <= smax ? start_(i, t - 1) : 0.0;
+        const int lo = std::max(first_(i), t - smax), hi = std::min(last_(i), t - 1);
+        if (first_(i) >= 0 && lo <= hi) {
+          const int n = hi - lo + 1;
+          e += entries_.row(i).segment(lo, n).dot(reversed_pmf_.row(i).segment(smax - t + lo, n));
+        }
+        ended_(i) = e;
       }
-      ring_.col(head_).setZero();  // becomes d = s_max, empty before the entries below
-      head_ = head_ + 1 == smax ? 0 : head_ + 1;
-      const int first = smax - head_;  // slots head_..smax−1 hold d = 1..first
+      // the mass ending a segment enters the successors: u_t(i) = Σ_j a_ji e_t(j), over the
+      // transitions that exist (one or two per state in a left-right model)
+      entry_.setZero();
+      for (const Transition& a : transitions_) entry_(a.to) += a.probability * ended_(a.from);
       for (int i = 0; i < K; ++i) {
         if (entry_(i) < kNegligibleMass) {
+          entries_(i, t) = 0.0;
           occupancy_(i) -= ended_(i);
           continue;
         }
+        entries_(i, t) = entry_(i);
+        if (first_(i) < 0) first_(i) = t;
+        last_(i) = t;
         occupancy_(i) += entry_(i) - ended_(i);
-        // F(i, d) += u(i) p_i(d), over the two contiguous pieces of the ring
-        ring_.row(i).segment(head_, first) += entry_(i) * pmf_.row(i).head(first);
-        if (head_ > 0) {
-          ring_.row(i).head(head_) += entry_(i) * pmf_.row(i).segment(first, head_);
-        }
       }
     }
     Eigen::Index z = 0;
@@ -133,8 +145,13 @@ void Planner::Propagate(PlanResult* result) {
     result->states(t) = static_cast<int>(z);
     result->occupancy.col(t) = occupancy_;
     result->means.row(t) = mu.tail(dout).transpose();
-    result->covariances[t] =
-        adapted_->covariance(static_cast<int>(z)).bottomRightCorner(dout, dout);
+    if (pose_out) {
+      Eigen::Map<Eigen::Matrix<double, kPoseDim, kPoseDim>>(result->covariances[t].data()) =
+          adapted_->covariance(static_cast<int>(z)).bottomRightCorner<kPoseDim, kPoseDim>();
+    } else {
+      result->covariances[t] =
+          adapted_->covariance(static_cast<int>(z)).bottomRightCorner(dout, dout);
+    }
     if (pose_out) {
       Eigen::Vector4d q = mu.tail<4>();
       const double n = q.norm();

@@ -5,12 +5,14 @@
 /// most likely state z_t = argmax_i P(i at t) is taken at every step, and the stepwise reference is
 /// the output part of that state's adapted Gaussian: μ̂_t = μ̃^O_{z_t}, Σ̂_t = Σ̃^O_{z_t} (Eq. 11).
 ///
-/// Propagation runs on the remaining-duration lattice of OccupancyFilter, so z_t is the most likely
-/// state at t (not the most likely state to end a segment at t). The duration-only forward has
-/// structure the planner uses: the lattice is a ring per state (a step shifts the head instead of
-/// copying K × s_max entries), mass is conserved (no renormalisation), and the occupancy changes
-/// only by the mass that ends a segment and the mass that enters one:
-/// P(i at t+1) = P(i at t) − F_t(i, 1) + u_{t+1}(i), u_{t+1} = aᵀ F_t(·, 1).
+/// Propagation starts from the remaining-duration lattice of OccupancyFilter, so z_t is the most
+/// likely state at t (not the most likely state to end a segment at t). The duration-only forward
+/// has structure the planner uses: mass is conserved (no renormalisation), and the occupancy
+/// changes only by the mass that ends a segment and the mass that enters one,
+/// P(i at t) = P(i at t−1) − e_t(i) + u_t(i), u_t = aᵀ e_t, where the mass ending at t is the
+/// starting lattice's plus what entered d steps before with duration d:
+/// e_t(i) = F_0(i, t) + Σ_{τ<t} u_τ(i) p_i(t − τ), one dot product per state over the steps
+/// its entries span (not a K × s_max lattice update per step).
 ///
 /// Time base: row k of a plan is time t_o + k·Δt on the model grid (Δt = TpHsmm::dt); the control
 /// side resamples it onto its own grid.
@@ -69,11 +71,17 @@ class Planner {
   const AdaptedModel* adapted_;
   const TpHsmm* model_;
   int horizon_;
-  int head_ = 0;
-  // K × s_max, row-major like the ring: Propagate() adds rows of one to rows of the other
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> pmf_;
-  Eigen::MatrixXd transition_;                                                   // effective a_ij
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> ring_;  // K × s_max
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  RowMajor reversed_pmf_;       // K × s_max: p_i(s_max − k) at column k, for the dot products
+  Eigen::MatrixXd transition_;  // effective a_ij
+  struct Transition {
+    int from, to;
+    double probability;
+  };
+  std::vector<Transition> transitions_;  // the non-zero a_ij, row by row
+  RowMajor start_;                // F_0: K × s_max, mass in i ending d = k + 1 steps after t_o
+  RowMajor entries_;              // u_τ(i): K × T (0 where negligible)
+  Eigen::VectorXi first_, last_;  // per state, the first and last step with a stored entry
   Eigen::VectorXd occupancy_, ended_, entry_, log_b_;
 };
 
