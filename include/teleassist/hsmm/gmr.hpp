@@ -63,7 +63,9 @@ struct GmrResult {
   std::vector<Eigen::VectorXd> frame_mean;        ///< μ̃_t^{O j} per frame (D_out), Eq. (5)
   std::vector<Eigen::MatrixXd> frame_covariance;  ///< Σ̃_t^{O j} per frame, Eq. (6)
   std::vector<Eigen::MatrixXd> frame_jacobian;  ///< ∂μ̃_t^{O j}/∂x per frame (D_out × D_in)
-  Eigen::MatrixXd responsibility;               ///< h_i(x) of Eq. (7), K × P
+  /// h_i(x) of Eq. (7), K × P; exactly 0 for a state below 1e-18 of the frame's largest on the
+  /// fixed-size path (Gmr::kLogNegligibleResponsibility), which then skips it
+  Eigen::MatrixXd responsibility;
   bool valid = false;  ///< true when Step() returned kOk (outputs otherwise unspecified)
 };
 
