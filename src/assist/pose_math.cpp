@@ -20,6 +20,20 @@ core::Pose PoseInverse(const core::Pose& X) {
   return inverse;
 }
 
+int StateNearestFrameOrigin(const hsmm::TpHsmm& model, int frame) {
+  int best = -1;
+  double nearest = std::numeric_limits<double>::infinity();
+  const auto& means = model.mu[static_cast<std::size_t>(frame)];
+  for (int i = 0; i < model.num_states; ++i) {
+    const double d = means[static_cast<std::size_t>(i)].segment<3>(model.input_dim).norm();
+    if (d < nearest) {
+      nearest = d;
+      best = i;
+    }
+  }
+  return best;
+}
+
 bool IsIdentity(const core::Pose& offset) {
   return offset.p.isZero(0.0) && std::abs(std::abs(offset.q(0)) - 1.0) == 0.0;
 }

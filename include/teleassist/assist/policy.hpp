@@ -164,5 +164,9 @@ Vector6d MeanTwist(const Eigen::Ref<const Eigen::MatrixXd>& J, const core::Quat4
 core::Pose PoseInverse(const core::Pose& X);
 /// True when the offset is the identity pose.
 bool IsIdentity(const core::Pose& offset);
+/// The state whose output position in frame `frame` lies nearest that frame's origin, −1 for a
+/// model without states. On the valve: frame 0 gives the grasp state (the handle at the initial
+/// angle), frame 1 the final one (the handle at the open angle).
+int StateNearestFrameOrigin(const hsmm::TpHsmm& model, int frame);
 
 }  // namespace teleassist::assist

@@ -95,8 +95,9 @@ class AutonomousPolicy : public Policy {
       : options_(options), hold_covariance_(context.direct_covariance) {
     bool any = false;
     for (TaskModel* task : context.tasks) {
-      grasp_state_.push_back(
-          task->model && task->kind == teleop::TaskKind::kValve ? GraspState(*task->model) : -1);
+      grasp_state_.push_back(task->model && task->kind == teleop::TaskKind::kValve
+                                 ? StateNearestFrameOrigin(*task->model, 0)
+                                 : -1);
       if (task->model) {
         planner_.push_back(std::make_unique<hsmm::Planner>(*task->adapted, options.horizon_steps));
         plan_.push_back(planner_.back()->MakeResult());
@@ -251,22 +252,6 @@ class AutonomousPolicy : public Policy {
       const Vector7d row = plan->means.row(t).transpose();
       plan->means.row(t) = PoseTimes(core::Pose::FromVector(row), inverse).transpose();
     }
-  }
-
-  // The grasp state g: the state whose output mean lies nearest the origin of frame 0, the handle
-  // at the initial angle (the state of the demonstrations' grasp). −1 when the model is not the
-  // valve's.
-  static int GraspState(const hsmm::TpHsmm& model) {
-    int best = -1;
-    double nearest = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < model.num_states; ++i) {
-      const double d = model.mu[0][static_cast<std::size_t>(i)].segment<3>(model.input_dim).norm();
-      if (d < nearest) {
-        nearest = d;
-        best = i;
-      }
-    }
-    return best;
   }
 
   // valve: the hand holds the handle (the gripper closed by this policy, the hand still at the

@@ -237,41 +237,11 @@ class SharedPolicy : public Policy {
            std::abs(std::abs(a.q.dot(b.q)) - 1.0) > kHandleTurn;
   }
 
-  // The grasp state g: the state whose output mean lies nearest the origin of frame 0, the handle
-  // at the initial angle (AC's rule).
-  static int GraspState(const hsmm::TpHsmm& model) {
-    int best = 0;
-    double nearest = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < model.num_states; ++i) {
-      const double d = model.mu[0][static_cast<std::size_t>(i)].segment<3>(model.input_dim).norm();
-      if (d < nearest) {
-        nearest = d;
-        best = i;
-      }
-    }
-    return best;
-  }
-
-  // The final state: the state whose output mean lies nearest the origin of frame 1, the handle
-  // at the open angle (the demonstrations end holding it there).
-  static int FinalState(const hsmm::TpHsmm& model) {
-    int best = 0;
-    double nearest = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < model.num_states; ++i) {
-      const double d = model.mu[1][static_cast<std::size_t>(i)].segment<3>(model.input_dim).norm();
-      if (d < nearest) {
-        nearest = d;
-        best = i;
-      }
-    }
-    return best;
-  }
-
   // States 0..g of `model` (left-right: the reach and the grasp, before any turn), the grasp
   // state's frame-0 hand position moved onto the frame's origin (the handle), π and Π renormalised.
   static std::unique_ptr<Reach> MakeReach(const hsmm::TpHsmm& model, const hsmm::GmrOptions& g) {
     auto reach = std::make_unique<Reach>();
-    const int n = GraspState(model) + 1;
+    const int n = StateNearestFrameOrigin(model, 0) + 1;  // the grasp state g, plus one
     auto m = std::make_unique<hsmm::TpHsmm>(model);
     m->num_states = n;
     for (int j = 0; j < m->num_frames; ++j) {
@@ -314,7 +284,9 @@ class SharedPolicy : public Policy {
       // the grip: the final state's hand orientation in frame 1, the open pose, where the turned
       // handle and that frame coincide (the hand held the handle the same way since the grasp);
       // the grasp state's own is rolled 7–11° about the valve axis toward the turn
-      core::Quat4 grip = model.mu[1][static_cast<std::size_t>(FinalState(model))].segment<4>(o + 3);
+      core::Quat4 grip =
+          model.mu[1][static_cast<std::size_t>(StateNearestFrameOrigin(model, 1))].segment<4>(o +
+                                                                                              3);
       if (grip.dot(reach->grip) < 0.0) grip = -grip;
       reach->grip = grip.normalized();
     }
