@@ -25,6 +25,17 @@ core::Pose RotateAboutValveAxis(const core::Pose& X_valve, const core::Pose& X,
   return out;
 }
 
+double AngleAboutValveAxis(const core::Pose& X_valve, const Eigen::Vector3d& from,
+                           const Eigen::Vector3d& to) {
+  const Eigen::Vector3d axis = -(core::QuatToRotation(X_valve.q).col(2));
+  const auto in_plane = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d r = p - X_valve.p;
+    return Eigen::Vector3d(r - axis.dot(r) * axis);
+  };
+  const Eigen::Vector3d u = in_plane(from), v = in_plane(to);
+  return std::atan2(axis.dot(u.cross(v)), u.dot(v));
+}
+
 bool PerceptionError::any() const {
   return valve_angle_rad != 0.0 || !target_position.isZero(0.0) || !target_rotation.isZero(0.0);
 }

@@ -38,6 +38,23 @@ TEST(TaskTest, RotationAboutTheValveAxisFollowsTheStageGeometry) {
                                        kExact));
 }
 
+TEST(TaskTest, AngleAboutTheValveAxisIsTheRotationsInverse) {
+  const TaskObjects start = StageValve(kPi / 2);
+  for (const double theta : {0.0, 0.3, kPi / 4, 2.0, 3.0}) {
+    const TaskObjects there = StageValve(theta);
+    // from the handle at 90° to the handle at θ: the rotation's own Δθ = θ − 90°
+    EXPECT_NEAR(AngleAboutValveAxis(start.X_valve, start.X_handle.p, there.X_handle.p),
+                theta - kPi / 2, kExact)
+        << theta;
+  }
+  // off the wheel's plane and at another radius: only the direction in the plane counts
+  const Eigen::Vector3d off = StageValve(1.0).X_handle.p + Eigen::Vector3d(0, 0.3, 0);
+  const Eigen::Vector3d far =
+      start.X_valve.p + 2.0 * (StageValve(2.0).X_handle.p - start.X_valve.p);
+  EXPECT_NEAR(AngleAboutValveAxis(start.X_valve, off, far), 1.0, kExact);
+  EXPECT_NEAR(AngleAboutValveAxis(start.X_valve, far, off), -1.0, kExact);
+}
+
 TEST(TaskTest, PerceptionMovesTheHandleAlongItsArcAndTheTarget) {
   TaskObjects truth = StageValve(1.0);
   truth.X_target.p = Eigen::Vector3d(0.7, -0.6, -0.1);

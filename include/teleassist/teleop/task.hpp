@@ -28,6 +28,11 @@ std::optional<TaskKind> ParseTask(std::string_view name);
 /// axis frame about the axis line. Used for the handle at another angle and for the hand on the
 /// arc.
 core::Pose RotateAboutValveAxis(const core::Pose& X_valve, const core::Pose& X, double delta_theta);
+/// The signed angle (rad) that carries point `from` onto the half-plane of point `to` about the
+/// valve's axis line, in RotateAboutValveAxis()'s sense (both projected onto the wheel's plane),
+/// in (−π, π].
+double AngleAboutValveAxis(const core::Pose& X_valve, const Eigen::Vector3d& from,
+                           const Eigen::Vector3d& to);
 
 /// What an operator believes differently from the truth (configured per trial).
 struct PerceptionError {

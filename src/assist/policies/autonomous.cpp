@@ -287,20 +287,14 @@ class AutonomousPolicy : public Policy {
   // turn_preview_s as the one farthest toward open, clamped to [0, turn_lead_deg] toward open.
   void Turn(const PolicyInput& in, const hsmm::PlanResult& plan, int row, PolicyOutput* out) {
     const core::Pose& X_valve = in.objects->X_valve;
-    const Eigen::Vector3d axis = -(core::QuatToRotation(X_valve.q).col(2));
-    const auto in_plane = [&](const Eigen::Vector3d& p) {
-      const Eigen::Vector3d r = p - X_valve.p;
-      return Eigen::Vector3d(r - axis.dot(r) * axis);
-    };
-    const Eigen::Vector3d u = in_plane(in.arm->X_WE.p);
     const double toward = in.open_angle_rad >= in.objects->valve_angle ? 1.0 : -1.0;
     const int last =
         std::min(static_cast<int>(plan.means.rows()) - 1,
                  row + static_cast<int>(std::ceil(options_.turn_preview_s / plan.dt_s)));
     double lead = 0.0;
     for (int t = row; t <= last; ++t) {
-      const Eigen::Vector3d v = in_plane(plan.means.row(t).head<3>().transpose());
-      const double delta = std::atan2(axis.dot(u.cross(v)), u.dot(v));
+      const double delta = teleop::AngleAboutValveAxis(X_valve, in.arm->X_WE.p,
+                                                       plan.means.row(t).head<3>().transpose());
       lead = std::max(lead, toward * delta);
     }
     // The plan has reached its final state (no successor: the demonstrations end at the open

@@ -315,14 +315,7 @@ class SharedPolicy : public Policy {
   // start), within ±turn_lead_deg, tracked with direct control's covariance.
   void Turn(const PolicyInput& in, bool start, PolicyOutput* out) {
     const core::Pose& X_valve = in.objects->X_valve;
-    const Eigen::Vector3d axis = -(core::QuatToRotation(X_valve.q).col(2));
-    const auto in_plane = [&](const Eigen::Vector3d& p) {
-      const Eigen::Vector3d r = p - X_valve.p;
-      return Eigen::Vector3d(r - axis.dot(r) * axis);
-    };
-    const Eigen::Vector3d u = in_plane(in.arm->X_WE.p);
-    const Eigen::Vector3d v = in_plane(in.command.X.p);
-    const double angle = std::atan2(axis.dot(u.cross(v)), u.dot(v));
+    const double angle = teleop::AngleAboutValveAxis(X_valve, in.arm->X_WE.p, in.command.X.p);
     if (start) hold_offset_ = angle;
     const double lead = options_.turn_lead_deg * kDegree;
     const double delta = std::clamp(std::remainder(angle - hold_offset_, 2.0 * kPi), -lead, lead);
