@@ -15,6 +15,8 @@
 #include "teleassist/gauss/gaussian.hpp"
 #include "teleassist/gauss/logsumexp.hpp"
 #include "teleassist/hsmm/task_frame.hpp"
+#include "weighted_moments.hpp"
+#include "whitened_norm.hpp"
 
 namespace teleassist::hsmm {
 namespace {
@@ -28,7 +30,9 @@ constexpr double kMinStateWeight = 1e-8;
 constexpr double kEmRoundOff = 1e-10;
 
 /// A sample whose responsibility is below this fraction of the state's largest adds less than
-/// round-off to the state's covariance (N·1e-17 ≪ 1e-16 relative for N ~ 1e3): skipped.
+/// round-off to the state's mean and covariance (each such sample adds under 1e-17 of the largest
+/// sample's share, a thousand of them under 1e-14 of it, against a total of a few hundred such
+/// shares): skipped.
 constexpr double kNegligibleWeight = 1e-17;
 
 [[noreturn]] void Bad(const std::string& what) {
@@ -99,62 +103,116 @@ struct ForwardBackward {
   Eigen::MatrixXd gamma;   // K × T
   Eigen::MatrixXd xi_sum;  // K × K, Σ_t ξ_t(i, j)
   double log_likelihood = 0.0;
+  Eigen::MatrixXd alpha, b, beta;  // scratch of the scaled pass, K × T
+  Eigen::VectorXd c, w;            // its normalisers (T) and backward weights (K)
+};
+
+/// The non-zero entries of the HMM transition matrix, by column (for the forward sums) and by row
+/// (for the backward sums), each list in increasing index. EM keeps a zero transition zero (its ξ
+/// sum is zero), so a left-right model has about 2K of the K² entries. The sums skip only exact
+/// zero terms, so they equal the dense loops bit for bit.
+struct SparseTransitions {
+  std::vector<int> col_start, from;  // entries (from[e], j) for e in [col_start[j], col_start[j+1])
+  std::vector<double> col_value;
+  std::vector<int> row_start, to;  // entries (i, to[e]) for e in [row_start[i], row_start[i+1])
+  std::vector<double> row_value;
+
+  void Build(const Eigen::MatrixXd& A) {
+    const int K = static_cast<int>(A.rows());
+    col_start.assign(1, 0);
+    row_start.assign(1, 0);
+    from.clear();
+    to.clear();
+    col_value.clear();
+    row_value.clear();
+    for (int j = 0; j < K; ++j) {
+      for (int i = 0; i < K; ++i) {
+        if (A(i, j) == 0.0) continue;
+        from.push_back(i);
+        col_value.push_back(A(i, j));
+      }
+      col_start.push_back(static_cast<int>(from.size()));
+    }
+    for (int i = 0; i < K; ++i) {
+      for (int j = 0; j < K; ++j) {
+        if (A(i, j) == 0.0) continue;
+        to.push_back(j);
+        row_value.push_back(A(i, j));
+      }
+      row_start.push_back(static_cast<int>(to.size()));
+    }
+  }
 };
 
 /// Baum–Welch E-step of one sequence with per-step rescaling by the largest log-emission of a
 /// reachable state (fast: K exponentials per sample). Returns false, leaving `out` unspecified,
 /// when a scaled normaliser falls below kMinScaledNormaliser: the belief then sits in states that
 /// explain the sample far worse than a barely reachable one, and only the log-domain pass is exact.
-bool RunForwardBackwardScaled(const Eigen::MatrixXd& log_b, const Eigen::VectorXd& initial,
-                              const Eigen::MatrixXd& A, ForwardBackward* out) {
+bool RunForwardBackwardScaled(const Eigen::Ref<const Eigen::MatrixXd>& log_b,
+                              const Eigen::VectorXd& initial, const SparseTransitions& A,
+                              ForwardBackward* out) {
   constexpr double kMinScaledNormaliser = 1e-250;  // far above the denormal range (1e-308)
   const int K = static_cast<int>(log_b.rows()), T = static_cast<int>(log_b.cols());
-  Eigen::MatrixXd alpha(K, T), b(K, T);
-  Eigen::VectorXd c(T), pred(K);
+  out->alpha.resize(K, T);
+  out->b.resize(K, T);
+  out->c.resize(T);
+  double* const alpha = out->alpha.data();
+  double* const b = out->b.data();
   out->log_likelihood = 0.0;
   for (int t = 0; t < T; ++t) {
-    if (t == 0) {
-      pred = initial;
-    } else {
-      // pred(i) = Σ_j a_ji α_{t−1}(j), as loops (K ≈ 10: cheaper than a library product call)
-      for (int i = 0; i < K; ++i) {
-        double p = 0.0;
-        for (int j = 0; j < K; ++j) p += A(j, i) * alpha(j, t - 1);
-        pred(i) = p;
+    double* const a_t = alpha + static_cast<Eigen::Index>(t) * K;
+    // prediction into α_t: pred(j) = Σ_i a_ij α_{t−1}(i)
+    for (int j = 0; j < K; ++j) {
+      if (t == 0) {
+        a_t[j] = initial(j);
+        continue;
       }
+      double p = 0.0;
+      for (int e = A.col_start[j]; e < A.col_start[j + 1]; ++e) {
+        p += A.col_value[e] * a_t[A.from[e] - K];
+      }
+      a_t[j] = p;
     }
     double m = kNegInf;
     for (int i = 0; i < K; ++i) {
-      if (pred(i) > 0.0) m = std::max(m, log_b(i, t));
+      if (a_t[i] > 0.0) m = std::max(m, log_b(i, t));
     }
     if (!std::isfinite(m)) return false;
     // unreachable states get 0 (their emission may exceed the scale and would overflow)
-    for (int i = 0; i < K; ++i) b(i, t) = pred(i) > 0.0 ? std::exp(log_b(i, t) - m) : 0.0;
-    alpha.col(t) = pred.cwiseProduct(b.col(t));
-    c(t) = alpha.col(t).sum();
-    if (!(c(t) > kMinScaledNormaliser)) return false;
-    alpha.col(t) /= c(t);
-    out->log_likelihood += m + std::log(c(t));
+    double* const b_t = b + static_cast<Eigen::Index>(t) * K;
+    double sum = 0.0;
+    for (int i = 0; i < K; ++i) {
+      b_t[i] = a_t[i] > 0.0 ? std::exp(log_b(i, t) - m) : 0.0;
+      a_t[i] *= b_t[i];
+      sum += a_t[i];
+    }
+    if (!(sum > kMinScaledNormaliser)) return false;
+    out->c(t) = sum;
+    for (int i = 0; i < K; ++i) a_t[i] /= sum;
+    out->log_likelihood += m + std::log(sum);
   }
-  Eigen::MatrixXd beta(K, T);
-  beta.col(T - 1).setOnes();
+  out->beta.resize(K, T);
+  double* const beta = out->beta.data();
+  for (int i = 0; i < K; ++i) beta[static_cast<Eigen::Index>(T - 1) * K + i] = 1.0;
   out->xi_sum.setZero(K, K);
-  Eigen::VectorXd w(K);
+  out->w.resize(K);
+  double* const w = out->w.data();
   for (int t = T - 2; t >= 0; --t) {
-    w = b.col(t + 1).cwiseProduct(beta.col(t + 1)) / c(t + 1);
+    const Eigen::Index next = static_cast<Eigen::Index>(t + 1) * K, now = next - K;
+    for (int j = 0; j < K; ++j) w[j] = b[next + j] * beta[next + j] / out->c(t + 1);
     // β_t(i) = Σ_j a_ij w_j and ξ_t(i, j) = α_t(i) a_ij b_j(t+1) β_{t+1}(j) / c_{t+1}
     for (int i = 0; i < K; ++i) {
       double s = 0.0;
-      const double a_t = alpha(i, t);
-      for (int j = 0; j < K; ++j) {
-        const double aw = A(i, j) * w(j);
+      const double a_t = alpha[now + i];
+      for (int e = A.row_start[i]; e < A.row_start[i + 1]; ++e) {
+        const double aw = A.row_value[e] * w[A.to[e]];
         s += aw;
-        out->xi_sum(i, j) += a_t * aw;
+        out->xi_sum(i, A.to[e]) += a_t * aw;
       }
-      beta(i, t) = s;
+      beta[now + i] = s;
     }
   }
-  out->gamma = alpha.cwiseProduct(beta);
+  out->gamma = out->alpha.cwiseProduct(out->beta);
   for (int t = 0; t < T; ++t) out->gamma.col(t) /= out->gamma.col(t).sum();
   return out->gamma.allFinite() && out->xi_sum.allFinite();
 }
@@ -163,9 +221,9 @@ bool RunForwardBackwardScaled(const Eigen::MatrixXd& log_b, const Eigen::VectorX
 /// real 14-D data: when the state the belief is in explains a sample ~700 nats worse than a state
 /// the belief barely reaches, every rescaled term underflows at once (seen with k-means, K = 7,
 /// valve).
-void RunForwardBackwardLog(const Eigen::MatrixXd& log_b, const Eigen::VectorXd& initial,
-                           const Eigen::MatrixXd& A, const std::string& source,
-                           ForwardBackward* out) {
+void RunForwardBackwardLog(const Eigen::Ref<const Eigen::MatrixXd>& log_b,
+                           const Eigen::VectorXd& initial, const Eigen::MatrixXd& A,
+                           const std::string& source, ForwardBackward* out) {
   const int K = static_cast<int>(log_b.rows()), T = static_cast<int>(log_b.cols());
   const auto safe_log = [](double x) { return gauss::SafeLog(x); };
   const Eigen::MatrixXd log_A = A.unaryExpr(safe_log);
@@ -208,26 +266,15 @@ void RunForwardBackwardLog(const Eigen::MatrixXd& log_b, const Eigen::VectorXd& 
   for (int t = 0; t < T; ++t) out->gamma.col(t) /= out->gamma.col(t).sum();
 }
 
-/// Per-frame Gaussian fit of the weighted data plus the regularisation. `scratch` (D × N) is reused
-/// across calls so EM does not allocate the data-sized temporaries every M-step.
-void FitGaussian(const Eigen::MatrixXd& X, const Eigen::Ref<const Eigen::VectorXd>& w,
-                 const Eigen::VectorXd& reg_diag, Eigen::MatrixXd* scratch, Eigen::VectorXd* mu,
-                 Eigen::MatrixXd* sigma) {
+/// Per-frame Gaussian fit of the weighted data plus the regularisation, over the samples whose
+/// weight is not negligible (weighted_moments.hpp). `scratch` is reused across calls so that EM
+/// does not allocate data-sized temporaries every M-step.
+void FitGaussian(const detail::SampleColumns& x, const Eigen::Ref<const Eigen::VectorXd>& w,
+                 const Eigen::VectorXd& reg_diag, detail::MomentsScratch* scratch,
+                 Eigen::VectorXd* mu, Eigen::MatrixXd* sigma) {
   const double total = w.sum();
-  *mu = X * w / total;
-  // Y = (X − μ) diag(√w) over the samples whose weight is not negligible, Σ = Y Yᵀ / Σw
-  const double cut = kNegligibleWeight * w.maxCoeff();
-  scratch->resize(X.rows(), X.cols());
-  Eigen::Index n = 0;
-  for (Eigen::Index c = 0; c < X.cols(); ++c) {
-    if (!(w(c) > cut)) continue;
-    scratch->col(n++) = (X.col(c) - *mu) * std::sqrt(w(c));
-  }
-  // as a plain product: for D = 14 the general kernel beats the symmetric rank update (which
-  // spends its time on 14-row blocks) although it forms both triangles; the lower one is mirrored
-  sigma->noalias() = scratch->leftCols(n) * scratch->leftCols(n).transpose();
+  detail::WeightedMoments(x, w, kNegligibleWeight * w.maxCoeff(), total, scratch, mu, sigma);
   *sigma /= total;
-  sigma->triangularView<Eigen::StrictlyUpper>() = sigma->transpose();
   sigma->diagonal() += reg_diag;
 }
 
@@ -274,29 +321,37 @@ void CheckFit(const Eigen::MatrixXd& X, const Eigen::VectorXd& mu, const Eigen::
           "outliers");
 }
 
-/// log b_i(ξ_n) of every sample of every demonstration at once (the frames' data concatenated,
-/// X[j] is D × N): one factorisation per state and frame per E-step instead of one per
-/// demonstration. `Y` and `R` (D × N) are scratch.
-void TpLogEmissionAll(const TpHsmm& model, const std::vector<Eigen::MatrixXd>& X,
-                      Eigen::MatrixXd* Y, Eigen::MatrixXd* R, Eigen::MatrixXd* log_b) {
+/// Scratch of AddLogDensity: the inverse Cholesky factor.
+struct DensityScratch {
+  Eigen::LLT<Eigen::MatrixXd> llt;
+  Eigen::MatrixXd l_inv;
+};
+
+/// log_b(row, n) += log N(x_n | μ, Σ) for every sample x_n of x, Σ = L Lᵀ given by `llt`: through
+/// M = L⁻¹, one D × D inverse per state and frame, then a triangular product per sample
+/// (whitened_norm.hpp; a blocked solve over N columns costs more).
+void AddLogDensity(const detail::SampleColumns& x, const Eigen::VectorXd& mu,
+                   const Eigen::LLT<Eigen::MatrixXd>& llt, Eigen::MatrixXd* log_b, int row,
+                   DensityScratch* s) {
+  const int D = x.dim();
+  const double log_det = 2.0 * llt.matrixLLT().diagonal().array().log().sum();
+  const double offset = gauss::LogNormalizer(D) - 0.5 * log_det;
+  s->l_inv.setIdentity(D, D);
+  llt.matrixL().solveInPlace(s->l_inv);
+  detail::AddScaledWhitenedNorms(x, mu, s->l_inv, offset, -0.5, log_b->data() + row, log_b->rows());
+}
+
+/// log b_i(ξ_n) of every sample of every demonstration at once (the frames' data concatenated, in
+/// the kernel's layout): b_i(ξ) = Π_j N(ξ^(j) | μ_i^(j), Σ_i^(j)), one factorisation per
+/// state and frame per E-step instead of one per demonstration.
+void TpLogEmissionAll(const TpHsmm& model, const std::vector<detail::SampleColumns>& Xt,
+                      DensityScratch* scratch, Eigen::MatrixXd* log_b) {
   const int K = model.num_states, P = model.num_frames;
-  const double c = gauss::LogNormalizer(model.dim);
-  const int D = model.dim;
-  log_b->setZero(K, X.front().cols());
-  Eigen::LLT<Eigen::MatrixXd> llt(D);
-  Eigen::MatrixXd l_inv(D, D);
+  log_b->setZero(K, Xt.front().samples());
   for (int i = 0; i < K; ++i) {
     for (int j = 0; j < P; ++j) {
-      // b_i(ξ) = Π_j N(ξ^(j) | μ_i^(j), Σ_i^(j)), through the Cholesky factor: L⁻¹ (ξ − μ) as one
-      // triangular product with the D × D inverse (a blocked solve over N columns costs more:
-      // 1.07M against 0.73M instructions per state and frame on the valve data)
-      llt.compute(model.sigma[j][i]);
-      const double log_det = 2.0 * llt.matrixLLT().diagonal().array().log().sum();
-      l_inv.setIdentity();
-      llt.matrixL().solveInPlace(l_inv);
-      *Y = X[j].colwise() - model.mu[j][i];
-      R->noalias() = l_inv.triangularView<Eigen::Lower>() * *Y;
-      log_b->row(i).array() += c - 0.5 * log_det - 0.5 * R->colwise().squaredNorm().array();
+      scratch->llt.compute(model.sigma[j][i]);  // positive definite: CheckFit after every fit
+      AddLogDensity(Xt[j], model.mu[j][i], scratch->llt, log_b, i, scratch);
     }
   }
 }
@@ -468,14 +523,13 @@ Eigen::MatrixXd TpLogEmission(const TpHsmm& model, const std::vector<Eigen::Matr
   const int K = model.num_states, P = model.num_frames;
   const int T = static_cast<int>(local.front().cols());
   Eigen::MatrixXd log_b = Eigen::MatrixXd::Zero(K, T);
-  const double c = gauss::LogNormalizer(model.dim);
+  DensityScratch scratch;
+  std::vector<detail::SampleColumns> local_t(P);
+  for (int j = 0; j < P; ++j) local_t[j].Assign(local[j]);
   for (int i = 0; i < K; ++i) {
     for (int j = 0; j < P; ++j) {
-      // b_i(ξ) = Π_j N(ξ^(j) | μ_i^(j), Σ_i^(j)), through the Cholesky factor
-      const gauss::Gaussian g(model.mu[j][i], model.sigma[j][i]);
-      Eigen::MatrixXd R = local[j].colwise() - model.mu[j][i];
-      g.llt().matrixL().solveInPlace(R);
-      log_b.row(i).array() += c - 0.5 * g.log_det() - 0.5 * R.colwise().squaredNorm().array();
+      const gauss::Gaussian g(model.mu[j][i], model.sigma[j][i]);  // throws if not usable
+      AddLogDensity(local_t[j], model.mu[j][i], g.llt(), &log_b, i, &scratch);
     }
   }
   return log_b;
@@ -560,7 +614,9 @@ TpHsmm LearnTpHsmm(const std::vector<Demonstration>& demos, const LearnOptions& 
     for (int k = 0; k < K; ++k) rank[order[k]] = k;
     for (int n = 0; n < Ntot; ++n) labels(n) = rank[raw(n)];
   }
-  Eigen::MatrixXd scratch(D, Ntot);
+  std::vector<detail::SampleColumns> Xt(P);  // one contiguous column per coordinate (kernels)
+  for (int j = 0; j < P; ++j) Xt[j].Assign(X[j]);
+  detail::MomentsScratch scratch;
   model.mu.assign(P, std::vector<Eigen::VectorXd>(K));
   model.sigma.assign(P, std::vector<Eigen::MatrixXd>(K));
   const SampleIndex index{&demos, &offset};
@@ -568,7 +624,7 @@ TpHsmm LearnTpHsmm(const std::vector<Demonstration>& demos, const LearnOptions& 
     Eigen::VectorXd w = (labels.array() == i).cast<double>().matrix();
     if (w.sum() == 0.0) w.setOnes();  // an empty bin or cluster starts from all the data
     for (int j = 0; j < P; ++j) {
-      FitGaussian(X[j], w, reg[j], &scratch, &model.mu[j][i], &model.sigma[j][i]);
+      FitGaussian(Xt[j], w, reg[j], &scratch, &model.mu[j][i], &model.sigma[j][i]);
       CheckFit(X[j], model.mu[j][i], model.sigma[j][i], i, j, index);
     }
   }
@@ -586,7 +642,9 @@ TpHsmm LearnTpHsmm(const std::vector<Demonstration>& demos, const LearnOptions& 
 
   // EM (Baum–Welch, rescaled)
   ForwardBackward fb;
-  Eigen::MatrixXd centred(D, Ntot), residual(D, Ntot), log_b_all(K, Ntot);
+  SparseTransitions sparse_A;
+  DensityScratch density_scratch;
+  Eigen::MatrixXd log_b_all(K, Ntot);
   Eigen::MatrixXd gamma(K, Ntot);
   Eigen::MatrixXd xi_sum(K, K);
   Eigen::VectorXd gamma_first(K);
@@ -594,10 +652,11 @@ TpHsmm LearnTpHsmm(const std::vector<Demonstration>& demos, const LearnOptions& 
     double ll = 0.0;
     xi_sum.setZero();
     gamma_first.setZero();
-    TpLogEmissionAll(model, X, &centred, &residual, &log_b_all);
+    TpLogEmissionAll(model, Xt, &density_scratch, &log_b_all);
+    sparse_A.Build(A);
     for (int d = 0; d < M; ++d) {
-      const Eigen::MatrixXd log_b = log_b_all.middleCols(offset[d], demos[d].size());
-      if (!RunForwardBackwardScaled(log_b, initial, A, &fb)) {
+      const auto log_b = log_b_all.middleCols(offset[d], demos[d].size());
+      if (!RunForwardBackwardScaled(log_b, initial, sparse_A, &fb)) {
         RunForwardBackwardLog(log_b, initial, A, DemoName(demos[d], d), &fb);
       }
       ll += fb.log_likelihood;
@@ -638,7 +697,7 @@ TpHsmm LearnTpHsmm(const std::vector<Demonstration>& demos, const LearnOptions& 
       const Eigen::VectorXd w = gamma.row(i).transpose();
       if (w.sum() < kMinStateWeight) continue;
       for (int j = 0; j < P; ++j) {
-        FitGaussian(X[j], w, reg[j], &scratch, &model.mu[j][i], &model.sigma[j][i]);
+        FitGaussian(Xt[j], w, reg[j], &scratch, &model.mu[j][i], &model.sigma[j][i]);
         CheckFit(X[j], model.mu[j][i], model.sigma[j][i], i, j, index);
       }
     }
@@ -651,11 +710,13 @@ TpHsmm LearnTpHsmm(const std::vector<Demonstration>& demos, const LearnOptions& 
   model.mixing = gamma.rowwise().sum();
   model.mixing /= model.mixing.sum();
 
-  // durations from every demonstration's Viterbi path, counted per demonstration
+  // durations from every demonstration's Viterbi path, counted per demonstration; EM stops after
+  // an E-step, so log_b_all holds the final model's emissions
   std::vector<std::vector<int>> runs(K);
   rep.viterbi.clear();
   for (int d = 0; d < M; ++d) {
-    const Eigen::VectorXi path = Viterbi(TpLogEmission(model, local[d]), initial, A);
+    const Eigen::VectorXi path =
+        Viterbi(log_b_all.middleCols(offset[d], demos[d].size()), initial, A);
     rep.viterbi.push_back(path);
     int length = 1;
     for (int n = 1; n <= path.size(); ++n) {

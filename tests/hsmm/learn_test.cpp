@@ -7,6 +7,7 @@
 
 #include "random_model.hpp"
 #include "teleassist/core/error.hpp"
+#include "teleassist/gauss/gaussian.hpp"
 #include "teleassist/hsmm/task_frame.hpp"
 #include "testing.hpp"
 
@@ -174,6 +175,55 @@ TEST(LearnTest, ParameterCountOfThePaper) {
   m.num_states = 2;
   m.num_frames = 1;
   EXPECT_EQ(m.ParameterCount(), 248);
+}
+
+/// A model of any dimension D with random means and covariances (TpLogEmission reads only these).
+TpHsmm RandomGaussians(int K, int P, int D, std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  TpHsmm m;
+  m.num_states = K;
+  m.num_frames = P;
+  m.dim = D;
+  m.mu.assign(P, std::vector<Eigen::VectorXd>(K));
+  m.sigma.assign(P, std::vector<Eigen::MatrixXd>(K));
+  for (int j = 0; j < P; ++j) {
+    for (int i = 0; i < K; ++i) {
+      m.mu[j][i] = Eigen::VectorXd::NullaryExpr(D, [&] { return n(rng); });
+      m.sigma[j][i] = test::RandomSpd(D, 0.2, rng, 0.1);
+    }
+  }
+  return m;
+}
+
+// The emissions' kernel (samples across SIMD lanes, unrolled for D = 14 and 8, a loop for other D,
+// a partial last block when N is not a multiple of 4) against each sample's density.
+TEST(LearnTest, TpLogEmissionEqualsTheDensityOfEachSample) {
+  // round-off of a D-term triangular product and a D-term sum of squares, in another order than
+  // the solve: ~D·1e-16 relative to the quadratic form, which dominates |log b|
+  constexpr double kRelTol = 1e-13;
+  std::mt19937 rng(17);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (const int D : {14, 8, 5}) {
+    for (const int N : {1, 4, 11}) {
+      const TpHsmm m = RandomGaussians(3, 2, D, rng);
+      std::vector<Eigen::MatrixXd> local(2);
+      for (Eigen::MatrixXd& x : local)
+        x = Eigen::MatrixXd::NullaryExpr(D, N, [&] { return n(rng); });
+      const Eigen::MatrixXd log_b = TpLogEmission(m, local);
+      ASSERT_EQ(log_b.rows(), 3);
+      ASSERT_EQ(log_b.cols(), N);
+      for (int i = 0; i < 3; ++i) {
+        for (int t = 0; t < N; ++t) {
+          double direct = 0.0;
+          for (int j = 0; j < 2; ++j) {
+            direct += gauss::Gaussian(m.mu[j][i], m.sigma[j][i]).LogDensity(local[j].col(t));
+          }
+          EXPECT_NEAR(log_b(i, t), direct, kRelTol * std::abs(direct))
+              << "D " << D << " N " << N << " state " << i << " sample " << t;
+        }
+      }
+    }
+  }
 }
 
 TEST(LearnTest, ViterbiOnAKnownChain) {
