@@ -10,3 +10,6 @@ teleassist_add_test(hsmm_test
 if(NOT TELEASSIST_SANITIZE)
   teleassist_add_test(hsmm_noalloc_test SOURCES no_alloc_test.cpp LIBS teleassist::hsmm teleassist::malloc_counter)
 endif()
+
+# kernels_test.cpp reads the internal kernel headers
+target_include_directories(hsmm_test PRIVATE ${PROJECT_SOURCE_DIR}/src/hsmm)
