@@ -1,6 +1,7 @@
 #include "teleassist/control/finite_horizon_lqt.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -21,61 +22,159 @@ void Symmetrize(Eigen::MatrixXd& X) {
   }
 }
 
-// S⁻¹ of a small symmetric positive definite S by its Cholesky factor: S = L Lᵀ, M = L⁻¹,
-// S⁻¹ = Mᵀ M. Plain loops on fixed N (the compiler unrolls them); S is positive definite by
-// construction (R = r·I with r > 0 plus BᵀPB with P positive semi-definite).
-// Full unrolling of the triangular loops below (gcc does not unroll them by itself): 2.6x fewer
-// instructions for N = 6.
+// Plain loops on fixed N below, fully unrolled (gcc does not unroll the triangular ones by itself:
+// 2.6x fewer instructions for N = 6).
 #if defined(__GNUC__) && !defined(__clang__)
 #define TELEASSIST_UNROLL _Pragma("GCC unroll 8")
 #else
 #define TELEASSIST_UNROLL
 #endif
 
-template <int N>
-bool SpdInverse(const Eigen::Matrix<double, N, N>& S, Eigen::Matrix<double, N, N>* S_inv) {
-  double L[N][N] = {}, M[N][N] = {};
+/// X's strict upper triangle replaced by the lower one.
+template <int N, typename M>
+void MirrorLower(M* X) {
+  TELEASSIST_UNROLL
+  for (int j = 1; j < N; ++j) {
+    TELEASSIST_UNROLL
+    for (int i = 0; i < j; ++i) (*X)(i, j) = (*X)(j, i);
+  }
+}
+
+// S⁻¹ of a small symmetric positive definite S (its lower triangle is read) by S = L D Lᵀ with L
+// unit lower triangular: M = L⁻¹, S⁻¹ = Mᵀ D⁻¹ M. No square roots and one division per column:
+// the solve's steps are a chain through this inverse, and a sqrt-free factorisation shortens it
+// (8 % of the step's time against L Lᵀ). Returns false when S is not positive definite (or has a
+// NaN). Used for SetReference's precisions and for S_t in the recursion.
+template <int N, typename In, typename Out>
+bool SpdInverse(const In& S, Out* S_inv) {
+  double L[N][N] = {}, E[N][N] = {}, inv_d[N];
+  // E(i, j) = L(i, j) d_j
   TELEASSIST_UNROLL
   for (int j = 0; j < N; ++j) {
     double d = S(j, j);
     TELEASSIST_UNROLL
-    for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k];
+    for (int k = 0; k < j; ++k) d -= L[j][k] * E[j][k];
     if (!(d > 0.0)) return false;  // not positive definite (or NaN)
-    const double ljj = std::sqrt(d), inv = 1.0 / ljj;
-    L[j][j] = ljj;
+    inv_d[j] = 1.0 / d;
     TELEASSIST_UNROLL
     for (int i = j + 1; i < N; ++i) {
       double v = S(i, j);
       TELEASSIST_UNROLL
-      for (int k = 0; k < j; ++k) v -= L[i][k] * L[j][k];
-      L[i][j] = v * inv;
+      for (int k = 0; k < j; ++k) v -= L[i][k] * E[j][k];
+      E[i][j] = v;
+      L[i][j] = v * inv_d[j];
     }
   }
-  // M = L⁻¹ (lower triangular), column by column
+  // M = L⁻¹ (unit lower triangular), column by column; W(k, j) = M(k, j) / d_k
+  double M[N][N] = {}, W[N][N] = {};
   TELEASSIST_UNROLL
   for (int j = 0; j < N; ++j) {
-    M[j][j] = 1.0 / L[j][j];
+    M[j][j] = 1.0;
+    W[j][j] = inv_d[j];
     TELEASSIST_UNROLL
     for (int i = j + 1; i < N; ++i) {
-      double v = 0.0;
+      double v = -L[i][j];
       TELEASSIST_UNROLL
-      for (int k = j; k < i; ++k) v -= L[i][k] * M[k][j];
-      M[i][j] = v / L[i][i];
+      for (int k = j + 1; k < i; ++k) v -= L[i][k] * M[k][j];
+      M[i][j] = v;
+      W[i][j] = v * inv_d[i];
     }
   }
-  // S⁻¹(i, j) = Σ_{k >= max(i, j)} M[k][i] M[k][j]
+  // S⁻¹(i, j) = Σ_{k >= max(i, j)} M(k, i) M(k, j) / d_k
   TELEASSIST_UNROLL
   for (int j = 0; j < N; ++j) {
     TELEASSIST_UNROLL
     for (int i = j; i < N; ++i) {
       double v = 0.0;
       TELEASSIST_UNROLL
-      for (int k = i; k < N; ++k) v += M[k][i] * M[k][j];
+      for (int k = i; k < N; ++k) v += M[k][i] * W[k][j];
       (*S_inv)(i, j) = v;
       (*S_inv)(j, i) = v;
     }
   }
   return true;
+}
+
+/// Two doubles (one SSE2 register; GCC/Clang vector extension).
+typedef double Packet __attribute__((vector_size(2 * sizeof(double))));
+
+/// An N×N matrix stored column-major with each column padded to whole packets (rows past N stay
+/// zero), for the fixed-size recursion: every elementwise blend and product below then runs on
+/// whole packets with the operation order written out (Eigen's fixed-size products of 6×6 blocks
+/// took 1.4x the instructions of PackedProduct).
+template <int N>
+struct PackedBlock {
+  static constexpr int kPackets = (N + 1) / 2;  // per column
+  static constexpr int kLd = 2 * kPackets;      // leading dimension
+  static constexpr int kAll = kPackets * N;     // packets in the matrix
+  alignas(16) double v[kLd * N] = {};
+
+  double& operator()(int i, int j) { return v[j * kLd + i]; }
+  double operator()(int i, int j) const { return v[j * kLd + i]; }
+  Packet packet(int q) const {
+    Packet x;
+    std::memcpy(&x, v + 2 * q, sizeof x);
+    return x;
+  }
+  void set_packet(int q, const Packet& x) { std::memcpy(v + 2 * q, &x, sizeof x); }
+};
+
+/// B = src (N×N, column-major with leading dimension N).
+template <int N>
+void LoadPacked(const double* src, PackedBlock<N>* B) {
+  if constexpr (PackedBlock<N>::kLd == N) {
+    std::memcpy(B->v, src, sizeof B->v);
+  } else {
+    for (int j = 0; j < N; ++j) {
+      for (int i = 0; i < N; ++i) (*B)(i, j) = src[j * N + i];
+    }
+  }
+}
+
+/// C = base − A·op(B) (base = nullptr: C = A·op(B)), op(B) = B or Bᵀ (kTransposeB), column by
+/// column: C_j = Σ_k A_k op(B)(k, j) in k order.
+template <int N, bool kTransposeB = false>
+void PackedProduct(const PackedBlock<N>& A, const PackedBlock<N>& B, const PackedBlock<N>* base,
+                   PackedBlock<N>* C) {
+  constexpr int kP = PackedBlock<N>::kPackets;
+  TELEASSIST_UNROLL
+  for (int j = 0; j < N; ++j) {
+    Packet acc[kP] = {};
+    TELEASSIST_UNROLL
+    for (int k = 0; k < N; ++k) {
+      const double b_kj = kTransposeB ? B(j, k) : B(k, j);
+      const Packet b = {b_kj, b_kj};
+      TELEASSIST_UNROLL
+      for (int q = 0; q < kP; ++q) acc[q] += A.packet(k * kP + q) * b;
+    }
+    TELEASSIST_UNROLL
+    for (int q = 0; q < kP; ++q) {
+      C->set_packet(j * kP + q, base ? base->packet(j * kP + q) - acc[q] : acc[q]);
+    }
+  }
+}
+
+/// dst (N×N, leading dimension N) = Bᵀ.
+template <int N>
+void StorePackedTransposed(const PackedBlock<N>& B, double* dst) {
+  TELEASSIST_UNROLL
+  for (int j = 0; j < N; ++j) {
+    TELEASSIST_UNROLL
+    for (int i = 0; i < N; ++i) dst[j * N + i] = B(j, i);
+  }
+}
+
+/// y = A x (N), summed in column order.
+template <int N>
+Eigen::Matrix<double, N, 1> PackedTimes(const PackedBlock<N>& A,
+                                        const Eigen::Matrix<double, N, 1>& x) {
+  Eigen::Matrix<double, N, 1> y = Eigen::Matrix<double, N, 1>::Zero();
+  TELEASSIST_UNROLL
+  for (int k = 0; k < N; ++k) {
+    TELEASSIST_UNROLL
+    for (int i = 0; i < N; ++i) y(i) += A(i, k) * x(k);
+  }
+  return y;
 }
 
 }  // namespace
@@ -202,61 +301,73 @@ void FiniteHorizonLqt::Solve() {
   }
 }
 
-// The recursion of the file comment on fixed-size n×n blocks (stack storage, unrolled products).
+// The recursion of the file comment on fixed-size n×n blocks (PackedBlock, unrolled products).
 // With P = [[X, Y], [Yᵀ, Z]] (X, Z symmetric) and a = h²/2:
 //   PB = P B = [aX + hY; aYᵀ + hZ],  S_t = R + aPB₁ + hPB₂
 //   G = BᵀPA = [G₁, G₂] = [PB₁ᵀ, hPB₁ᵀ + PB₂ᵀ],  K_t = S⁻¹G = [K₁, K₂]
 //   X' = X − G₁ᵀK₁ + Λ_t,  Y' = hX + Y − G₁ᵀK₂,  Z' = h²X + h(Y + Yᵀ) + Z − G₂ᵀK₂
 //   k_t = S⁻¹ Bᵀp,  p' = Aᵀp − Gᵀ k_t + Λ_t μ_t   (K_tᵀ Bᵀp = Gᵀ S⁻¹ Bᵀp)
 // A and B never appear as matrices: the double integrator is the same on every axis, so their
-// products are the scalar blends above; S⁻¹ is formed once (Cholesky) and the rest are small
-// dense products that vectorise, instead of triangular solves on 2n right-hand sides.
+// products are the scalar blends above, done in one pass over the packets. G₁ᵀ = aX + hY and
+// G₂ᵀ = hG₁ᵀ + aYᵀ + hZ are blended directly (equal to the transposes bit for bit, X and Z being
+// exactly symmetric), so that every product has a plain left factor: K_tᵀ = Gᵀ S⁻¹ (S⁻¹ from the
+// square-root-free inverse; triangular solves on Gᵀ instead took as many instructions and 15 %
+// more time, their steps being one dependency chain). X and Z are made exactly symmetric again
+// from their lower triangles.
 template <int N>
 void FiniteHorizonLqt::SolveFixed() {
-  using MatN = Eigen::Matrix<double, N, N>;
+  using Block = PackedBlock<N>;
   using VecN = Eigen::Matrix<double, N, 1>;
-  using Gain = Eigen::Matrix<double, N, 2 * N>;
   const int T = horizon_;
   const double h = dt_, a = 0.5 * dt_ * dt_, hh = dt_ * dt_;
-  MatN X = Eigen::Map<const MatN>(Lambda_[T - 1].data());
-  MatN Y = MatN::Zero(), Z = MatN::Zero();
-  VecN p1 = X * Eigen::Map<const VecN>(mu_[T - 1].data()), p2 = VecN::Zero();
+  const double aa = a * a, ah = a * h;
+  Block X, Y, Z, Yt, Lambda, G1t, G2t, S, S_inv, K1t, K2t, X_pre, Y_pre, Z_pre;
+  LoadPacked<N>(Lambda_[T - 1].data(), &X);
+  VecN p1 = PackedTimes<N>(X, Eigen::Map<const VecN>(mu_[T - 1].data())), p2 = VecN::Zero();
   K_[T - 1].setZero();
   k_[T - 1].setZero();
-  MatN G1, G2, PB2t, YYt, S, S_inv, X_next;
-  VecN b;
   for (int t = T - 2; t >= 0; --t) {
-    // G₁ = PB₁ᵀ = aX + hYᵀ, PB₂ᵀ = aY + hZ, G₂ = hG₁ + PB₂ᵀ, and
-    // S = R + aG₁ + hPB₂ᵀ = R + a²X + ah(Y + Yᵀ) + h²Z, exactly symmetric in this form
-    YYt = Y + Y.transpose();
-    G1 = a * X + h * Y.transpose();
-    PB2t = a * Y + h * Z;
-    G2 = h * G1 + PB2t;
-    S = (a * a) * X + (a * h) * YYt + hh * Z;
-    S.diagonal().array() += r_;
+    TELEASSIST_UNROLL
+    for (int j = 0; j < N; ++j) {
+      TELEASSIST_UNROLL
+      for (int i = 0; i < N; ++i) Yt(i, j) = Y(j, i);
+    }
+    LoadPacked<N>(Lambda_[t].data(), &Lambda);
+    // G₁ᵀ = aX + hY, G₂ᵀ = hG₁ᵀ + aYᵀ + hZ, S = R + a²X + ah(Y + Yᵀ) + h²Z (exactly symmetric),
+    // and the parts of X', Y', Z' before the products
+    TELEASSIST_UNROLL
+    for (int q = 0; q < Block::kAll; ++q) {
+      const Packet x = X.packet(q), y = Y.packet(q), yt = Yt.packet(q), z = Z.packet(q);
+      const Packet yyt = y + yt, g1t = a * x + h * y;
+      S.set_packet(q, aa * x + ah * yyt + hh * z);
+      G1t.set_packet(q, g1t);
+      G2t.set_packet(q, h * g1t + a * yt + h * z);
+      X_pre.set_packet(q, x + Lambda.packet(q));
+      Y_pre.set_packet(q, y + h * x);
+      Z_pre.set_packet(q, z + hh * x + h * yyt);
+    }
+    TELEASSIST_UNROLL
+    for (int i = 0; i < N; ++i) S(i, i) += r_;
     SpdInverse<N>(S, &S_inv);  // S >= r·I: always succeeds
-    Eigen::Map<Gain> K(K_[t].data());
-    K.template leftCols<N>().noalias() = S_inv.lazyProduct(G1);
-    K.template rightCols<N>().noalias() = S_inv.lazyProduct(G2);
-    b = a * p1 + h * p2;
+    // K_tᵀ = [G₁ G₂]ᵀ S⁻¹ (S⁻¹ symmetric) and k_t = S⁻¹ Bᵀp
+    PackedProduct<N>(G1t, S_inv, nullptr, &K1t);
+    PackedProduct<N>(G2t, S_inv, nullptr, &K2t);
+    StorePackedTransposed<N>(K1t, K_[t].data());
+    StorePackedTransposed<N>(K2t, K_[t].data() + N * N);
     Eigen::Map<VecN> k(k_[t].data());
-    k.noalias() = S_inv * b;
+    k = PackedTimes<N>(S_inv, a * p1 + h * p2);
     // p' = Aᵀp − Gᵀ k + Λ μ
-    const Eigen::Map<const MatN> Lambda(Lambda_[t].data());
-    const VecN g1 = G1.transpose() * k;
-    const VecN g2 = G2.transpose() * k;
+    const VecN g1 = PackedTimes<N>(G1t, k);
+    const VecN g2 = PackedTimes<N>(G2t, k);
     p2 += h * p1 - g2;
     p1 -= g1;
-    p1.noalias() += Lambda * Eigen::Map<const VecN>(mu_[t].data());
-    // P' = AᵀPA − GᵀK + Q (Y' from the old X before X is overwritten)
-    X_next = X + Lambda;
-    X_next.noalias() -= G1.transpose().lazyProduct(K.template leftCols<N>());
-    Z += hh * X + h * YYt;
-    Z.noalias() -= G2.transpose().lazyProduct(K.template rightCols<N>());
-    Y += h * X;
-    Y.noalias() -= G1.transpose().lazyProduct(K.template rightCols<N>());
-    X = 0.5 * (X_next + X_next.transpose());
-    Z = (0.5 * (Z + Z.transpose())).eval();
+    p1 += PackedTimes<N>(Lambda, Eigen::Map<const VecN>(mu_[t].data()));
+    // P' = AᵀPA − GᵀK + Q
+    PackedProduct<N, true>(G1t, K1t, &X_pre, &X);
+    PackedProduct<N, true>(G2t, K2t, &Z_pre, &Z);
+    PackedProduct<N, true>(G1t, K2t, &Y_pre, &Y);
+    MirrorLower<N>(&X);
+    MirrorLower<N>(&Z);
   }
 }
 

@@ -54,9 +54,9 @@ Eigen::VectorXd BatchInputs(const FiniteHorizonLqt& lqt, const Eigen::VectorXd& 
   return H.ldlt().solve(g);
 }
 
-TEST(FiniteHorizonLqtTest, MatchesBatchLeastSquares) {
+void MatchesBatchLeastSquares(int n) {
   std::mt19937 rng(3);
-  const int n = 3, T = 40;
+  const int T = 40;
   const double dt = 0.05, r = 1e-3;
   FiniteHorizonLqt lqt(T, n, dt, r);
   for (int t = 0; t < T; ++t) {
@@ -80,13 +80,22 @@ TEST(FiniteHorizonLqtTest, MatchesBatchLeastSquares) {
   // the recursion's rollout is optimal: perturbing any input raises the cost
   const double best = lqt.Cost(states, inputs);
   Eigen::MatrixXd other_states, other_inputs = inputs;
-  other_inputs(1, 5) += 1e-3;
+  other_inputs(n - 1, 5) += 1e-3;
   other_states = states;
   for (int t = 0; t + 1 < T; ++t) {
     other_states.col(t + 1) =
         lqt.system().A * other_states.col(t) + lqt.system().B * other_inputs.col(t);
   }
   EXPECT_GT(lqt.Cost(other_states, other_inputs), best);
+}
+
+// Every path of Solve(): the fixed-size recursion (n = 1, 2, 3, 6; odd n pads its packed columns)
+// and the dynamic one (n = 4).
+TEST(FiniteHorizonLqtTest, MatchesBatchLeastSquares) {
+  for (const int n : {1, 2, 3, 4, 6}) {
+    SCOPED_TRACE("n = " + std::to_string(n));
+    MatchesBatchLeastSquares(n);
+  }
 }
 
 TEST(FiniteHorizonLqtTest, ReachableReferenceIsTrackedWithZeroError) {

@@ -22,9 +22,10 @@
 /// (pose_space.hpp): n = 6, position and world-frame rotation vector. RecedingHorizonTracker
 /// (receding_horizon_tracker.hpp) does all of this for a stepwise plan on the model's grid.
 ///
-/// Cost: for n = 1, 2, 3, 6 the recursion runs on fixed-size blocks (S_t⁻¹ by an unrolled
-/// Cholesky inverse, then five n×n products per step); 200 steps in 6-D take about 1.0 M
-/// instructions, 4.5x fewer than the dynamic-size pass kept for other n (tests/bench).
+/// Cost: for n = 1, 2, 3, 6 the recursion runs on fixed-size blocks stored in whole SSE2 packets
+/// (S_t⁻¹ by an unrolled, square-root-free L D Lᵀ inverse, then five n×n products per step); 200
+/// steps in 6-D take about 0.81 M instructions, 5.5x fewer than the dynamic-size pass kept for
+/// other n (tests/bench).
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
