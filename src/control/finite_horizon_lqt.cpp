@@ -132,49 +132,73 @@ void LoadPacked(const double* src, PackedBlock<N>* B) {
 }
 
 /// C = base − A·op(B) (base = nullptr: C = A·op(B)), op(B) = B or Bᵀ (kTransposeB), column by
-/// column: C_j = Σ_k A_k op(B)(k, j) in k order.
-template <int N, bool kTransposeB = false>
+/// column: C_j = Σ_k A_k op(B)(k, j) in k order. kLower computes only the packets that hold the
+/// lower triangle (for a symmetric result that MirrorLower completes): two thirds of the work for
+/// N = 6.
+template <int N, bool kTransposeB = false, bool kLower = false>
 void PackedProduct(const PackedBlock<N>& A, const PackedBlock<N>& B, const PackedBlock<N>* base,
                    PackedBlock<N>* C) {
   constexpr int kP = PackedBlock<N>::kPackets;
   TELEASSIST_UNROLL
   for (int j = 0; j < N; ++j) {
+    const int q0 = kLower ? j / 2 : 0;  // the packet holding row j
     Packet acc[kP] = {};
     TELEASSIST_UNROLL
     for (int k = 0; k < N; ++k) {
       const double b_kj = kTransposeB ? B(j, k) : B(k, j);
       const Packet b = {b_kj, b_kj};
       TELEASSIST_UNROLL
-      for (int q = 0; q < kP; ++q) acc[q] += A.packet(k * kP + q) * b;
+      for (int q = q0; q < kP; ++q) acc[q] += A.packet(k * kP + q) * b;
     }
     TELEASSIST_UNROLL
-    for (int q = 0; q < kP; ++q) {
+    for (int q = q0; q < kP; ++q) {
       C->set_packet(j * kP + q, base ? base->packet(j * kP + q) - acc[q] : acc[q]);
     }
   }
 }
 
-/// dst (N×N, leading dimension N) = Bᵀ.
+/// dst = Bᵀ, dst column-major with leading dimension `ld` (kLd, or N for a gain). For even N by
+/// 2×2 blocks (two shuffles each) instead of N² scalar copies.
 template <int N>
-void StorePackedTransposed(const PackedBlock<N>& B, double* dst) {
-  TELEASSIST_UNROLL
-  for (int j = 0; j < N; ++j) {
+void TransposePacked(const PackedBlock<N>& B, double* dst, int ld) {
+  if constexpr (N % 2 == 0) {
+    constexpr int kP = PackedBlock<N>::kPackets;
     TELEASSIST_UNROLL
-    for (int i = 0; i < N; ++i) dst[j * N + i] = B(j, i);
+    for (int bj = 0; bj < kP; ++bj) {
+      TELEASSIST_UNROLL
+      for (int bi = 0; bi < kP; ++bi) {
+        // rows 2bi, 2bi + 1 of columns 2bj and 2bj + 1 become columns 2bi, 2bi + 1 of dst
+        const Packet c0 = B.packet(2 * bj * kP + bi), c1 = B.packet((2 * bj + 1) * kP + bi);
+        const Packet r0 = __builtin_shufflevector(c0, c1, 0, 2);
+        const Packet r1 = __builtin_shufflevector(c0, c1, 1, 3);
+        std::memcpy(dst + 2 * bi * ld + 2 * bj, &r0, sizeof r0);
+        std::memcpy(dst + (2 * bi + 1) * ld + 2 * bj, &r1, sizeof r1);
+      }
+    }
+  } else {
+    TELEASSIST_UNROLL
+    for (int j = 0; j < N; ++j) {
+      TELEASSIST_UNROLL
+      for (int i = 0; i < N; ++i) dst[j * ld + i] = B(j, i);
+    }
   }
 }
 
-/// y = A x (N), summed in column order.
+/// y = A x (N), summed in column order, in packets.
 template <int N>
 Eigen::Matrix<double, N, 1> PackedTimes(const PackedBlock<N>& A,
                                         const Eigen::Matrix<double, N, 1>& x) {
-  Eigen::Matrix<double, N, 1> y = Eigen::Matrix<double, N, 1>::Zero();
+  constexpr int kP = PackedBlock<N>::kPackets;
+  Packet acc[kP] = {};
   TELEASSIST_UNROLL
   for (int k = 0; k < N; ++k) {
+    const Packet b = {x(k), x(k)};
     TELEASSIST_UNROLL
-    for (int i = 0; i < N; ++i) y(i) += A(i, k) * x(k);
+    for (int q = 0; q < kP; ++q) acc[q] += A.packet(k * kP + q) * b;
   }
-  return y;
+  alignas(16) double y[2 * kP];
+  std::memcpy(y, acc, sizeof y);
+  return Eigen::Map<const Eigen::Matrix<double, N, 1>>(y);
 }
 
 }  // namespace
@@ -327,11 +351,7 @@ void FiniteHorizonLqt::SolveFixed() {
   K_[T - 1].setZero();
   k_[T - 1].setZero();
   for (int t = T - 2; t >= 0; --t) {
-    TELEASSIST_UNROLL
-    for (int j = 0; j < N; ++j) {
-      TELEASSIST_UNROLL
-      for (int i = 0; i < N; ++i) Yt(i, j) = Y(j, i);
-    }
+    TransposePacked<N>(Y, Yt.v, Block::kLd);
     LoadPacked<N>(Lambda_[t].data(), &Lambda);
     // G₁ᵀ = aX + hY, G₂ᵀ = hG₁ᵀ + aYᵀ + hZ, S = R + a²X + ah(Y + Yᵀ) + h²Z (exactly symmetric),
     // and the parts of X', Y', Z' before the products
@@ -352,8 +372,8 @@ void FiniteHorizonLqt::SolveFixed() {
     // K_tᵀ = [G₁ G₂]ᵀ S⁻¹ (S⁻¹ symmetric) and k_t = S⁻¹ Bᵀp
     PackedProduct<N>(G1t, S_inv, nullptr, &K1t);
     PackedProduct<N>(G2t, S_inv, nullptr, &K2t);
-    StorePackedTransposed<N>(K1t, K_[t].data());
-    StorePackedTransposed<N>(K2t, K_[t].data() + N * N);
+    TransposePacked<N>(K1t, K_[t].data(), N);
+    TransposePacked<N>(K2t, K_[t].data() + N * N, N);
     Eigen::Map<VecN> k(k_[t].data());
     k = PackedTimes<N>(S_inv, a * p1 + h * p2);
     // p' = Aᵀp − Gᵀ k + Λ μ
@@ -363,8 +383,8 @@ void FiniteHorizonLqt::SolveFixed() {
     p1 -= g1;
     p1 += PackedTimes<N>(Lambda, Eigen::Map<const VecN>(mu_[t].data()));
     // P' = AᵀPA − GᵀK + Q
-    PackedProduct<N, true>(G1t, K1t, &X_pre, &X);
-    PackedProduct<N, true>(G2t, K2t, &Z_pre, &Z);
+    PackedProduct<N, true, true>(G1t, K1t, &X_pre, &X);  // symmetric: lower triangle, mirrored
+    PackedProduct<N, true, true>(G2t, K2t, &Z_pre, &Z);
     PackedProduct<N, true>(G1t, K2t, &Y_pre, &Y);
     MirrorLower<N>(&X);
     MirrorLower<N>(&Z);

@@ -24,7 +24,7 @@
 ///
 /// Cost: for n = 1, 2, 3, 6 the recursion runs on fixed-size blocks stored in whole SSE2 packets
 /// (S_t⁻¹ by an unrolled, square-root-free L D Lᵀ inverse, then five n×n products per step); 200
-/// steps in 6-D take about 0.81 M instructions, 5.5x fewer than the dynamic-size pass kept for
+/// steps in 6-D take about 0.77 M instructions, 5.8x fewer than the dynamic-size pass kept for
 /// other n (tests/bench).
 
 #include <Eigen/Cholesky>
