@@ -29,8 +29,8 @@ constexpr Eigen::Index kLanes = 4;
 
 /// Samples stored one coordinate per column (the transpose of a D × N data matrix), every column
 /// starting on a 64-byte boundary: four-sample loads then never straddle a cache line (with
-/// Eigen's 16-byte alignment half of them would, and the E-step's time varied 1.5× with where the
-/// allocator put the data). Each column has room up to the next multiple of kLanes (and of 8).
+/// Eigen's 16-byte alignment half of them could; columns 16 bytes off made EM 4–5 % slower).
+/// Each column has room up to the next multiple of kLanes (and of 8).
 class SampleColumns {
  public:
   SampleColumns() = default;
