@@ -2,6 +2,10 @@
 # for testing); the scripted operator opens the valve from all 8 (tests/experiments/trial_test.cpp).
 # Run: teleassist demos configs/demos_valve.yaml --out results/demos/valve
 sample_period_s: 0.1
+# the task frames recorded: the handle at the initial angle and at the open angle (the paper's two
+# static frames, frames.csv) and the handle as it turns with the valve (a moving frame: a pose per
+# sample, frames_moving.csv); learn with --frame-names handle_initial,handle,open
+frames: [handle_initial, handle, open]
 trial:
   seed: 1
   time_limit_s: 50

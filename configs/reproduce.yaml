@@ -8,8 +8,10 @@ tasks:
     train: [1, 2, 3, 4]
     test: [5, 6]
     trial_configs: .                # target_<mode>.yaml: the operator and the mode's options
+    # a variant: K, the frames it learns with (all recorded ones unless `frames` names some) and
+    # how its trials fuse them (frame_weighting: relevance, the default, or the paper's product)
     models:
-      - {name: paper, states: 2}    # the paper's K
+      - {name: paper, states: 2, frame_weighting: product}  # the paper's K and product
       - {name: testbed, states: 4}  # the committed models' K (scripts/learn_models.sh says why)
   - name: valve
     demos: demos_valve.yaml         # the paper's 8 initial valve angles
@@ -17,8 +19,12 @@ tasks:
     test: [7, 8]
     trial_configs: .
     models:
-      - {name: paper, states: 7}
+      # the paper's K, its two static frames and its product
+      - {name: paper, states: 7, frames: [handle_initial, open], frame_weighting: product}
+      # the committed models: the moving handle frame too, relevance-weighted
       - {name: testbed, states: 14}
+      # the same model with the paper's product (what the relevance weighting changes)
+      - {name: testbed_product, states: 14, frame_weighting: product}
 # Table I offline also on the paper's own recordings (data/baxter_valve, BSD-3: README and LICENSE
 # there), split as the valve task above; and in simulation, each recording replayed from
 # trial_config (the recordings' valve placement, the gripper derived from the path, the arms in

@@ -13,5 +13,3 @@ time_limit_s: 60
 assistance:
   mode: sc
   models: [{task: valve, model: ../models/tp_hsmm/valve.json, phase_model: ../models/tp_hsmm/valve_phase.json}]
-  # the valve's reach-and-hold rule (src/assist/policies/shared.cpp; beyond the paper)
-  sc: {valve_grasp: true}

@@ -26,12 +26,21 @@ mkdir -p models/tp_hsmm
 # the hinge in autonomous control at 36° from open) and with K = 2 or 3 the target's last state
 # averages the approach pose and the insertion (the tip stops 5.6 cm short). Measured in
 # docs/PERFORMANCE.md's assistance section.
-"$t" learn --demos "${valve[@]}" --frames "$work/valve/frames.csv" --states 14 --quiet \
-  --out models/tp_hsmm/valve.json
-"$t" learn --demos "${valve[@]}" --frames "$work/valve/frames.csv" --states 14 --phase --quiet \
-  --out models/tp_hsmm/valve_phase.json
-"$t" learn --demos "${target[@]}" --frames "$work/target/frames.csv" --states 4 --quiet \
-  --out models/tp_hsmm/target.json
-"$t" learn --demos "${target[@]}" --frames "$work/target/frames.csv" --states 4 --phase --quiet \
-  --out models/tp_hsmm/target_phase.json
-echo "learn_models: wrote models/tp_hsmm/{valve,valve_phase,target,target_phase}.json" >&2
+# The valve models have three task frames (configs/demos_valve.yaml): the handle at the initial
+# and at the open angle (the paper's) and the handle as it turns with the valve (a moving frame).
+valve_frames=(--frame-names handle_initial,handle,open)
+"$t" learn --demos "${valve[@]}" --frames "$work/valve/frames.csv" "${valve_frames[@]}" \
+  --states 14 --quiet --out models/tp_hsmm/valve.json
+"$t" learn --demos "${valve[@]}" --frames "$work/valve/frames.csv" "${valve_frames[@]}" \
+  --states 14 --phase --quiet --out models/tp_hsmm/valve_phase.json
+# the paper's variant: its two static frames (the handle at the initial angle and at the open one)
+paper_frames=("${valve_frames[@]}" --use-frames handle_initial,open)
+"$t" learn --demos "${valve[@]}" --frames "$work/valve/frames.csv" "${paper_frames[@]}" \
+  --states 14 --quiet --out models/tp_hsmm/valve_paper.json
+"$t" learn --demos "${valve[@]}" --frames "$work/valve/frames.csv" "${paper_frames[@]}" \
+  --states 14 --phase --quiet --out models/tp_hsmm/valve_paper_phase.json
+"$t" learn --demos "${target[@]}" --frames "$work/target/frames.csv" --frame-names target \
+  --states 4 --quiet --out models/tp_hsmm/target.json
+"$t" learn --demos "${target[@]}" --frames "$work/target/frames.csv" --frame-names target \
+  --states 4 --phase --quiet --out models/tp_hsmm/target_phase.json
+echo "learn_models: wrote models/tp_hsmm/{valve,valve_phase,valve_paper,valve_paper_phase,target,target_phase}.json" >&2

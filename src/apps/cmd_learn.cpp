@@ -1,6 +1,7 @@
 // `teleassist learn`: learns a TP-HSMM from demonstrations (a folder of demo_<N>.csv + frames.csv,
 // or a list of files with --frames) and writes the model file. Progress (the log-likelihood of
 // every EM iteration) goes to stderr, the summary to stdout.
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <filesystem>
@@ -37,7 +38,28 @@ struct LearnArgs {
   bool phase = false;
   bool quiet = false;
   std::string out;
+  std::vector<std::string> frame_names, use_frames;
 };
+
+/// The 0-based indices of `use` among `names` (--use-frames among --frame-names).
+std::vector<int> FrameIndices(const std::vector<std::string>& names,
+                              const std::vector<std::string>& use) {
+  if (!use.empty() && names.empty()) {
+    throw core::UsageError("--use-frames needs --frame-names (the names of the data's frames)");
+  }
+  std::vector<int> indices;
+  for (const std::string& u : use) {
+    const auto it = std::find(names.begin(), names.end(), u);
+    if (it == names.end()) {
+      std::string known;
+      for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+      throw core::UsageError("--use-frames: '" + u + "' is not one of --frame-names (" + known +
+                             ")");
+    }
+    indices.push_back(static_cast<int>(it - names.begin()));
+  }
+  return indices;
+}
 
 /// A number for a human summary: 6 significant digits (the file keeps every digit).
 std::string Short(double value) {
@@ -104,7 +126,18 @@ void RunLearn(const LearnArgs& args) {
   options.s_max = ParseSmax(args.s_max);
   options.phase_input = args.phase;
 
-  const std::vector<hsmm::Demonstration> demos = LoadDemos(args, &options.data_files);
+  std::vector<hsmm::Demonstration> demos = LoadDemos(args, &options.data_files);
+  if (!args.frame_names.empty() && args.frame_names.size() != demos.front().frames.size()) {
+    throw core::UsageError("--frame-names: " + std::to_string(args.frame_names.size()) +
+                           " names for the data's " + std::to_string(demos.front().frames.size()) +
+                           " task frames");
+  }
+  options.frame_names = args.frame_names;
+  if (!args.use_frames.empty()) {
+    const std::vector<int> keep = FrameIndices(args.frame_names, args.use_frames);
+    demos = hsmm::SelectFrames(demos, keep);
+    options.frame_names = args.use_frames;
+  }
   long samples = 0;
   for (const hsmm::Demonstration& d : demos) samples += d.size();
   if (!args.quiet) {
@@ -191,6 +224,13 @@ const CommandRegistrar kLearn("learn", [](CLI::App& program) {
   cmd->add_flag(
       "--phase", args->phase,
       "Use a logistic phase variable as the input (virtual fixtures) instead of the pose");
+  cmd->add_option("--frame-names", args->frame_names,
+                  "Names of the data's task frames in order (e.g. handle_initial,handle,open): "
+                  "the engine adapts each to the task frame of that name")
+      ->delimiter(',');
+  cmd->add_option("--use-frames", args->use_frames,
+                  "Learn on these of the named frames only (e.g. handle_initial,open)")
+      ->delimiter(',');
   cmd->add_flag("--quiet", args->quiet, "No progress on stderr");
   cmd->add_option("--out", args->out, "Model file to write (JSON)")->required();
   cmd->callback([args] { RunLearn(*args); });

@@ -19,20 +19,58 @@ namespace {
 // tracker could follow.
 constexpr double kFrameChangeTolerance = 1e-4;
 
-bool FramesMoved(const std::vector<core::Pose>& a, const std::vector<core::Pose>& b) {
-  if (a.size() != b.size()) return true;
-  for (std::size_t j = 0; j < a.size(); ++j) {
-    if ((a[j].p - b[j].p).norm() > kFrameChangeTolerance) return true;
-    if (1.0 - std::abs(a[j].q.dot(b[j].q)) > 0.5 * kFrameChangeTolerance * kFrameChangeTolerance)
-      return true;
-  }
-  return false;
+bool FrameMoved(const core::Pose& a, const core::Pose& b) {
+  return (a.p - b.p).norm() > kFrameChangeTolerance ||
+         1.0 - std::abs(a.q.dot(b.q)) > 0.5 * kFrameChangeTolerance * kFrameChangeTolerance;
 }
 
-int FrameCount(teleop::TaskKind kind) { return kind == teleop::TaskKind::kValve ? 2 : 1; }
+// The task frame of each of the model's frames: by name, or the paper's frames for a model file
+// that names none (format 1). A model frame whose name the task does not have, or whose kind
+// (moving or static) is not the task frame's, is a config error naming the file.
+std::vector<teleop::TaskFrameId> ResolveFrames(const hsmm::TpHsmm& model, teleop::TaskKind kind,
+                                               const std::filesystem::path& file,
+                                               const std::string& config_file,
+                                               const std::string& key) {
+  bool named = false;
+  for (const hsmm::FrameInfo& f : model.frames) named |= !f.name.empty();
+  if (!named) {
+    std::vector<teleop::TaskFrameId> ids = teleop::DefaultTaskFrames(kind, model.num_frames);
+    if (ids.empty()) {
+      throw core::ConfigError(
+          config_file, key,
+          fmt::format("{}: the model has {} unnamed task frames; the {} task's frames are {} "
+                      "(relearn with `teleassist learn --frame-names ...`)",
+                      file.string(), model.num_frames, teleop::TaskName(kind),
+                      teleop::TaskFrameNames(kind)));
+    }
+    return ids;
+  }
+  std::vector<teleop::TaskFrameId> ids;
+  for (int j = 0; j < model.num_frames; ++j) {
+    const hsmm::FrameInfo& f = model.frames[static_cast<std::size_t>(j)];
+    const std::optional<teleop::TaskFrameId> id = teleop::FindTaskFrame(kind, f.name);
+    if (!id) {
+      throw core::ConfigError(
+          config_file, key,
+          fmt::format("{}: task frame {} is '{}', which the {} task does not have (its frames: "
+                      "{})",
+                      file.string(), j, f.name, teleop::TaskName(kind),
+                      teleop::TaskFrameNames(kind)));
+    }
+    if (f.moving != teleop::TaskFrameMoves(*id)) {
+      throw core::ConfigError(
+          config_file, key,
+          fmt::format("{}: task frame {} ('{}') is {} in the model but {} in the task",
+                      file.string(), j, f.name, f.moving ? "moving" : "static",
+                      teleop::TaskFrameMoves(*id) ? "moving" : "static"));
+    }
+    ids.push_back(*id);
+  }
+  return ids;
+}
 
 std::shared_ptr<const hsmm::TpHsmm> LoadChecked(const std::filesystem::path& file, int input_dim,
-                                                int frames, const std::string& config_file,
+                                                const std::string& config_file,
                                                 const std::string& key) {
   auto model = std::make_shared<const hsmm::TpHsmm>(hsmm::LoadModel(file));
   if (model->input_dim != input_dim || model->output_dim() != 7) {
@@ -42,11 +80,6 @@ std::shared_ptr<const hsmm::TpHsmm> LoadChecked(const std::filesystem::path& fil
                     "input {} ({}) and a 7-D pose output",
                     file.string(), model->input_dim, model->output_dim(), input_dim,
                     input_dim == 7 ? "the operator's pose" : "the phase variable"));
-  }
-  if (model->num_frames != frames) {
-    throw core::ConfigError(config_file, key,
-                            fmt::format("{}: the model has {} task frames, the task has {}",
-                                        file.string(), model->num_frames, frames));
   }
   return model;
 }
@@ -70,9 +103,10 @@ Engine::Engine(const AssistOptions& options, const EngineSetup& setup,
     task->kind = files.task;
     task->site_offset =
         files.task == teleop::TaskKind::kTarget ? setup.tool_tip_offset : setup.grasp_offset;
-    const int frames = FrameCount(files.task);
     if (!files.model.empty()) {
-      task->model = LoadChecked(files.model, 7, frames, config_file, key + ".model");
+      task->model = LoadChecked(files.model, 7, config_file, key + ".model");
+      task->frames =
+          ResolveFrames(*task->model, files.task, files.model, config_file, key + ".model");
       task->adapted = std::make_unique<hsmm::AdaptedModel>(*task->model);
       task->filter = std::make_unique<hsmm::OccupancyFilter>(*task->model);
       task->predictor = std::make_unique<hsmm::OccupancyFilter>(*task->model);
@@ -83,17 +117,21 @@ Engine::Engine(const AssistOptions& options, const EngineSetup& setup,
       dim = std::max(dim, task->model->dim);
     }
     if (!files.phase_model.empty()) {
-      task->phase_model =
-          LoadChecked(files.phase_model, 1, frames, config_file, key + ".phase_model");
+      task->phase_model = LoadChecked(files.phase_model, 1, config_file, key + ".phase_model");
+      task->phase_frames = ResolveFrames(*task->phase_model, files.task, files.phase_model,
+                                         config_file, key + ".phase_model");
       task->adapted_phase = std::make_unique<hsmm::AdaptedModel>(*task->phase_model);
     }
     tasks_.push_back(std::move(task));
   }
   xi_.setZero(dim);
-  scratch_frames_.reserve(2);
+  scratch_frames_.reserve(8);
   task_frames_.resize(tasks_.size());
+  phase_frames_.resize(tasks_.size());
+  moving_adapted_s_.assign(tasks_.size(), -1e9);
   for (std::size_t m = 0; m < tasks_.size(); ++m) {
-    task_frames_[m].resize(static_cast<std::size_t>(FrameCount(tasks_[m]->kind)));
+    task_frames_[m].resize(tasks_[m]->frames.size());
+    phase_frames_[m].resize(tasks_[m]->phase_frames.size());
     if (tasks_[m]->kind == setup_.task) task_ = static_cast<int>(m);
   }
   if (!options_.start_task.empty()) {
@@ -113,6 +151,7 @@ Engine::Engine(const AssistOptions& options, const EngineSetup& setup,
   for (auto& t : tasks_) context.tasks.push_back(t.get());
   context.control_dt = setup_.control_dt;
   context.direct_covariance = setup_.direct_covariance;
+  context.frame_weighting = options_.frame_weighting;
   const auto registry = Policies();
   std::vector<std::string> why(registry.size());
   for (std::size_t i = 0; i < registry.size(); ++i) {
@@ -183,15 +222,46 @@ void Engine::Switch(int mode, bool requested, double time, EngineOutput* out) {
   activate_ = true;
 }
 
-void Engine::AdaptIfMoved(const teleop::TaskObjects& objects, bool force) {
+// Re-adapts a task's models when their frames moved: static frames (the target, the valve's
+// initial and open handle) whenever they moved beyond kFrameChangeTolerance, a moving frame (the
+// valve's handle) at most once per model step Δt (the model's rate: a handle turning at 45°/s
+// would otherwise re-adapt every control tick). No allocation.
+void Engine::AdaptIfMoved(const teleop::TaskObjects& objects, double time, bool force) {
   for (std::size_t m = 0; m < tasks_.size(); ++m) {
     TaskModel& t = *tasks_[m];
-    teleop::TaskFrames(t.kind, objects, initial_angle_, setup_.open_angle_rad, &scratch_frames_);
-    if (!force && !FramesMoved(scratch_frames_, task_frames_[m])) continue;
-    std::copy(scratch_frames_.begin(), scratch_frames_.end(), task_frames_[m].begin());
-    if (t.adapted) t.adapted->Adapt(task_frames_[m]);
-    if (t.adapted_phase) t.adapted_phase->Adapt(task_frames_[m]);
+    const double dt = t.model ? t.model->dt : t.phase_model ? t.phase_model->dt : 0.1;
+    const bool moving_due = force || time - moving_adapted_s_[m] >= dt - 1e-9;
+    bool any_moving = false;
+    if (t.adapted &&
+        (PoseFrames(t.frames, objects, task_frames_[m], moving_due, &any_moving) || force)) {
+      t.adapted->Adapt(task_frames_[m]);
+    }
+    if (t.adapted_phase &&
+        (PoseFrames(t.phase_frames, objects, phase_frames_[m], moving_due, &any_moving) || force)) {
+      t.adapted_phase->Adapt(phase_frames_[m]);
+    }
+    if (any_moving && moving_due) moving_adapted_s_[m] = time;
   }
+}
+
+// The poses of `ids` from the sensed objects into `frames`, a moving one only when `moving_due`;
+// true when one of them moved beyond the tolerance.
+bool Engine::PoseFrames(const std::vector<teleop::TaskFrameId>& ids,
+                        const teleop::TaskObjects& objects, std::vector<core::Pose>& frames,
+                        bool moving_due, bool* any_moving) const {
+  bool moved = false;
+  for (std::size_t j = 0; j < ids.size(); ++j) {
+    const bool moving = teleop::TaskFrameMoves(ids[j]);
+    *any_moving |= moving;
+    if (moving && !moving_due) continue;
+    const core::Pose X =
+        teleop::TaskFramePose(ids[j], objects, initial_angle_, setup_.open_angle_rad);
+    if (FrameMoved(X, frames[j])) {
+      frames[j] = X;
+      moved = true;
+    }
+  }
+  return moved;
 }
 
 // every task's filter takes the observation (in its model's site), on the model's time base
@@ -204,6 +274,8 @@ void Engine::Observe(const core::Pose& X_obs, double elapsed) {
     if (hsmm::AugmentedObservation(*t.model, pose, 0.0, xi) != core::Status::kOk) continue;
     hsmm::FilterInput& in = filter_in_[&tp - tasks_.data()];
     t.adapted->LogEmission(xi, in.log_emission);
+    // prediction only: emission 1 for every state (the durations alone advance the belief)
+    if (predict_only_ && t.filter_started) in.log_emission.setZero();
     const double before = t.belief.log_likelihood;
     if (!t.filter_started) {
       if (core::IsUsable(t.filter->Reset(in.log_emission))) {
@@ -330,7 +402,7 @@ void Engine::Start(const EngineInput& in) {
   for (std::size_t m = 0; m < tasks_.size(); ++m) {
     if (tasks_[m]->filter) filter_in_[m] = tasks_[m]->filter->MakeInput();
   }
-  AdaptIfMoved(*in.objects, true);
+  AdaptIfMoved(*in.objects, in.time, true);
   activate_ = true;
   started_ = true;
 }
@@ -358,22 +430,25 @@ core::Status Engine::Step(const EngineInput& in, EngineOutput* out) {
     Switch(schedule_modes_[next_switch_], false, in.time, out);
     ++next_switch_;
   }
-  AdaptIfMoved(*in.objects, false);
+  AdaptIfMoved(*in.objects, in.time, false);
   Policy& active = *policies_[static_cast<std::size_t>(mode_)];
-  Observe(active.observes_arm() || !command_.valid ? in.arm->X_WE : command_.X,
+  const Observation observation = active.observation();
+  const bool alone = observation != Observation::kCommand;
+  predict_only_ = observation == Observation::kPrediction;
+  Observe(!alone && command_.valid ? command_.X : in.arm->X_WE,
           std::max(0.0, in.time - last_time_));
   last_time_ = in.time;
   Recognize(out);
 
   PolicyInput pin = MakePolicyInput(in);
-  if (!active.observes_arm()) PredictCommand(&pin);
+  if (!alone) PredictCommand(&pin);
   if (activate_) {
     active.Activate(pin);
     activate_ = false;
   }
   out->mode = mode_;
   // the support test guards policies that follow the operator's command
-  const bool inside = active.observes_arm() || CheckSupport(pin, out);
+  const bool inside = alone || CheckSupport(pin, out);
   out->fallback = !inside;
   core::Status status = core::Status::kOk;
   if (inside) status = active.Step(pin, &out->reference);

@@ -77,9 +77,10 @@ AssistOptions AssistOptions::Defaults() {
 void ParseAssistOptions(const core::ConfigNode& node, const std::filesystem::path& base,
                         AssistOptions* o) {
   std::vector<std::string> keys = {
-      "mode",          "models",    "schedule",         "blend_s",
-      "support_bound", "workspace", "recognize_task",   "recognition_memory_s",
-      "delay_aware",   "lqt",       "max_acceleration", "start_task"};
+      "mode",           "models",    "schedule",         "blend_s",
+      "support_bound",  "workspace", "recognize_task",   "recognition_memory_s",
+      "delay_aware",    "lqt",       "max_acceleration", "start_task",
+      "frame_weighting"};
   for (const PolicyRegistration& r : Policies()) keys.emplace_back(r.name);
   node.ExpectKeys(keys);
   if (o->policies.size() != Policies().size()) *o = AssistOptions::Defaults();
@@ -103,6 +104,16 @@ void ParseAssistOptions(const core::ConfigNode& node, const std::filesystem::pat
   o->recognize_task = node.GetBool("recognize_task", o->recognize_task);
   o->recognition_memory_s = Positive(node, "recognition_memory_s", o->recognition_memory_s);
   o->delay_aware = node.GetBool("delay_aware", o->delay_aware);
+  if (node.Has("frame_weighting")) {
+    const std::string w = node.GetString("frame_weighting");
+    if (w == "product") {
+      o->frame_weighting = hsmm::FrameWeighting::kProduct;
+    } else if (w == "relevance") {
+      o->frame_weighting = hsmm::FrameWeighting::kRelevance;
+    } else {
+      node.Child("frame_weighting").Fail("expected product or relevance, got '" + w + "'");
+    }
+  }
   o->start_task = node.GetString("start_task", o->start_task);
   if (!o->start_task.empty() && !teleop::ParseTask(o->start_task)) {
     node.Child("start_task")
@@ -171,6 +182,9 @@ void EmitAssistOptions(core::YamlWriter& w, const AssistOptions& o) {
   w.String("start_task", o.start_task, "the task the engine starts with (\"\": the trial's)");
   w.Bool("delay_aware", o.delay_aware,
          "shared control conditions on the operator pose predicted to the present");
+  w.String("frame_weighting",
+           o.frame_weighting == hsmm::FrameWeighting::kProduct ? "product" : "relevance",
+           "fusion of a model's frames: the paper's product, or weighted by frame relevance");
   w.Begin("max_acceleration", "bounds on the remote desired acceleration (direction kept)");
   w.Number("linear_m_s2", o.max_linear_acceleration_m_s2);
   w.Number("angular_rad_s2", o.max_angular_acceleration_rad_s2);

@@ -1,11 +1,15 @@
 // `teleassist demos`: demonstrations recorded with the scripted operator, in the learner's format.
 #include <fmt/format.h>
 
+#include <optional>
+#include <ostream>
+
 #include "teleassist/core/atomic_file.hpp"
 #include "teleassist/core/config.hpp"
 #include "teleassist/core/csv.hpp"
 #include "teleassist/core/error.hpp"
 #include "teleassist/experiments/trial.hpp"
+#include "teleassist/hsmm/demonstration_io.hpp"
 
 namespace teleassist::experiments {
 namespace {
@@ -27,13 +31,49 @@ void Idealise(TrialOptions* o) {
   o->linger_s = 1.0;
 }
 
+// the demos config's `frames:` (names of task frames; empty: the paper's frames)
+std::vector<std::string> FrameNames(const core::ConfigNode& root) {
+  std::vector<std::string> names;
+  if (!root.Has("frames")) return names;
+  for (const core::ConfigNode& e : root.Child("frames").Elements()) {
+    const std::string name = e.AsString();
+    for (const std::string& seen : names) {
+      if (seen == name) e.Fail("frame '" + name + "' is listed twice");
+    }
+    names.push_back(name);
+  }
+  if (names.empty()) root.Child("frames").Fail("lists no frame");
+  return names;
+}
+
+// rows of a trial's frames file with the demo column set to `id`
+void CopyFrameRows(const core::CsvTable& table, int id, std::ostream& out) {
+  for (Eigen::Index k = 0; k < table.values.rows(); ++k) {
+    Eigen::VectorXd row = table.values.row(k).transpose();
+    row(0) = id;
+    core::WriteCsvRow(out, row);
+  }
+}
+
 }  // namespace
+
+std::vector<std::string> DemonstrationFrameNames(const std::filesystem::path& config,
+                                                 teleop::TaskKind task) {
+  const core::ConfigNode root = core::ConfigNode::LoadFile(config);
+  std::vector<std::string> names = FrameNames(root);
+  if (names.empty()) {
+    const int paper = task == teleop::TaskKind::kTarget ? 1 : 2;
+    for (const teleop::TaskFrameId id : teleop::DefaultTaskFrames(task, paper))
+      names.emplace_back(teleop::TaskFrameName(id));
+  }
+  return names;
+}
 
 DemosResult RecordDemonstrations(const std::filesystem::path& config,
                                  const std::filesystem::path& source_dir,
                                  const std::filesystem::path& out_dir, bool quiet) {
   const core::ConfigNode root = core::ConfigNode::LoadFile(config);
-  root.ExpectKeys({"trial", "sample_period_s", "configurations"});
+  root.ExpectKeys({"trial", "sample_period_s", "frames", "configurations"});
   const double period = root.GetDouble("sample_period_s", 0.1);
   if (!(period > 0)) root.Child("sample_period_s").Fail("must be > 0");
   const std::vector<core::ConfigNode> configurations = root.Child("configurations").Elements();
@@ -43,9 +83,11 @@ DemosResult RecordDemonstrations(const std::filesystem::path& config,
     // the trial section is read like a trial config of its own (same file, same places)
     base = ParseTrialConfig(root.Child("trial"), source_dir);
   }
+  const std::vector<std::string> frame_names = FrameNames(root);
   std::filesystem::create_directories(out_dir);
   core::AtomicFile frames(out_dir / "frames.csv");
   core::WriteCsvHeader(frames.stream(), {"demo", "frame", "x", "y", "z", "qw", "qx", "qy", "qz"});
+  std::optional<core::AtomicFile> moving;
   DemosResult result;
   std::string failures;
   for (std::size_t i = 0; i < configurations.size(); ++i) {
@@ -56,6 +98,14 @@ DemosResult RecordDemonstrations(const std::filesystem::path& config,
     o.name = fmt::format("demo_{}", id);
     o.seed = base.seed + i;
     o.demonstration_period_s = period;
+    o.demonstration_frames = frame_names;
+    for (const std::string& name : frame_names) {
+      if (!teleop::FindTaskFrame(o.task, name)) {
+        root.Child("frames").Fail(
+            fmt::format("'{}' is not a frame of configuration {} ({} task; its frames: {})", name,
+                        id, teleop::TaskName(o.task), teleop::TaskFrameNames(o.task)));
+      }
+    }
     o.quiet = true;
     const std::filesystem::path trial_dir = out_dir / "trials" / o.name;
     const TrialResult r = RunTrial(o, trial_dir);
@@ -69,11 +119,13 @@ DemosResult RecordDemonstrations(const std::filesystem::path& config,
     }
     core::WriteFileAtomically(out_dir / fmt::format("demo_{}.csv", id),
                               core::ReadFile(trial_dir / "demonstration.csv"));
-    const core::CsvTable f = core::ReadCsv(trial_dir / "frames.csv");
-    for (Eigen::Index k = 0; k < f.values.rows(); ++k) {
-      Eigen::VectorXd row = f.values.row(k).transpose();
-      row(0) = id;
-      core::WriteCsvRow(frames.stream(), row);
+    CopyFrameRows(core::ReadCsv(trial_dir / "frames.csv"), id, frames.stream());
+    if (std::filesystem::exists(trial_dir / hsmm::kMovingFramesFile)) {
+      if (!moving) {
+        moving.emplace(out_dir / hsmm::kMovingFramesFile);
+        core::WriteCsvHeader(moving->stream(), hsmm::kMovingFramesColumns);
+      }
+      CopyFrameRows(core::ReadCsv(trial_dir / hsmm::kMovingFramesFile), id, moving->stream());
     }
     result.completion_time_s.push_back(r.completion_time_s);
     ++result.demonstrations;
@@ -84,6 +136,7 @@ DemosResult RecordDemonstrations(const std::filesystem::path& config,
     }
   }
   frames.Commit();
+  if (moving) moving->Commit();
   if (!failures.empty()) {
     throw core::InternalError(fmt::format("demos: {} of {} demonstrations written; failed:{}",
                                           result.demonstrations, configurations.size(), failures));

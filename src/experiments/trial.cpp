@@ -154,6 +154,7 @@ class Runner {
   void LogRow(double t);
   void Finish(TrialResult* result);
   void WriteDemonstration() const;
+  void WriteDemonstrationFrames() const;
   TrialTick TickView(double t) const {
     TrialTick v;
     v.t = t;
@@ -227,6 +228,7 @@ class Runner {
     double t;
     core::Pose X;
     bool gripper;
+    teleop::TaskObjects objects;  // as sensed at the sample (the moving frames)
   };
   std::vector<DemoSample> demo_;
   double next_demo_t_ = 0.0;
@@ -467,6 +469,7 @@ void Runner::ControlTick(double t) {
   master_.Read(m_, d_, &master_state_);
   remote_.Read(m_, d_, &remote_state_);
   objects_ = ids_.Sense(d_);
+  objects_.held = grasped_;  // the remote side senses its own grasp
   OperatorSide(t);
   RemoteSide(t);
   Grasp(t);
@@ -489,7 +492,7 @@ void Runner::ControlTick(double t) {
   // the demonstration is sampled on its own grid (1 µs slack for the accumulated clock)
   if (o_.demonstration_period_s > 0 && t >= next_demo_t_ - 1e-6 &&
       demo_.size() < demo_.capacity()) {
-    demo_.push_back({t, remote_state_.X_WE, gripper_cmd_});
+    demo_.push_back({t, remote_state_.X_WE, gripper_cmd_, objects_});
     next_demo_t_ += o_.demonstration_period_s;
   }
 }
@@ -651,16 +654,52 @@ void Runner::WriteDemonstration() const {
     core::WriteCsvRow(demo.stream(), row);
   }
   demo.Commit();
+  WriteDemonstrationFrames();
+}
+
+// frames.csv (the static frames, posed at the end of the trial) and, for moving frames,
+// frames_moving.csv (their pose at every demonstration sample), frame ids in the order of
+// demonstration_frames (the paper's frames when it is empty)
+void Runner::WriteDemonstrationFrames() const {
+  std::vector<teleop::TaskFrameId> ids;
+  for (const std::string& name : o_.demonstration_frames) {
+    ids.push_back(*teleop::FindTaskFrame(o_.task, name));
+  }
+  if (ids.empty()) {
+    ids = teleop::DefaultTaskFrames(o_.task, o_.task == teleop::TaskKind::kValve ? 2 : 1);
+  }
+  const double theta0 = o_.valve_angle_rad, open = o_.success.open_angle_rad;
   core::AtomicFile frames(out_dir_ / "frames.csv");
   core::WriteCsvHeader(frames.stream(), {"demo", "frame", "x", "y", "z", "qw", "qx", "qy", "qz"});
-  const std::vector<core::Pose> poses =
-      teleop::TaskFrames(o_.task, objects_, o_.valve_angle_rad, o_.success.open_angle_rad);
-  for (std::size_t j = 0; j < poses.size(); ++j) {
+  bool any_moving = false;
+  for (std::size_t j = 0; j < ids.size(); ++j) {
+    if (teleop::TaskFrameMoves(ids[j])) {
+      any_moving = true;
+      continue;
+    }
+    const core::Pose X = teleop::TaskFramePose(ids[j], objects_, theta0, open);
     Eigen::VectorXd f(9);
-    f << 1, static_cast<double>(j + 1), poses[j].p, poses[j].q;
+    f << 1, static_cast<double>(j + 1), X.p, X.q;
     core::WriteCsvRow(frames.stream(), f);
   }
   frames.Commit();
+  if (!any_moving) return;
+  core::AtomicFile moving(out_dir_ / "frames_moving.csv");
+  core::WriteCsvHeader(moving.stream(),
+                       {"demo", "frame", "t", "x", "y", "z", "qw", "qx", "qy", "qz"});
+  for (std::size_t j = 0; j < ids.size(); ++j) {
+    if (!teleop::TaskFrameMoves(ids[j])) continue;
+    core::Quat4 previous = core::Quat4::Zero();
+    for (const DemoSample& s : demo_) {
+      const core::Pose X = teleop::TaskFramePose(ids[j], s.objects, theta0, open);
+      previous = previous.isZero() ? X.q : core::QuatSameHemisphere(X.q, previous);
+      Eigen::VectorXd f(10);
+      f << 1, static_cast<double>(j + 1), s.t - demo_.front().t + o_.demonstration_period_s, X.p,
+          previous;
+      core::WriteCsvRow(moving.stream(), f);
+    }
+  }
+  moving.Commit();
 }
 
 }  // namespace

@@ -155,6 +155,24 @@ void ParseControl(const core::ConfigNode& node, TrialOptions* o) {
   if (node.Has("remote_posture")) o->remote_posture = node.GetVector("remote_posture", 7);
 }
 
+// demonstration_frames: names of the task's frames, each once
+void ParseDemonstrationFrames(const core::ConfigNode& root, TrialOptions* o) {
+  const core::ConfigNode list = root.Child("demonstration_frames");
+  o->demonstration_frames.clear();
+  for (const core::ConfigNode& e : list.Elements()) {
+    const std::string name = e.AsString();
+    if (!teleop::FindTaskFrame(o->task, name)) {
+      e.Fail("'" + name + "' is not a frame of the " + std::string(teleop::TaskName(o->task)) +
+             " task (expected one of: " + teleop::TaskFrameNames(o->task) + ")");
+    }
+    for (const std::string& seen : o->demonstration_frames) {
+      if (seen == name) e.Fail("frame '" + name + "' is listed twice");
+    }
+    o->demonstration_frames.push_back(name);
+  }
+  if (o->demonstration_frames.empty()) list.Fail("lists no frame");
+}
+
 void ParseVideo(const core::ConfigNode& node, TrialOptions* o) {
   node.ExpectKeys({"enabled", "camera", "width", "height", "fps", "png_frames"});
   TrialVideo video = o->video.value_or(TrialVideo{});
@@ -221,7 +239,7 @@ TrialOptions ParseTrialConfig(const core::ConfigNode& root,
                               const std::filesystem::path& source_dir) {
   root.ExpectKeys({"name", "seed", "scene", "task", "operator", "clutch", "uplink", "downlink",
                    "assistance", "control", "time_limit_s", "linger_s", "log_period_s", "reference",
-                   "video", "demonstration_period_s"});
+                   "video", "demonstration_period_s", "demonstration_frames"});
   const std::filesystem::path folder = std::filesystem::path(root.file()).parent_path();
   const std::filesystem::path base =
       folder.empty() ? std::filesystem::current_path() : std::filesystem::absolute(folder);
@@ -259,6 +277,7 @@ TrialOptions ParseTrialConfig(const core::ConfigNode& root,
   if (root.Has("reference")) o.reference_path = Resolve(base, root.GetString("reference"));
   if (root.Has("video")) ParseVideo(root.Child("video"), &o);
   o.demonstration_period_s = NonNegative(root, "demonstration_period_s", o.demonstration_period_s);
+  if (root.Has("demonstration_frames")) ParseDemonstrationFrames(root, &o);
   return o;
 }
 

@@ -200,6 +200,14 @@ std::string Emit(const TrialOptions& o, bool comments) {
   }
   w.Number("demonstration_period_s", o.demonstration_period_s,
            "> 0: also write demonstration.csv and frames.csv at this period");
+  if (!o.demonstration_frames.empty()) {
+    std::string flow = "[";
+    for (std::size_t j = 0; j < o.demonstration_frames.size(); ++j) {
+      flow += (j ? ", " : "") + o.demonstration_frames[j];
+    }
+    w.Raw("demonstration_frames", flow + "]",
+          "frames the demonstration records (static: frames.csv, moving: frames_moving.csv)");
+  }
   w.Begin("video", "offscreen video (opt-in: rendering dominates a trial's cost)");
   const TrialVideo video = o.video.value_or(TrialVideo{});
   w.Bool("enabled", o.video.has_value());

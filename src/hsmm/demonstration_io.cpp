@@ -21,6 +21,9 @@ const std::vector<std::string> kDemoVelocityColumns = {"dx",  "dy",  "dz", "dqw"
                                                        "dqx", "dqy", "dqz"};
 const std::vector<std::string> kFramesColumns = {"demo", "frame", "x",  "y", "z",
                                                  "qw",   "qx",    "qy", "qz"};
+const std::vector<std::string> kMovingFramesColumns = {"demo", "frame", "t",  "x",  "y",
+                                                       "z",    "qw",    "qx", "qy", "qz"};
+const char* const kMovingFramesFile = "frames_moving.csv";
 
 namespace {
 
@@ -102,6 +105,57 @@ void CheckDemonstrationShape(const Demonstration& demo, const char* caller) {
     throw std::invalid_argument(fmt::format("{}(): velocity is {}x{}, expected empty or {}x7",
                                             caller, demo.velocity.rows(), demo.velocity.cols(), n));
   }
+  if (demo.gripper.size() != 0 && demo.gripper.size() != n) {
+    throw std::invalid_argument(fmt::format("{}(): gripper has {} entries, expected empty or {}",
+                                            caller, demo.gripper.size(), n));
+  }
+}
+
+/// The frame ids of a moving-frames table (over every demo).
+std::set<int> MovingIds(const MovingFramesTable& moving) {
+  std::set<int> ids;
+  for (const auto& [demo, by_frame] : moving.tracks) {
+    for (const auto& entry : by_frame) ids.insert(entry.first);
+  }
+  return ids;
+}
+
+/// Puts the moving frames of demo `id` into `demo` (frame_tracks, and frames[j] = the first
+/// sample), checking that each track has exactly the demo's sample times.
+void AttachMoving(const MovingFramesTable& moving, const std::set<int>& moving_ids, int id,
+                  const std::string& how_named, Demonstration* demo) {
+  if (moving_ids.empty()) return;
+  const auto found = moving.tracks.find(id);
+  demo->frame_tracks.assign(demo->frames.size(), Eigen::MatrixXd());
+  for (const int frame : moving_ids) {
+    const bool have = found != moving.tracks.end() && found->second.count(frame) != 0;
+    if (!have) {
+      throw FileFormatError(moving.file, "",
+                            fmt::format("no rows for demo {} frame {} ({}), which is a moving "
+                                        "frame in other demos",
+                                        id, frame, how_named));
+    }
+    const MovingFramesTable::Track& tr = found->second.at(frame);
+    const Eigen::Index n = demo->t.size();
+    if (tr.t.size() != n) {
+      throw FileFormatError(moving.file, std::to_string(tr.line.front()),
+                            fmt::format("demo {} frame {} has {} samples, {} has {} (a moving "
+                                        "frame needs a row at every sample)",
+                                        id, frame, tr.t.size(), how_named, n));
+    }
+    for (Eigen::Index r = 0; r < n; ++r) {
+      if (std::abs(tr.t(r) - demo->t(r)) > 1e-9) {
+        throw FileFormatError(moving.file, std::to_string(tr.line[static_cast<size_t>(r)]),
+                              fmt::format("demo {} frame {}: t = {} but sample {} of {} has "
+                                          "t = {}",
+                                          id, frame, FormatNumber(tr.t(r)), r + 1, how_named,
+                                          FormatNumber(demo->t(r))));
+      }
+    }
+    const size_t j = static_cast<size_t>(frame - 1);
+    demo->frame_tracks[j] = tr.pose;
+    demo->frames[j] = core::Pose::FromVector(tr.pose.row(0).transpose());
+  }
 }
 
 /// Attaches frames to demonstrations whose ids are given; `require_all` also refuses rows of
@@ -109,8 +163,9 @@ void CheckDemonstrationShape(const Demonstration& demo, const char* caller) {
 std::vector<Demonstration> AttachFrames(std::vector<Demonstration> demos,
                                         const std::vector<int>& ids,
                                         const std::vector<std::string>& how_named,
-                                        const FramesTable& frames, bool require_all,
-                                        const std::filesystem::path& folder) {
+                                        const FramesTable& frames, const MovingFramesTable& moving,
+                                        bool require_all, const std::filesystem::path& folder) {
+  const std::set<int> moving_ids = MovingIds(moving);
   for (size_t i = 0; i < demos.size(); ++i) {
     const auto found = frames.poses.find(ids[i]);
     if (found == frames.poses.end()) {
@@ -119,6 +174,7 @@ std::vector<Demonstration> AttachFrames(std::vector<Demonstration> demos,
           "no frames for demo " + std::to_string(ids[i]) + " (" + how_named[i] + ")");
     }
     demos[i].frames = found->second;
+    AttachMoving(moving, moving_ids, ids[i], how_named[i], &demos[i]);
   }
   if (require_all) {
     const std::set<int> have(ids.begin(), ids.end());
@@ -130,8 +186,24 @@ std::vector<Demonstration> AttachFrames(std::vector<Demonstration> demos,
                 (folder / ("demo_" + std::to_string(entry.first) + ".csv")).string());
       }
     }
+    for (const auto& [demo, by_frame] : moving.tracks) {
+      if (have.count(demo) == 0) {
+        throw FileFormatError(moving.file, std::to_string(by_frame.begin()->second.line.front()),
+                              "moving frames for demo " + std::to_string(demo) +
+                                  " but there is no " +
+                                  (folder / ("demo_" + std::to_string(demo) + ".csv")).string());
+      }
+    }
   }
   return demos;
+}
+
+/// The moving frames beside a frames file, or an empty table when there is no such file.
+MovingFramesTable MovingBeside(const std::filesystem::path& frames_file) {
+  const std::filesystem::path file = frames_file.parent_path() / kMovingFramesFile;
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) return {};
+  return ReadMovingFramesCsv(file);
 }
 
 }  // namespace
@@ -192,6 +264,16 @@ Demonstration ParseDemonstrationCsv(const std::string& text, const std::string& 
     demo.velocity.resize(n, 7);
     for (int c = 0; c < 7; ++c) demo.velocity.col(c) = table.Column(kDemoVelocityColumns[c]);
   }
+  if (table.HasColumn("gripper")) {
+    demo.gripper = table.Column("gripper");
+    for (Eigen::Index r = 0; r < n; ++r) {
+      if (demo.gripper(r) != 0.0 && demo.gripper(r) != 1.0) {
+        throw FileFormatError(file, std::to_string(table.line_of_row[r]),
+                              "column 'gripper': " + FormatNumber(demo.gripper(r)) +
+                                  " is neither 0 (open) nor 1 (closed)");
+      }
+    }
+  }
 
   // times strictly increasing
   for (Eigen::Index r = 1; r < n; ++r) {
@@ -223,7 +305,8 @@ Demonstration ReadDemonstrationCsv(const std::filesystem::path& path) {
   return ParseDemonstrationCsv(core::ReadFile(path), path.string());
 }
 
-FramesTable ParseFramesCsv(const std::string& text, const std::string& file) {
+FramesTable ParseFramesCsv(const std::string& text, const std::string& file,
+                           const std::set<int>& moving_ids) {
   const core::CsvTable table = core::ParseCsv(text, file);
   const std::string header_line = std::to_string(HeaderLine(text));
   for (const std::string& column : table.columns) {
@@ -258,6 +341,12 @@ FramesTable ParseFramesCsv(const std::string& text, const std::string& file) {
     const int demo = PositiveIntegerId(table, demo_column, r);
     const int frame = PositiveIntegerId(table, frame_column, r);
     const int line = table.line_of_row[r];
+    if (moving_ids.count(frame) != 0) {
+      throw FileFormatError(file, std::to_string(line),
+                            fmt::format("frame {} is also a moving frame in {} (a frame is "
+                                        "either static, here, or moving, there)",
+                                        frame, kMovingFramesFile));
+    }
     const auto [it, inserted] = line_of.emplace(std::make_pair(demo, frame), line);
     if (!inserted) {
       throw FileFormatError(file, std::to_string(line),
@@ -272,9 +361,10 @@ FramesTable ParseFramesCsv(const std::string& text, const std::string& file) {
     frames.first_line.emplace(demo, line);
   }
 
-  // every demo: frames 1..P, the same P for all
+  // every demo: frames 1..P (the moving ones count as present), the same P for all
   int reference_demo = 0;
-  for (const auto& [demo, by_frame] : rows) {
+  for (auto& [demo, by_frame] : rows) {
+    for (const int frame : moving_ids) by_frame.emplace(frame, core::Pose());
     const int count = static_cast<int>(by_frame.size());
     const std::string place = std::to_string(frames.first_line.at(demo));
     for (int frame = 1; frame <= count; ++frame) {
@@ -305,6 +395,80 @@ FramesTable ParseFramesCsv(const std::string& text, const std::string& file) {
 
 FramesTable ReadFramesCsv(const std::filesystem::path& path) {
   return ParseFramesCsv(core::ReadFile(path), path.string());
+}
+
+MovingFramesTable ParseMovingFramesCsv(const std::string& text, const std::string& file) {
+  const core::CsvTable table = core::ParseCsv(text, file);
+  const std::string header_line = std::to_string(HeaderLine(text));
+  for (const std::string& column : table.columns) {
+    if (!Contains(kMovingFramesColumns, column)) {
+      throw FileFormatError(file, header_line,
+                            "unknown column '" + column + "' (a moving-frames file has " +
+                                Join(kMovingFramesColumns, ",") + ")");
+    }
+  }
+  for (const std::string& column : kMovingFramesColumns) {
+    if (!table.HasColumn(column)) {
+      throw FileFormatError(file, header_line,
+                            "missing column '" + column + "' (a moving-frames file has " +
+                                Join(kMovingFramesColumns, ",") + ")");
+    }
+  }
+  if (table.values.rows() == 0) throw FileFormatError(file, "", "no frame rows");
+  const int demo_column = table.ColumnIndex("demo"), frame_column = table.ColumnIndex("frame");
+  const int t_column = table.ColumnIndex("t");
+  const int position_columns[3] = {table.ColumnIndex("x"), table.ColumnIndex("y"),
+                                   table.ColumnIndex("z")};
+  const int quaternion_columns[4] = {table.ColumnIndex("qw"), table.ColumnIndex("qx"),
+                                     table.ColumnIndex("qy"), table.ColumnIndex("qz")};
+  // rows by (demo, frame) in file order
+  std::map<int, std::map<int, std::vector<Eigen::Index>>> rows;
+  for (Eigen::Index r = 0; r < table.values.rows(); ++r) {
+    rows[PositiveIntegerId(table, demo_column, r)][PositiveIntegerId(table, frame_column, r)]
+        .push_back(r);
+  }
+  MovingFramesTable out;
+  out.file = file;
+  for (const auto& [demo, by_frame] : rows) {
+    for (const auto& [frame, list] : by_frame) {
+      MovingFramesTable::Track& tr = out.tracks[demo][frame];
+      const Eigen::Index n = static_cast<Eigen::Index>(list.size());
+      tr.t.resize(n);
+      tr.pose.resize(n, 7);
+      core::Quat4 previous = core::Quat4::Zero();
+      for (Eigen::Index k = 0; k < n; ++k) {
+        const Eigen::Index r = list[static_cast<size_t>(k)];
+        const int line = table.line_of_row[r];
+        tr.line.push_back(line);
+        tr.t(k) = table.values(r, t_column);
+        if (!std::isfinite(tr.t(k)) || (k > 0 && !(tr.t(k) > tr.t(k - 1)))) {
+          throw FileFormatError(file, std::to_string(line),
+                                fmt::format("demo {} frame {}: t = {} does not increase (line {} "
+                                            "has t = {})",
+                                            demo, frame, FormatNumber(tr.t(k)),
+                                            k > 0 ? tr.line[static_cast<size_t>(k - 1)] : line,
+                                            FormatNumber(k > 0 ? tr.t(k - 1) : tr.t(k))));
+        }
+        for (int c = 0; c < 3; ++c) {
+          tr.pose(k, c) = table.values(r, position_columns[c]);
+          if (!std::isfinite(tr.pose(k, c))) {
+            throw FileFormatError(
+                file, std::to_string(line),
+                "column '" + table.columns[position_columns[c]] + "': not a finite number");
+          }
+        }
+        core::Quat4 q = CheckedUnitQuaternion(table, quaternion_columns, r);
+        if (k > 0 && q.dot(previous) < 0.0) q = -q;
+        tr.pose.block<1, 4>(k, 3) = q.transpose();
+        previous = q;
+      }
+    }
+  }
+  return out;
+}
+
+MovingFramesTable ReadMovingFramesCsv(const std::filesystem::path& path) {
+  return ParseMovingFramesCsv(core::ReadFile(path), path.string());
 }
 
 std::optional<int> DemoIdFromFileName(const std::filesystem::path& file) {
@@ -354,8 +518,10 @@ std::vector<Demonstration> LoadDemonstrations(const std::vector<std::filesystem:
   std::vector<Demonstration> demos;
   demos.reserve(demo_files.size());
   for (const std::filesystem::path& file : demo_files) demos.push_back(ReadDemonstrationCsv(file));
-  const FramesTable frames = ReadFramesCsv(frames_file);
-  return AttachFrames(std::move(demos), ids, how_named, frames, /*require_all=*/false, {});
+  const MovingFramesTable moving = MovingBeside(frames_file);
+  const FramesTable frames =
+      ParseFramesCsv(core::ReadFile(frames_file), frames_file.string(), MovingIds(moving));
+  return AttachFrames(std::move(demos), ids, how_named, frames, moving, /*require_all=*/false, {});
 }
 
 std::vector<std::filesystem::path> DemoFilesInFolder(const std::filesystem::path& folder) {
@@ -399,16 +565,22 @@ std::vector<Demonstration> LoadDemonstrationFolder(const std::filesystem::path& 
     how_named.push_back(file.string());
     demos.push_back(ReadDemonstrationCsv(file));
   }
-  const FramesTable frames = ReadFramesCsv(folder / "frames.csv");
-  return AttachFrames(std::move(demos), ids, how_named, frames, /*require_all=*/true, folder);
+  const std::filesystem::path frames_file = folder / "frames.csv";
+  const MovingFramesTable moving = MovingBeside(frames_file);
+  const FramesTable frames =
+      ParseFramesCsv(core::ReadFile(frames_file), frames_file.string(), MovingIds(moving));
+  return AttachFrames(std::move(demos), ids, how_named, frames, moving, /*require_all=*/true,
+                      folder);
 }
 
 void WriteDemonstration(const std::filesystem::path& path, const Demonstration& demo) {
   CheckDemonstrationShape(demo, "WriteDemonstration");
   const bool has_velocity = demo.velocity.size() != 0;
+  const bool has_gripper = demo.gripper.size() != 0;
   std::vector<std::string> columns = kDemoPoseColumns;
   if (has_velocity)
     columns.insert(columns.end(), kDemoVelocityColumns.begin(), kDemoVelocityColumns.end());
+  if (has_gripper) columns.push_back("gripper");
   core::AtomicFile out(path);
   core::WriteCsvHeader(out.stream(), columns);
   Eigen::VectorXd row(static_cast<Eigen::Index>(columns.size()));
@@ -416,6 +588,7 @@ void WriteDemonstration(const std::filesystem::path& path, const Demonstration& 
     row(0) = demo.t(r);
     row.segment<7>(1) = demo.pose.row(r).transpose();
     if (has_velocity) row.segment<7>(8) = demo.velocity.row(r).transpose();
+    if (has_gripper) row(row.size() - 1) = demo.gripper(r);
     core::WriteCsvRow(out.stream(), row);
   }
   out.Commit();
@@ -432,18 +605,54 @@ void WriteFrames(const std::filesystem::path& path, const std::vector<Demonstrat
                                               d + 1, demos[d].frames.size(), num_frames));
     }
   }
+  bool any_moving = false;
+  for (size_t j = 0; j < num_frames; ++j) {
+    const bool moving = demos.front().moving(static_cast<int>(j));
+    any_moving |= moving;
+    for (size_t d = 0; d < demos.size(); ++d) {
+      if (demos[d].moving(static_cast<int>(j)) != moving ||
+          (moving && demos[d].frame_tracks[j].rows() != demos[d].t.size())) {
+        throw std::invalid_argument(fmt::format(
+            "WriteFrames(): frame {} of demo {} is {} (demo 1: {}), or its track does not have "
+            "a pose per sample",
+            j + 1, d + 1, demos[d].moving(static_cast<int>(j)) ? "moving" : "static",
+            moving ? "moving" : "static"));
+      }
+    }
+  }
   core::AtomicFile out(path);
   core::WriteCsvHeader(out.stream(), kFramesColumns);
   Eigen::Matrix<double, 9, 1> row;
   for (size_t d = 0; d < demos.size(); ++d) {
     for (size_t j = 0; j < num_frames; ++j) {
+      if (demos[d].moving(static_cast<int>(j))) continue;
       row(0) = static_cast<double>(d + 1);
       row(1) = static_cast<double>(j + 1);
       row.segment<7>(2) = demos[d].frames[j].AsVector();
       core::WriteCsvRow(out.stream(), row);
     }
   }
+  if (!any_moving) {
+    out.Commit();
+    return;
+  }
+  core::AtomicFile moving(path.parent_path() / kMovingFramesFile);
+  core::WriteCsvHeader(moving.stream(), kMovingFramesColumns);
+  Eigen::Matrix<double, 10, 1> sample;
+  for (size_t d = 0; d < demos.size(); ++d) {
+    for (size_t j = 0; j < num_frames; ++j) {
+      if (!demos[d].moving(static_cast<int>(j))) continue;
+      for (Eigen::Index n = 0; n < demos[d].t.size(); ++n) {
+        sample(0) = static_cast<double>(d + 1);
+        sample(1) = static_cast<double>(j + 1);
+        sample(2) = demos[d].t(n);
+        sample.segment<7>(3) = demos[d].frame_tracks[j].row(n).transpose();
+        core::WriteCsvRow(moving.stream(), sample);
+      }
+    }
+  }
   out.Commit();
+  moving.Commit();
 }
 
 void WriteDemonstrationFolder(const std::filesystem::path& folder,

@@ -35,7 +35,14 @@ Gmr::Gmr(const AdaptedModel& adapted, const GmrOptions& options)
   }
   const int n = K_ * P_;
   llt_in_.assign(n, Eigen::LLT<Eigen::MatrixXd>(din_));
-  inv_diag_in_.assign(n, Eigen::VectorXd::Zero(din_));
+  resp_llt_.assign(n, Eigen::LLT<Eigen::MatrixXd>(din_));
+  resp_mu_.assign(n, Eigen::VectorXd::Zero(din_));
+  resp_inv_diag_.assign(n, Eigen::VectorXd::Zero(din_));
+  if (options_.responsibility == GmrOptions::Responsibility::kAdaptedOutput && din_ != dout_) {
+    throw std::invalid_argument(
+        "Gmr(): responsibilities under the adapted output need an input of the output's size (a "
+        "pose input)");
+  }
   log_norm_.assign(n, 0.0);
   mu_in_.assign(n, Eigen::VectorXd::Zero(din_));
   mu_out_.assign(n, Eigen::VectorXd::Zero(dout_));
@@ -58,6 +65,9 @@ Gmr::Gmr(const AdaptedModel& adapted, const GmrOptions& options)
   tmp_oo_.resize(dout_, dout_);
   tmp_oi_.resize(dout_, din_);
   llt_sum_ = Eigen::LLT<Eigen::MatrixXd>(dout_);
+  frame_dw_ = Eigen::MatrixXd::Zero(din_, P_);
+  external_h_ = Eigen::VectorXd::Zero(K_);
+  if (options_.weighting == FrameWeighting::kRelevance) relevance_ = FrameRelevance(*model_);
   // copy frames (class comment): λ_max(Σ^{O|I}) of the local parameters against the floor
   copy_.assign(n, 0);
   cond_max_eig_.assign(n, 0.0);
@@ -98,7 +108,9 @@ core::Status Gmr::Refresh() {
       if (llt_in_[n].info() != Eigen::Success || !std::isfinite(log_det)) {
         return core::Status::kNotPositiveDefinite;
       }
-      inv_diag_in_[n] = llt_in_[n].matrixLLT().diagonal().cwiseInverse();
+      resp_mu_[n] = mu_in_[n];
+      resp_llt_[n] = llt_in_[n];
+      resp_inv_diag_[n] = llt_in_[n].matrixLLT().diagonal().cwiseInverse();
       log_norm_[n] =
           gauss::SafeLog(model_->mixing(k) / mix_sum) + gauss::LogNormalizer(din_) - 0.5 * log_det;
       if (options_.marginal_in_copy_frames && copy_[n]) {
@@ -118,7 +130,52 @@ core::Status Gmr::Refresh() {
       gauss::Symmetrize(cond_cov_[n]);
     }
   }
+  if (options_.responsibility == GmrOptions::Responsibility::kAdaptedOutput) {
+    const core::Status status = AdaptedOutputResponsibility();
+    if (status != core::Status::kOk) return status;
+  }
   cached_ = true;
+  return core::Status::kOk;
+}
+
+// N(μ̄_k, Σ̄_k) = Π_j N(μ̃_k^{O(j)}, Σ̃_k^{OO(j)})^{w_kj} (w = 1 for the plain product): the
+// precisions summed, the state's quaternion hemisphere kept (the frame images already are in it)
+core::Status Gmr::AdaptedOutputResponsibility() {
+  const double mix_sum = model_->mixing.sum();
+  for (int k = 0; k < K_; ++k) {
+    sum_precision_.setZero();
+    eta_.setZero();
+    for (int j = 0; j < P_; ++j) {
+      const double w = relevance_.size() != 0 ? relevance_(k, j) : 1.0;
+      const Eigen::MatrixXd& S = adapted_->frame_covariance(j, k);
+      llt_sum_.compute(S.bottomRightCorner(dout_, dout_));
+      if (llt_sum_.info() != Eigen::Success) return core::Status::kNotPositiveDefinite;
+      lambda_block_.setIdentity();
+      llt_sum_.solveInPlace(lambda_block_);
+      sum_precision_ += w * lambda_block_;
+      tmp_out_ = adapted_->frame_mean(j, k).tail(dout_);
+      llt_sum_.solveInPlace(tmp_out_);
+      eta_ += w * tmp_out_;
+    }
+    gauss::Symmetrize(sum_precision_);
+    llt_sum_.compute(sum_precision_);
+    if (llt_sum_.info() != Eigen::Success) return core::Status::kNotPositiveDefinite;
+    tmp_oo_.setIdentity();
+    llt_sum_.solveInPlace(tmp_oo_);  // Σ̄_k
+    gauss::Symmetrize(tmp_oo_);
+    tmp_out_ = eta_;
+    llt_sum_.solveInPlace(tmp_out_);  // μ̄_k
+    for (int j = 0; j < P_; ++j) {
+      const int n = j * K_ + k;
+      resp_mu_[n] = tmp_out_;
+      resp_llt_[n].compute(tmp_oo_);
+      if (resp_llt_[n].info() != Eigen::Success) return core::Status::kNotPositiveDefinite;
+      resp_inv_diag_[n] = resp_llt_[n].matrixLLT().diagonal().cwiseInverse();
+      const double log_det = 2.0 * resp_llt_[n].matrixLLT().diagonal().array().log().sum();
+      log_norm_[n] =
+          gauss::SafeLog(model_->mixing(k) / mix_sum) + gauss::LogNormalizer(dout_) - 0.5 * log_det;
+    }
+  }
   return core::Status::kOk;
 }
 
@@ -131,7 +188,41 @@ GmrResult Gmr::MakeResult() const {
   r.frame_covariance.assign(P_, Eigen::MatrixXd::Zero(dout_, dout_));
   r.frame_jacobian.assign(P_, Eigen::MatrixXd::Zero(dout_, din_));
   r.responsibility = Eigen::MatrixXd::Zero(K_, P_);
+  r.frame_weight = Eigen::VectorXd::Ones(P_);
   return r;
+}
+
+template <int DI>
+void Gmr::Responsibilities(int j) {
+  using VI = Eigen::Matrix<double, DI, 1>;
+  using MII = Eigen::Matrix<double, DI, DI>;
+  if (external_ != nullptr) {
+    const double mx = external_->maxCoeff();
+    for (int k = 0; k < K_; ++k) {
+      const double h = (*external_)(k);
+      logw_(k) = h <= 0.0 || std::log(h / mx) < kLogNegligibleResponsibility ? 0.0 : h;
+    }
+    logw_ /= logw_.sum();
+    return;
+  }
+  // Eq. (7): h_k ∝ π_k N(x | μ_k, Σ_k), in the log domain; g_[n] keeps L⁻¹ (x − μ)
+  const VI x = Eigen::Map<const VI>(x_.data());
+  for (int k = 0; k < K_; ++k) {
+    const int n = j * K_ + k;
+    Eigen::Map<VI> z(g_[n].data());
+    z = x - Eigen::Map<const VI>(resp_mu_[n].data());
+    detail::SolveLowerFixed<DI>(Eigen::Map<const MII>(resp_llt_[n].matrixLLT().data()),
+                                Eigen::Map<const VI>(resp_inv_diag_[n].data()), z);
+    logw_(k) = log_norm_[n] - 0.5 * z.squaredNorm();
+  }
+  const double mx = logw_.maxCoeff();
+  double total = 0.0;
+  for (int k = 0; k < K_; ++k) {
+    const double d = logw_(k) - mx;
+    logw_(k) = d < kLogNegligibleResponsibility ? 0.0 : std::exp(d);
+    total += logw_(k);
+  }
+  logw_ /= total;
 }
 
 // The same computation as StepDynamic() with compile-time sizes (the valve layout, D_in = 7 or 1,
@@ -150,23 +241,7 @@ core::Status Gmr::StepFixed(GmrResult* result) {
   const bool jac = options_.compute_jacobian;
   const VI x = Eigen::Map<const VI>(x_.data());
   for (int j = 0; j < P_; ++j) {
-    // Eq. (7): h_k ∝ π_k N(x | μ_k^I, Σ_k^II), in the log domain; g_[n] keeps L⁻¹ (x − μ^I)
-    for (int k = 0; k < K_; ++k) {
-      const int n = j * K_ + k;
-      Eigen::Map<VI> z(g_[n].data());
-      z = x - Eigen::Map<const VI>(mu_in_[n].data());
-      detail::SolveLowerFixed<DI>(Eigen::Map<const MII>(llt_in_[n].matrixLLT().data()),
-                                  Eigen::Map<const VI>(inv_diag_in_[n].data()), z);
-      logw_(k) = log_norm_[n] - 0.5 * z.squaredNorm();
-    }
-    const double mx = logw_.maxCoeff();
-    double total = 0.0;
-    for (int k = 0; k < K_; ++k) {
-      const double d = logw_(k) - mx;
-      logw_(k) = d < kLogNegligibleResponsibility ? 0.0 : std::exp(d);
-      total += logw_(k);
-    }
-    logw_ /= total;
+    Responsibilities<DI>(j);
     result->responsibility.col(j) = logw_;
     // Eq. (5)–(6), and J_j = Σ_k [h_k A_k + m_k (h_k (g_k − ḡ))ᵀ], over the states that count
     VO mu_j = VO::Zero();
@@ -191,11 +266,15 @@ core::Status Gmr::StepFixed(GmrResult* result) {
         for (int r = c; r < DO; ++r) S_j(r, c) += h * C(r, c) + hm * m(r);
       }
       if (jac) {
-        // g_k = −Σ^II⁻¹ (x − μ^I) = −L⁻ᵀ (L⁻¹ (x − μ^I))
+        // g_k = −Σ^II⁻¹ (x − μ^I) = −L⁻ᵀ (L⁻¹ (x − μ^I)); 0 for given responsibilities
         Eigen::Map<VI> g(g_[n].data());
-        g = -g;
-        detail::SolveUpperFixed<DI>(Eigen::Map<const MII>(llt_in_[n].matrixLLT().data()),
-                                    Eigen::Map<const VI>(inv_diag_in_[n].data()), g);
+        if (external_ != nullptr) {
+          g.setZero();
+        } else {
+          g = -g;
+          detail::SolveUpperFixed<DI>(Eigen::Map<const MII>(resp_llt_[n].matrixLLT().data()),
+                                      Eigen::Map<const VI>(resp_inv_diag_[n].data()), g);
+        }
         gbar.noalias() += h * g;
       }
     }
@@ -221,6 +300,7 @@ core::Status Gmr::StepFixed(GmrResult* result) {
       }
       Eigen::Map<MOI>(result->frame_jacobian[j].data()) = J_j;
     }
+    if (relevance_.size() != 0 && P_ > 1) WeighFrame(j, result);
   }
   if (P_ == 1) {
     result->mean = result->frame_mean[0];
@@ -230,6 +310,41 @@ core::Status Gmr::StepFixed(GmrResult* result) {
   }
   if (P_ == 2) return ProductOfTwo<DI, DO>(result);
   return ProductOfMany<DI, DO>(result);
+}
+
+void Gmr::WeighFrame(int j, GmrResult* result) {
+  double w = 0.0;
+  for (int k = 0; k < K_; ++k) w += result->responsibility(k, j) * relevance_(k, j);
+  result->frame_weight(j) = w;
+  result->frame_covariance[j] /= w;
+  if (!options_.compute_jacobian) return;
+  // ∂w_j/∂x = Σ_k ∂h_k/∂x w_kj with ∂h_k/∂x = h_k (g_k − ḡ), g_k = −Σ^II⁻¹ (x − μ^I)
+  gbar_.setZero();
+  for (int k = 0; k < K_; ++k) {
+    const double h = result->responsibility(k, j);
+    if (h != 0.0) gbar_.noalias() += h * g_[j * K_ + k];
+  }
+  frame_dw_.col(j).setZero();
+  for (int k = 0; k < K_; ++k) {
+    const double h = result->responsibility(k, j);
+    if (h == 0.0) continue;
+    frame_dw_.col(j).noalias() += (h * relevance_(k, j)) * (g_[j * K_ + k] - gbar_);
+  }
+}
+
+template <int DI, int DO>
+Eigen::Matrix<double, DO, DI> Gmr::WeightedDerivative(int j, const Eigen::Matrix<double, DO, 1>& v,
+                                                      const GmrResult* result) const {
+  using VI = Eigen::Matrix<double, DI, 1>;
+  using VO = Eigen::Matrix<double, DO, 1>;
+  using MOO = Eigen::Matrix<double, DO, DO>;
+  Eigen::Matrix<double, DO, DI> M = FrameCovarianceDerivative<DI, DO>(j, v, result);
+  if (relevance_.size() == 0) return M;
+  // the per-frame covariance derivative above is of Σ_j = w_j Σ_j'
+  const double w = result->frame_weight(j);
+  const VO Sv = Eigen::Map<const MOO>(result->frame_covariance[j].data()) * v;
+  M.noalias() -= Sv * Eigen::Map<const VI>(frame_dw_.col(j).data()).transpose();
+  return M / w;
 }
 
 // Two frames: Σ̂ = (Λ_1 + Λ_2)⁻¹ = S_1 W S_2 and μ̂ = μ_1 + S_1 y, with W = (S_1 + S_2)⁻¹ and
@@ -277,7 +392,7 @@ core::Status Gmr::ProductOfTwo(GmrResult* result) {
   for (int j = 0; j < 2; ++j) {
     const VO v = j == 0 ? VO(-y) : VO(y);
     MOI t = Eigen::Map<const MOI>(result->frame_jacobian[j].data()) -
-            FrameCovarianceDerivative<DI, DO>(j, v, result);
+            WeightedDerivative<DI, DO>(j, v, result);
     llt.SolveLowerInPlace(t);
     total.noalias() += (j == 0 ? B : A).transpose() * t;
   }
@@ -361,7 +476,7 @@ core::Status Gmr::ProductOfMany(GmrResult* result) {
     VO v = Eigen::Map<const VO>(result->frame_mean[j].data()) - mhat;
     llt_frame[j].SolveInPlace(v);
     MOI t = Eigen::Map<const MOI>(result->frame_jacobian[j].data()) -
-            FrameCovarianceDerivative<DI, DO>(j, v, result);
+            WeightedDerivative<DI, DO>(j, v, result);
     llt_frame[j].SolveInPlace(t);  // Λ_j (J_j − M_j)
     total += t;
   }
@@ -380,17 +495,24 @@ core::Status Gmr::StepDynamic(GmrResult* result) {
       // Eq. (8): m_k = μ_k^O + A_k (x − μ_k^I)
       m_[n] = mu_out_[n];
       m_[n].noalias() += gain_[n] * r_;
-      llt_in_[n].matrixL().solveInPlace(r_);
+      r_ = x_ - resp_mu_[n];
+      resp_llt_[n].matrixL().solveInPlace(r_);
       logw_(k) = log_norm_[n] - 0.5 * r_.squaredNorm();
       if (jac) {
-        // g_k = −Σ^II⁻¹ (x − μ^I) = −L⁻ᵀ (L⁻¹ (x − μ^I))
+        // g_k = −Σ⁻¹ (x − μ) = −L⁻ᵀ (L⁻¹ (x − μ)) of the responsibility's Gaussian
         g_[n] = -r_;
-        llt_in_[n].matrixU().solveInPlace(g_[n]);
+        resp_llt_[n].matrixU().solveInPlace(g_[n]);
       }
     }
-    const double mx = logw_.maxCoeff();
-    logw_ = (logw_.array() - mx).exp();
-    logw_ /= logw_.sum();
+    if (external_ != nullptr) {
+      logw_ = *external_;
+      logw_ /= logw_.sum();
+      for (int k = 0; k < K_; ++k) g_[j * K_ + k].setZero();
+    } else {
+      const double mx = logw_.maxCoeff();
+      logw_ = (logw_.array() - mx).exp();
+      logw_ /= logw_.sum();
+    }
     result->responsibility.col(j) = logw_;
     // Eq. (5)–(6)
     Eigen::VectorXd& mu_j = result->frame_mean[j];
@@ -419,6 +541,7 @@ core::Status Gmr::StepDynamic(GmrResult* result) {
         J_j.noalias() += m_[n] * r_.transpose();
       }
     }
+    if (relevance_.size() != 0 && P_ > 1) WeighFrame(j, result);
   }
   // product over frames: Σ̂ = (Σ_j Λ_j)⁻¹, μ̂ = Σ̂ Σ_j Λ_j μ_j
   if (P_ == 1) {
@@ -476,6 +599,12 @@ core::Status Gmr::StepDynamic(GmrResult* result) {
         M_.noalias() -= mu_j.dot(v_) * J_j;
         r_.noalias() = J_j.transpose() * v_;
         M_.noalias() -= mu_j * r_.transpose();
+        if (relevance_.size() != 0) {
+          // of Σ_j' = Σ_j / w_j: (M_j − (Σ_j' v) ∇w_jᵀ) / w_j
+          tmp_out_.noalias() = result->frame_covariance[j] * v_;
+          M_.noalias() -= tmp_out_ * frame_dw_.col(j).transpose();
+          M_ /= result->frame_weight(j);
+        }
         tmp_oi_ = J_j - M_;
         llt_frame_[j].solveInPlace(tmp_oi_);  // Λ_j (J_j − M_j)
         result->jacobian += tmp_oi_;
@@ -492,6 +621,26 @@ core::Status Gmr::StepPhase(double s, GmrResult* result) {
 }
 
 core::Status Gmr::Step(const Eigen::Ref<const Eigen::VectorXd>& input, GmrResult* result) {
+  external_ = nullptr;
+  return Run(input, result);
+}
+
+core::Status Gmr::Step(const Eigen::Ref<const Eigen::VectorXd>& input,
+                       const Eigen::Ref<const Eigen::VectorXd>& responsibility, GmrResult* result) {
+  result->valid = false;
+  if (responsibility.size() != K_) return core::Status::kSizeMismatch;
+  if (!responsibility.allFinite() || (responsibility.array() < 0.0).any() ||
+      !(responsibility.sum() > 0.0)) {
+    return core::Status::kNotFinite;
+  }
+  external_h_ = responsibility;
+  external_ = &external_h_;
+  const core::Status status = Run(input, result);
+  external_ = nullptr;
+  return status;
+}
+
+core::Status Gmr::Run(const Eigen::Ref<const Eigen::VectorXd>& input, GmrResult* result) {
   result->valid = false;
   if (input.size() != din_ || result->mean.size() != dout_ ||
       static_cast<int>(result->frame_mean.size()) != P_) {

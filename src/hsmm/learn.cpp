@@ -7,6 +7,7 @@
 #include <limits>
 #include <numeric>
 #include <random>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -58,6 +59,18 @@ void ValidateInputs(const std::vector<Demonstration>& demos, const LearnOptions&
   if (!(o.s_max_sigmas >= 0.0)) Bad("s_max_sigmas must be >= 0");
   if (o.phase_input && !(o.phase_steepness >= 0.0)) Bad("phase_steepness must be >= 0");
   if (demos.empty()) Bad("no demonstrations");
+  if (!o.frame_names.empty()) {
+    if (o.frame_names.size() != demos.front().frames.size()) {
+      Bad(std::to_string(o.frame_names.size()) + " frame names for " +
+          std::to_string(demos.front().frames.size()) + " task frames");
+    }
+    std::set<std::string> seen;
+    for (const std::string& name : o.frame_names) {
+      if (name.empty() || !seen.insert(name).second) {
+        Bad("frame name '" + name + "' is empty or given twice");
+      }
+    }
+  }
   for (size_t d = 0; d < demos.size(); ++d) {
     const Demonstration& demo = demos[d];
     const std::string name = DemoName(demo, d);
@@ -84,6 +97,24 @@ void ValidateInputs(const std::vector<Demonstration>& demos, const LearnOptions&
     if (demo.frames.size() != demos.front().frames.size()) {
       Bad(name + ": " + std::to_string(demo.frames.size()) + " task frames, expected " +
           std::to_string(demos.front().frames.size()) + " as in " + DemoName(demos.front(), 0));
+    }
+    for (int j = 0; j < static_cast<int>(demo.frames.size()); ++j) {
+      if (demo.moving(j) != demos.front().moving(j)) {
+        Bad(name + ": frame " + std::to_string(j + 1) + " is " +
+            (demo.moving(j) ? "moving" : "static") + ", but " +
+            (demos.front().moving(j) ? "moving" : "static") + " in " + DemoName(demos.front(), 0));
+      }
+      if (demo.moving(j) && (demo.frame_tracks[static_cast<size_t>(j)].rows() != demo.size() ||
+                             demo.frame_tracks[static_cast<size_t>(j)].cols() != kPoseDim ||
+                             !demo.frame_tracks[static_cast<size_t>(j)].allFinite())) {
+        Bad(name + ": moving frame " + std::to_string(j + 1) +
+            " needs a finite pose (x y z qw qx qy qz) at each of the " +
+            std::to_string(demo.size()) + " samples");
+      }
+    }
+    if (demo.gripper.size() != 0 && demo.gripper.size() != demo.size()) {
+      Bad(name + ": " + std::to_string(demo.gripper.size()) + " gripper values for " +
+          std::to_string(demo.size()) + " samples");
     }
     for (int n = 0; n < demo.size(); ++n) {
       if (demo.pose.row(n).tail<4>().norm() == 0.0) {
@@ -396,9 +427,17 @@ std::vector<std::vector<Eigen::MatrixXd>> BuildLocalData(const std::vector<Demon
     if (d == 0) global_ref = xi.block<4, 1>(din + 3, 0);
     local[d].resize(P);
     for (int j = 0; j < P; ++j) {
-      // Eq. (1): ξ^(j) = A_j⁻¹ (ξ − b_j)
-      const TaskFrame frame = MakeTaskFrame(demos[d].frames[j], din);
-      local[d][j] = ToLocal(frame, xi);
+      // Eq. (1): ξ^(j) = A_j⁻¹ (ξ − b_j), with a moving frame's pose at each sample
+      if (demos[d].moving(j)) {
+        local[d][j].resize(xi.rows(), xi.cols());
+        TaskFrame frame;
+        for (int n = 0; n < static_cast<int>(xi.cols()); ++n) {
+          MakeTaskFrameInto(demos[d].FrameAt(j, n), din, &frame);
+          local[d][j].col(n) = ToLocal(frame, xi.col(n));
+        }
+      } else {
+        local[d][j] = ToLocal(MakeTaskFrame(demos[d].frames[j], din), xi);
+      }
       MakeQuaternionsContinuous(local[d][j], din + 3, local_ref[j]);
       if (d == 0) local_ref[j] = local[d][j].block<4, 1>(din + 3, 0);
     }
@@ -533,6 +572,52 @@ Eigen::MatrixXd TpLogEmission(const TpHsmm& model, const std::vector<Eigen::Matr
     }
   }
   return log_b;
+}
+
+std::vector<Demonstration> SelectFrames(const std::vector<Demonstration>& demos,
+                                        const std::vector<int>& keep) {
+  std::vector<Demonstration> out = demos;
+  std::set<int> seen;
+  for (Demonstration& d : out) {
+    d.frames.clear();
+    d.frame_tracks.clear();
+  }
+  for (const int j : keep) {
+    if (!seen.insert(j).second) {
+      throw std::invalid_argument("SelectFrames(): frame " + std::to_string(j) + " given twice");
+    }
+    for (size_t d = 0; d < demos.size(); ++d) {
+      if (j < 0 || j >= static_cast<int>(demos[d].frames.size())) {
+        throw std::invalid_argument("SelectFrames(): frame " + std::to_string(j) + " of " +
+                                    std::to_string(demos[d].frames.size()));
+      }
+      out[d].frames.push_back(demos[d].frames[static_cast<size_t>(j)]);
+      out[d].frame_tracks.push_back(
+          demos[d].moving(j) ? demos[d].frame_tracks[static_cast<size_t>(j)] : Eigen::MatrixXd());
+    }
+  }
+  return out;
+}
+
+std::vector<FrameInfo> FrameInfos(const std::vector<Demonstration>& demos,
+                                  const LearnOptions& options) {
+  const int P = static_cast<int>(demos.front().frames.size());
+  std::vector<FrameInfo> info(static_cast<size_t>(P));
+  for (int j = 0; j < P; ++j) {
+    FrameInfo& f = info[static_cast<size_t>(j)];
+    if (!options.frame_names.empty()) f.name = options.frame_names[static_cast<size_t>(j)];
+    f.moving = demos.front().moving(j);
+    // a static frame varied when some demonstration has it elsewhere than the first (beyond
+    // what 9 significant digits in a file round away)
+    const core::Pose& first = demos.front().frames[static_cast<size_t>(j)];
+    f.varied = f.moving;
+    for (const Demonstration& demo : demos) {
+      const core::Pose& X = demo.frames[static_cast<size_t>(j)];
+      f.varied |= (X.p - first.p).norm() > kFrameVariedTolerance ||
+                  1.0 - std::abs(X.q.dot(first.q)) > kFrameVariedTolerance;
+    }
+  }
+  return info;
 }
 
 TpHsmm LearnTpHsmm(const std::vector<Demonstration>& demos, const LearnOptions& options,
@@ -771,6 +856,18 @@ TpHsmm LearnTpHsmm(const std::vector<Demonstration>& demos, const LearnOptions& 
   }
   std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
   model.dt = steps[steps.size() / 2];
+
+  model.frames = FrameInfos(demos, options);
+  // P(gripper closed | state i): the posterior-weighted mean of the annotation, when every
+  // demonstration has one
+  bool all_gripper = true;
+  for (const Demonstration& demo : demos) all_gripper &= demo.gripper.size() == demo.size();
+  if (all_gripper) {
+    Eigen::VectorXd g(Ntot);
+    for (int d = 0; d < M; ++d) g.segment(offset[d], demos[d].size()) = demos[d].gripper;
+    model.gripper = (gamma * g).cwiseQuotient(gamma.rowwise().sum());
+    model.gripper = model.gripper.cwiseMax(0.0).cwiseMin(1.0);
+  }
 
   model.training.data_files = options.data_files;
   model.training.seed = options.seed;

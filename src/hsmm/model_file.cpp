@@ -29,8 +29,15 @@ using core::FormatNumber;
 const std::vector<std::string> kRootKeys = {"format",  "format_version", "dims",   "variables",
                                             "dt",      "s_max",          "states", "transition",
                                             "training"};
+// format 2: the frames' names and kinds at the root, a per-state gripper probability (optional)
+const std::vector<std::string> kRootKeys2 = {
+    "format", "format_version", "dims",   "variables",  "dt",
+    "s_max",  "task_frames",    "states", "transition", "training"};
+const std::vector<std::string> kFrameInfoKeys = {"name", "moving", "varied"};
 const std::vector<std::string> kDimsKeys = {"states", "frames", "dim", "input_dim"};
 const std::vector<std::string> kStateKeys = {"initial", "mixing", "duration", "frames"};
+const std::vector<std::string> kStateKeysGripper = {"initial", "mixing", "duration", "gripper",
+                                                    "frames"};
 const std::vector<std::string> kDurationKeys = {"mean_steps", "std_steps"};
 const std::vector<std::string> kGaussianKeys = {"mean", "covariance"};
 const std::vector<std::string> kTrainingKeys = {"data_files",   "seed",           "init",
@@ -224,6 +231,35 @@ std::optional<ModelProblem> FindModelProblem(const TpHsmm& m) {
     }
   }
 
+  // frames' names and kinds, the gripper
+  if (!m.frames.empty()) {
+    if (static_cast<int>(m.frames.size()) != P) {
+      return Problem("/task_frames",
+                     fmt::format("has {} entries, expected {} (dims.frames)", m.frames.size(), P));
+    }
+    std::set<std::string> frame_names;
+    for (int j = 0; j < P; ++j) {
+      const FrameInfo& f = m.frames[static_cast<size_t>(j)];
+      const std::string place = "/task_frames/" + std::to_string(j);
+      if (!f.name.empty() && !frame_names.insert(f.name).second) {
+        return Problem(place + "/name", "name '" + f.name + "' appears twice");
+      }
+      if (f.moving && !f.varied) return Problem(place + "/varied", "a moving frame varies");
+    }
+  }
+  if (m.gripper.size() != 0) {
+    if (m.gripper.size() != K) {
+      return Problem("/states", fmt::format("gripper probabilities for {} states, expected {}",
+                                            m.gripper.size(), K));
+    }
+    for (int i = 0; i < K; ++i) {
+      if (!(m.gripper(i) >= 0.0 && m.gripper(i) <= 1.0)) {
+        return Problem(StatePlace(i) + "/gripper",
+                       "must be a probability in [0, 1], got " + FormatNumber(m.gripper(i)));
+      }
+    }
+  }
+
   // training metadata
   const TrainingInfo& t = m.training;
   if (std::find(kInitMethods.begin(), kInitMethods.end(), t.init) == kInitMethods.end()) {
@@ -319,12 +355,19 @@ std::string SerializeModel(const TpHsmm& m) {
   root["variables"] = m.variable_names;
   root["dt"] = m.dt;
   root["s_max"] = m.s_max;
+  OrderedJson task_frames = OrderedJson::array();
+  for (int j = 0; j < m.num_frames; ++j) {
+    const FrameInfo f = m.frames.empty() ? FrameInfo{} : m.frames[static_cast<size_t>(j)];
+    task_frames.push_back({{"name", f.name}, {"moving", f.moving}, {"varied", f.varied}});
+  }
+  root["task_frames"] = std::move(task_frames);
   OrderedJson states = OrderedJson::array();
   for (int i = 0; i < m.num_states; ++i) {
     OrderedJson state;
     state["initial"] = m.initial(i);
     state["mixing"] = m.mixing(i);
     state["duration"] = {{"mean_steps", m.duration_mean(i)}, {"std_steps", m.duration_std(i)}};
+    if (m.gripper.size() != 0) state["gripper"] = m.gripper(i);
     OrderedJson frames = OrderedJson::array();
     for (int j = 0; j < m.num_frames; ++j) {
       OrderedJson gaussian;
@@ -596,7 +639,7 @@ TpHsmm ParseModel(const std::string& text, const std::string& name) {
                             "teleassist",
                             version, kModelFormatVersion));
   }
-  in.ExpectObject(root, "", kRootKeys);
+  in.ExpectObject(root, "", version >= 2 ? kRootKeys2 : kRootKeys);
 
   TpHsmm m;
   const Json& dims = root["dims"];
@@ -617,8 +660,26 @@ TpHsmm ParseModel(const std::string& text, const std::string& name) {
   m.s_max =
       static_cast<int>(in.Integer(root["s_max"], "/s_max", 1, std::numeric_limits<int>::max()));
 
+  m.frames.assign(static_cast<size_t>(P), FrameInfo{});
+  if (version >= 2) {
+    const Json& task_frames = root["task_frames"];
+    in.ExpectArray(task_frames, "/task_frames", static_cast<size_t>(P), "dims.frames");
+    for (int j = 0; j < P; ++j) {
+      const std::string place = "/task_frames/" + std::to_string(j);
+      const Json& f = task_frames[static_cast<size_t>(j)];
+      in.ExpectObject(f, place, kFrameInfoKeys);
+      FrameInfo& info = m.frames[static_cast<size_t>(j)];
+      info.name = in.String(f["name"], place + "/name");
+      info.moving = in.Bool(f["moving"], place + "/moving");
+      info.varied = in.Bool(f["varied"], place + "/varied");
+    }
+  }
   const Json& states = root["states"];
   in.ExpectArray(states, "/states", static_cast<size_t>(K), "dims.states");
+  // the gripper probability is in every state or in none
+  const bool gripper = version >= 2 && K > 0 && states.is_array() && !states.empty() &&
+                       states[0].is_object() && states[0].contains("gripper");
+  if (gripper) m.gripper.resize(K);
   m.initial.resize(K);
   m.mixing.resize(K);
   m.duration_mean.resize(K);
@@ -628,7 +689,8 @@ TpHsmm ParseModel(const std::string& text, const std::string& name) {
   for (int i = 0; i < K; ++i) {
     const std::string place = StatePlace(i);
     const Json& state = states[static_cast<size_t>(i)];
-    in.ExpectObject(state, place, kStateKeys);
+    in.ExpectObject(state, place, gripper ? kStateKeysGripper : kStateKeys);
+    if (gripper) m.gripper(i) = in.Number(state["gripper"], place + "/gripper");
     m.initial(i) = in.Number(state["initial"], place + "/initial");
     m.mixing(i) = in.Number(state["mixing"], place + "/mixing");
     const Json& duration = state["duration"];

@@ -20,16 +20,21 @@ constexpr double kCm2 = 1e4;
 // The path a mode makes of operator input d in configuration c (positions, one row per step):
 // dc — d itself; sc — GMR of the pose model on every sample of d (Eq. 4–9); ac — the plan from
 // d's first sample over c's length (Eq. 10–11, the stepwise means); vfc — GMR of the phase model
-// on the logistic phase of d's normalised time (the phase a steady operator gives it).
+// on the logistic phase of d's normalised time (the phase a steady operator gives it). A moving
+// frame (the valve's handle) is where c's own demonstration had it at the same sample; the plan
+// adapts once, to c's frames at its start (the online AC re-plans as the handle turns).
 Eigen::MatrixX3d ModePath(const std::string& mode, const hsmm::TpHsmm* model,
                           const hsmm::TpHsmm* phase_model, const hsmm::Demonstration& c,
-                          const hsmm::Demonstration& d, double phase_steepness) {
+                          const hsmm::Demonstration& d, double phase_steepness,
+                          hsmm::FrameWeighting weighting) {
   const Eigen::Index n = d.pose.rows();
   if (mode == "dc") return d.pose.leftCols<3>();
   const hsmm::TpHsmm& m = mode == "vfc" ? *phase_model : *model;
   hsmm::AdaptedModel adapted(m);
   if (adapted.Adapt(c.frames) != core::Status::kOk)
     throw core::InternalError("offline: the model does not adapt to configuration " + c.source);
+  const bool moving = !c.frame_tracks.empty();
+  std::vector<core::Pose> frames = c.frames;
   if (mode == "ac") {
     const int steps = static_cast<int>(c.pose.rows());
     hsmm::Planner planner(adapted, steps);
@@ -43,6 +48,7 @@ Eigen::MatrixX3d ModePath(const std::string& mode, const hsmm::TpHsmm* model,
   }
   hsmm::GmrOptions options;
   options.compute_jacobian = false;
+  options.weighting = weighting;
   hsmm::Gmr gmr(adapted, options);
   hsmm::GmrResult r = gmr.MakeResult();
   Eigen::MatrixX3d out(n, 3);
@@ -53,6 +59,13 @@ Eigen::MatrixX3d ModePath(const std::string& mode, const hsmm::TpHsmm* model,
                                   phase_steepness);
     } else {
       in = d.pose.row(k).transpose();
+    }
+    if (moving) {
+      // a moving frame where configuration c had it at the same sample (its own timing)
+      const int at = static_cast<int>(std::min<Eigen::Index>(k, c.pose.rows() - 1));
+      for (int j = 0; j < static_cast<int>(frames.size()); ++j) frames[j] = c.FrameAt(j, at);
+      if (adapted.Adapt(frames) != core::Status::kOk)
+        throw core::InternalError("offline: the model does not adapt to " + c.source);
     }
     if (gmr.Step(in, &r) != core::Status::kOk)
       throw core::InternalError("offline: GMR failed on " + d.source);
@@ -74,12 +87,15 @@ OfflineTable OfflineErrors(const std::string& name, teleop::TaskKind task,
   for (const std::string& mode : modes) {
     for (const OfflineModel& om : models) {
       const std::string model = mode == "dc" ? "-" : om.info.variant.name;
+      // the configurations seen through the frames the model has
+      const std::vector<hsmm::Demonstration> seen =
+          om.info.frame_indices.empty() ? demos : hsmm::SelectFrames(demos, om.info.frame_indices);
       for (std::size_t c = 0; c < demos.size(); ++c) {
         const bool in_test =
             std::find(test.begin(), test.end(), static_cast<int>(c) + 1) != test.end();
         for (std::size_t d = 0; d < demos.size(); ++d) {
-          const Eigen::MatrixX3d path =
-              ModePath(mode, &om.model, &om.phase_model, demos[c], demos[d], om.phase_steepness);
+          const Eigen::MatrixX3d path = ModePath(mode, &om.model, &om.phase_model, seen[c], seen[d],
+                                                 om.phase_steepness, om.info.variant.weighting);
           const Eigen::MatrixX3d goal = demos[c].pose.leftCols<3>();
           const double e = task == teleop::TaskKind::kTarget ? SquaredEndPointError(path, goal)
                                                              : MeanSquaredPathError(path, goal);

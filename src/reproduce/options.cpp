@@ -30,13 +30,28 @@ std::vector<int> ConfigurationList(const core::ConfigNode& node) {
 }
 
 ModelVariant ParseVariant(const core::ConfigNode& node) {
-  node.ExpectKeys({"name", "states"});
+  node.ExpectKeys({"name", "states", "frames", "frame_weighting"});
   ModelVariant v;
   v.name = node.GetString("name");
   if (v.name.empty() || v.name.find_first_of("/ ") != std::string::npos)
     node.Child("name").Fail("a model name must be non-empty, without '/' or spaces");
   v.states = node.GetInt("states");
   if (v.states < 1) node.Child("states").Fail("must be >= 1");
+  if (node.Has("frames")) {
+    for (const core::ConfigNode& e : node.Child("frames").Elements()) {
+      const std::string name = e.AsString();
+      if (std::find(v.frames.begin(), v.frames.end(), name) != v.frames.end())
+        e.Fail("frame '" + name + "' is listed twice");
+      v.frames.push_back(name);
+    }
+    if (v.frames.empty()) node.Child("frames").Fail("lists no frame (leave it out for all)");
+  }
+  const std::string w = node.GetString("frame_weighting", "relevance");
+  if (w == "product") {
+    v.weighting = hsmm::FrameWeighting::kProduct;
+  } else if (w != "relevance") {
+    node.Child("frame_weighting").Fail("expected product or relevance, got '" + w + "'");
+  }
   return v;
 }
 

@@ -21,7 +21,8 @@ namespace fs = std::filesystem;
 // task's training split of the recordings, saved for the trials
 LearnedModel LearnReal(const ReproduceOptions& plan, const TaskPlan& valve,
                        const std::vector<hsmm::Demonstration>& demos, const RunOptions& r) {
-  const OfflineModel om = LearnOffline(demos, valve.train, {"paper", plan.real_valve_states});
+  const OfflineModel om = LearnOffline(
+      demos, valve.train, {"paper", plan.real_valve_states, {}, hsmm::FrameWeighting::kProduct});
   LearnedModel m = om.info;
   m.model = r.out_dir / "models" / "valve_real_paper.json";
   m.phase_model = r.out_dir / "models" / "valve_real_paper_phase.json";

@@ -27,6 +27,8 @@ struct LearnedModel {
   std::filesystem::path model, phase_model;
   long parameters = 0, phase_parameters = 0;  ///< N_p of the pose and the phase model
   int frames = 0;
+  /// The demonstrations' frames it was learned with (indices; empty: all of them).
+  std::vector<int> frame_indices;
   double log_likelihood = 0.0;
   int iterations = 0;
   int unused_states = 0;  ///< states no Viterbi path visits
@@ -48,6 +50,8 @@ struct TaskData {
   std::filesystem::path dir;                   ///< its demonstrations
   int count = 0;
   std::vector<core::ConfigNode> configurations;
+  std::vector<std::string> frame_names;  ///< the frames its demonstrations record, in order
+  std::string plan_file;                 ///< the reproduce plan (for messages)
   std::vector<std::filesystem::path> demo_files, trial_configs;
   std::vector<double> duration_s;
   double sample_period_s = 0.1;

@@ -45,6 +45,8 @@ TaskData Demonstrations(const ReproduceOptions& plan, const TaskPlan& t, const R
   data.dir = r.out_dir / "demos" / t.name;
   const core::ConfigNode root = core::ConfigNode::LoadFile(t.demos_config);
   data.configurations = root.Child("configurations").Elements();
+  data.frame_names = experiments::DemonstrationFrameNames(t.demos_config, t.task);
+  data.plan_file = plan.file.string();
   data.count = static_cast<int>(data.configurations.size());
   for (const std::vector<int>* list : {&t.train, &t.test}) {
     for (int i : *list) {
@@ -71,6 +73,27 @@ TaskData Demonstrations(const ReproduceOptions& plan, const TaskPlan& t, const R
 
 // ---- 2. learning -------------------------------------------------------------------------------
 
+// The demonstrations' frame indices a variant learns with (all of them when it names none).
+std::vector<int> FrameIndices(const TaskData& data, const ModelVariant& v) {
+  std::vector<int> keep;
+  if (v.frames.empty()) {
+    for (std::size_t j = 0; j < data.frame_names.size(); ++j) keep.push_back(static_cast<int>(j));
+    return keep;
+  }
+  for (const std::string& name : v.frames) {
+    const auto it = std::find(data.frame_names.begin(), data.frame_names.end(), name);
+    if (it == data.frame_names.end()) {
+      throw core::ConfigError(data.plan_file, "tasks." + data.plan->name + ".models",
+                              fmt::format("model '{}': no frame '{}' in the demonstrations of {} "
+                                          "(they record: {})",
+                                          v.name, name, data.plan->demos_config.string(),
+                                          fmt::join(data.frame_names, ", ")));
+    }
+    keep.push_back(static_cast<int>(it - data.frame_names.begin()));
+  }
+  return keep;
+}
+
 LearnedModel LearnOne(const TaskData& data, const ModelVariant& v, bool phase,
                       const fs::path& file) {
   std::vector<fs::path> files;
@@ -80,8 +103,10 @@ LearnedModel LearnOne(const TaskData& data, const ModelVariant& v, bool phase,
   options.phase_input = phase;
   options.data_files.clear();
   for (const fs::path& f : files) options.data_files.push_back(f.filename().string());
-  const std::vector<hsmm::Demonstration> demos =
-      hsmm::LoadDemonstrations(files, data.dir / "frames.csv");
+  const std::vector<int> keep = FrameIndices(data, v);
+  std::vector<hsmm::Demonstration> demos = hsmm::LoadDemonstrations(files, data.dir / "frames.csv");
+  if (!v.frames.empty()) demos = hsmm::SelectFrames(demos, keep);
+  for (int j : keep) options.frame_names.push_back(data.frame_names[static_cast<std::size_t>(j)]);
   hsmm::LearnReport report;
   const hsmm::TpHsmm model = hsmm::LearnTpHsmm(demos, options, &report);
   fs::create_directories(file.parent_path());
@@ -90,6 +115,7 @@ LearnedModel LearnOne(const TaskData& data, const ModelVariant& v, bool phase,
   out.variant = v;
   out.parameters = model.ParameterCount();
   out.frames = model.num_frames;
+  if (!v.frames.empty()) out.frame_indices = keep;
   out.log_likelihood = report.log_likelihood.empty() ? 0.0 : report.log_likelihood.back();
   out.iterations = report.iterations;
   out.unused_states = static_cast<int>(report.states_without_segments.size());
@@ -130,6 +156,7 @@ experiments::TrialOptions ModeConfig(const TaskData& data, const std::string& mo
 
 void UseModel(const LearnedModel& m, teleop::TaskKind task, experiments::TrialOptions* o) {
   o->assistance.models = {{task, m.model, m.phase_model}};
+  o->assistance.frame_weighting = m.variant.weighting;
   o->assistance.start_task.clear();
 }
 
@@ -362,12 +389,20 @@ std::vector<OfflineTable> Offline(const ReproduceOptions& plan, const std::vecto
       }
     }
   }
-  const ModelVariant paper{"paper", plan.real_valve_states};
+  // the recordings have the paper's two static frames only (no handle pose per sample): the
+  // paper's product against the relevance-weighted one on the same model
+  const ModelVariant paper{"paper", plan.real_valve_states, {}, hsmm::FrameWeighting::kProduct};
+  ModelVariant relevance = paper;
+  relevance.name = "paper_relevance";
+  relevance.weighting = hsmm::FrameWeighting::kRelevance;
   Say(r,
       fmt::format("real Baxter recordings: learning K = {} on demonstrations {}, Table I offline",
                   paper.states, fmt::join(valve->train, " ")));
+  OfflineModel learned = LearnOffline(demos, valve->train, paper);
+  OfflineModel weighted = learned;
+  weighted.info.variant = relevance;
   out.push_back(OfflineErrors("valve, real Baxter recordings", teleop::TaskKind::kValve, plan.modes,
-                              demos, valve->test, {LearnOffline(demos, valve->train, paper)}));
+                              demos, valve->test, {learned, weighted}));
   return out;
 }
 

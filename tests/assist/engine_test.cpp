@@ -17,19 +17,36 @@ using test::EngineFixture;
 // equality with the same arithmetic run independently (a few ulps of reordering at most)
 constexpr double kSameMath = 1e-12;
 
-TEST(AssistEngine, SharedControlReferenceIsGmrFusedOverTheSensedFrames) {
+// `policy`'s options from the YAML text of its section
+std::shared_ptr<const PolicyOptions> PolicySection(const std::string& policy,
+                                                   const std::string& yaml) {
+  const core::ConfigNode node = core::ConfigNode::Parse(yaml, "test.yaml");
+  return Policies()[static_cast<std::size_t>(FindPolicy(policy))].parse(&node);
+}
+
+// the engine's valve frames, as the model names them, from the fixture's sensed objects
+hsmm::AdaptedModel AdaptedToTheObjects(const EngineFixture& f) {
+  hsmm::AdaptedModel adapted(f.model);
+  EXPECT_EQ(adapted.Adapt(teleop::TaskFrames(teleop::TaskKind::kValve, f.objects,
+                                             f.objects.valve_angle, 0.0)),
+            core::Status::kOk);
+  return adapted;
+}
+
+TEST(AssistEngine, SharedControlWithThePapersOptionsIsGmrOfThePlainProduct) {
   EngineFixture f("sc");
-  Engine engine(f.Options("sc"), f.setup, "trial.yaml");
+  AssistOptions o = f.Options("sc");
+  o.frame_weighting = hsmm::FrameWeighting::kProduct;
+  o.policies[static_cast<std::size_t>(FindPolicy("sc"))] =
+      PolicySection("sc", "responsibility: input\n");
+  Engine engine(o, f.setup, "trial.yaml");
   EngineOutput out = engine.MakeOutput();
   const core::Pose X = f.StatePose(1);
   f.Send(X, 0.0);
   ASSERT_EQ(engine.Step(f.Input(0.0), &out), core::Status::kOk);
   EXPECT_FALSE(out.fallback);
-  // independently: adapt to the task frames of the sensed objects, GMR on the command
-  hsmm::AdaptedModel adapted(f.model);
-  ASSERT_EQ(adapted.Adapt(teleop::TaskFrames(teleop::TaskKind::kValve, f.objects,
-                                             f.objects.valve_angle, 0.0)),
-            core::Status::kOk);
+  // independently: adapt to the task frames of the sensed objects, GMR (Eq. 7) on the command
+  hsmm::AdaptedModel adapted = AdaptedToTheObjects(f);
   hsmm::Gmr gmr(adapted);
   hsmm::GmrResult r = gmr.MakeResult();
   ASSERT_EQ(gmr.Step(X.AsVector(), &r), core::Status::kOk);
@@ -38,16 +55,49 @@ TEST(AssistEngine, SharedControlReferenceIsGmrFusedOverTheSensedFrames) {
   EXPECT_EQ(out.reference.kind, ReferenceKind::kPose);
 }
 
-TEST(AssistEngine, AutonomousPlanIsTheHsmmPlanFromTheFiltersBelief) {
-  EngineFixture f("ac");
+TEST(AssistEngine, SharedControlByDefaultIsRelevanceWeightedGmrOnTheFiltersBelief) {
+  EngineFixture f("sc_default");
+  Engine engine(f.Options("sc"), f.setup, "trial.yaml");
+  EngineOutput out = engine.MakeOutput();
+  const core::Pose X = f.StatePose(1);
+  f.Send(X, 0.0);
+  ASSERT_EQ(engine.Step(f.Input(0.0), &out), core::Status::kOk);
+  // independently: a filter started on the command, its occupancy as GMR's responsibilities,
+  // the frames fused with their relevance
+  hsmm::AdaptedModel adapted = AdaptedToTheObjects(f);
+  hsmm::OccupancyFilter filter(f.model);
+  hsmm::FilterInput fin = filter.MakeInput();
+  Eigen::VectorXd xi(14);
+  ASSERT_EQ(hsmm::AugmentedObservation(f.model, X.AsVector(), 0.0, xi), core::Status::kOk);
+  adapted.LogEmission(xi, fin.log_emission);
+  ASSERT_TRUE(core::IsUsable(filter.Reset(fin.log_emission)));
+  hsmm::GmrOptions g;
+  g.weighting = hsmm::FrameWeighting::kRelevance;
+  hsmm::Gmr gmr(adapted, g);
+  hsmm::GmrResult r = gmr.MakeResult();
+  ASSERT_EQ(gmr.Step(X.AsVector(), filter.occupancy(), &r), core::Status::kOk);
+  EXPECT_LT((out.reference.mu - r.mean).cwiseAbs().maxCoeff(), kSameMath);
+  EXPECT_LT((out.reference.Sigma - r.covariance).cwiseAbs().maxCoeff(), kSameMath);
+  // and it is not the paper's reference: the weighting and the responsibilities both matter here
+  hsmm::Gmr plain(adapted);
+  hsmm::GmrResult p = plain.MakeResult();
+  ASSERT_EQ(plain.Step(X.AsVector(), &p), core::Status::kOk);
+  EXPECT_GT((out.reference.mu - p.mean).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+// AC's plan against the planner run on an independent filter: observing the remote arm
+// (`observe: arm`) or, by default, on the durations alone once the filter has started
+void ExpectThePlanOfTheFiltersBelief(bool observe_arm) {
+  EngineFixture f(observe_arm ? "ac_arm" : "ac");
   AssistOptions o = f.Options("ac");
+  o.frame_weighting = hsmm::FrameWeighting::kProduct;  // the planner's plain product
+  if (observe_arm) {
+    o.policies[static_cast<std::size_t>(FindPolicy("ac"))] = PolicySection("ac", "observe: arm\n");
+  }
   Engine engine(o, f.setup, "trial.yaml");
   EngineOutput out = engine.MakeOutput();
-  // independently: a filter on the same observations (AC observes the remote arm)
-  hsmm::AdaptedModel adapted(f.model);
-  ASSERT_EQ(adapted.Adapt(teleop::TaskFrames(teleop::TaskKind::kValve, f.objects,
-                                             f.objects.valve_angle, 0.0)),
-            core::Status::kOk);
+  // independently: a filter on the same observations
+  hsmm::AdaptedModel adapted = AdaptedToTheObjects(f);
   hsmm::OccupancyFilter filter(f.model);
   hsmm::FilterInput fin = filter.MakeInput();
   hsmm::FilterOutput fout = filter.MakeOutput();
@@ -59,6 +109,7 @@ TEST(AssistEngine, AutonomousPlanIsTheHsmmPlanFromTheFiltersBelief) {
     ASSERT_EQ(hsmm::AugmentedObservation(f.model, f.arm.X_WE.AsVector(), 0.0, xi),
               core::Status::kOk);
     adapted.LogEmission(xi, fin.log_emission);
+    if (k > 0 && !observe_arm) fin.log_emission.setZero();
     if (k == 0) {
       ASSERT_TRUE(core::IsUsable(filter.Reset(fin.log_emission)));
     } else {
@@ -76,6 +127,7 @@ TEST(AssistEngine, AutonomousPlanIsTheHsmmPlanFromTheFiltersBelief) {
   ASSERT_TRUE(out.reference.plan_new);
   ASSERT_EQ(hsmm::AugmentedObservation(f.model, f.arm.X_WE.AsVector(), 0.0, xi), core::Status::kOk);
   adapted.LogEmission(xi, fin.log_emission);
+  if (!observe_arm) fin.log_emission.setZero();
   fin.elapsed_s = t - 0.249;
   ASSERT_TRUE(core::IsUsable(filter.Step(fin, &fout)));
   hsmm::Planner planner(adapted, 150);
@@ -83,6 +135,14 @@ TEST(AssistEngine, AutonomousPlanIsTheHsmmPlanFromTheFiltersBelief) {
   ASSERT_TRUE(core::IsUsable(planner.Step(filter, &plan)));
   EXPECT_EQ(out.reference.plan->states, plan.states);
   EXPECT_LT((out.reference.plan->occupancy - plan.occupancy).cwiseAbs().maxCoeff(), kSameMath);
+}
+
+TEST(AssistEngine, AutonomousPlanIsTheHsmmPlanFromTheFiltersPrediction) {
+  ExpectThePlanOfTheFiltersBelief(false);
+}
+
+TEST(AssistEngine, AutonomousPlanObservingTheArmIsTheHsmmPlanFromTheFiltersBelief) {
+  ExpectThePlanOfTheFiltersBelief(true);
 }
 
 TEST(AssistEngine, UplinkModeRequestSwitchesWithAnEventAndBlends) {

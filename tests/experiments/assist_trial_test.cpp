@@ -141,7 +141,7 @@ TEST(AssistTrial, RecordedOperatorInAValve30DegreesOffMissesUnderDirectControlOn
   }
 }
 
-// A model's reference at the edge of the remote arm's reach: shared control replaying a
+// A model's reference at the edge of the remote arm's reach: the paper's shared control replaying a
 // demonstration recorded at 180° in a valve at 22.5° (a Table I pair) pulls the hand to where the
 // elbow straightens. The trial's singularity damping (control.remote_tracker.sigma_min 0.01)
 // keeps the arm on the task; the library's 1e-4 never engages and the undamped task-space inertia
@@ -150,9 +150,12 @@ TEST(AssistTrial, ReferenceAtTheEdgeOfTheReachDoesNotWhipTheArm) {
   const fs::path recording = RecordValveDemonstration(180.0, "edge_source");
   const auto replay = [&](double sigma_min, const std::string& name) {
     TrialOptions o = Example("valve_sc.yaml");
-    // the paper's GMR reference (the valve's reach-and-hold rule keeps this pair off the edge)
+    // the paper's GMR reference: its two static frames (models/tp_hsmm/valve_paper.json), the
+    // plain product and Eq. (7)'s responsibilities
+    o.assistance.models[0].model = testing::SourceDir() / "models/tp_hsmm/valve_paper.json";
     const int sc = assist::FindPolicy("sc");
-    const core::ConfigNode paper = core::ConfigNode::Parse("{valve_grasp: false}", "test.yaml");
+    const core::ConfigNode paper = core::ConfigNode::Parse("{responsibility: input}", "test.yaml");
+    o.assistance.frame_weighting = hsmm::FrameWeighting::kProduct;
     o.assistance.policies[static_cast<std::size_t>(sc)] =
         assist::Policies()[static_cast<std::size_t>(sc)].parse(&paper);
     o.valve_angle_rad = 22.5 * kDeg;

@@ -85,6 +85,15 @@ void ExpectSameModel(const TpHsmm& a, const TpHsmm& b) {
   EXPECT_EQ(a.training.init, b.training.init);
   EXPECT_EQ(a.training.iterations, b.training.iterations);
   EXPECT_EQ(a.training.log_likelihood, b.training.log_likelihood);
+  // a model that does not name its frames reads back with P unnamed static ones
+  ASSERT_EQ(a.frames.empty() ? static_cast<size_t>(a.num_frames) : a.frames.size(),
+            b.frames.size());
+  for (size_t j = 0; j < a.frames.size(); ++j) {
+    EXPECT_EQ(a.frames[j].name, b.frames[j].name);
+    EXPECT_EQ(a.frames[j].moving, b.frames[j].moving);
+    EXPECT_EQ(a.frames[j].varied, b.frames[j].varied);
+  }
+  EXPECT_TRUE(CompareMatrices(a.gripper, b.gripper, 0.0));
   EXPECT_EQ(a.training.reg_absolute, b.training.reg_absolute);
   EXPECT_EQ(a.training.reg_relative, b.training.reg_relative);
   EXPECT_EQ(a.training.phase_input, b.training.phase_input);
@@ -150,7 +159,7 @@ TEST(ModelFileTest, LayoutIsReadable) {
   const std::string text = SerializeModel(MakeModel());
   // header keys first, in the documented order
   EXPECT_EQ(
-      text.rfind("{\n  \"format\": \"teleassist-tphsmm\",\n  \"format_version\": 1,\n  \"dims\": "
+      text.rfind("{\n  \"format\": \"teleassist-tphsmm\",\n  \"format_version\": 2,\n  \"dims\": "
                  "{\n    \"states\": 3,\n    \"frames\": 2,\n    \"dim\": 4,\n    "
                  "\"input_dim\": 2\n  },\n  \"variables\": [\"x\", \"y\", \"ox\", \"oy\"],\n"
                  "  \"dt\": 0.1,\n  \"s_max\": 60,\n",
@@ -203,10 +212,10 @@ TEST(ModelFileErrorTest, NewerVersionIsRefusedBeforeAnythingElse) {
   // a newer file may have new keys: the version message wins over 'unknown key'
   ExpectCorruptionError(
       [](Json& j) {
-        j["format_version"] = 2;
+        j["format_version"] = 3;
         j["new_section"] = 1;
       },
-      "model.json: format_version 2 is newer than this teleassist reads (1); upgrade teleassist");
+      "model.json: format_version 3 is newer than this teleassist reads (2); upgrade teleassist");
   ExpectCorruptionError([](Json& j) { j["format_version"] = 0; },
                         "model.json:/format_version: 0 is out of range 1..2147483647");
   ExpectCorruptionError([](Json& j) { j["format_version"] = "1"; },
@@ -246,8 +255,8 @@ TEST(ModelFileErrorTest, DuplicateKey) {
 TEST(ModelFileErrorTest, UnknownKeys) {
   ExpectCorruptionError([](Json& j) { j["comment"] = "hello"; },
                         "model.json:/: unknown key 'comment' (expected one of: format, "
-                        "format_version, dims, variables, dt, s_max, states, transition, "
-                        "training)");
+                        "format_version, dims, variables, dt, s_max, task_frames, states, "
+                        "transition, training)");
   ExpectCorruptionError([](Json& j) { j["states"][2]["durations"] = 1; },
                         "model.json:/states/2: unknown key 'durations' (expected one of: initial, "
                         "mixing, duration, frames)");
@@ -433,4 +442,58 @@ TEST(ModelFileErrorTest, LoadNamesTheFile) {
 }
 
 }  // namespace
+
+// format 2: the frames' names and kinds, a per-state gripper probability
+
+TpHsmm MakeModelWithFrames() {
+  TpHsmm m = MakeModel();
+  m.frames = {FrameInfo{"handle_initial", false, true}, FrameInfo{"handle", true, true}};
+  m.gripper = Eigen::Vector3d(0.0, 0.75, 1.0 / 3.0);
+  return m;
+}
+
+TEST(ModelFileTest, FrameNamesKindsAndTheGripperRoundTrip) {
+  const TpHsmm m = MakeModelWithFrames();
+  const std::string text = SerializeModel(m);
+  EXPECT_NE(text.find("\"task_frames\": [\n"), std::string::npos) << text.substr(0, 600);
+  EXPECT_NE(text.find("\"gripper\": 0.3333333333333333"), std::string::npos);
+  const fs::path dir = teleassist::testing::MakeTempDir("model_file_v2");
+  SaveModel(dir / "model.json", m);
+  ExpectSameModel(m, LoadModel(dir / "model.json"));
+}
+
+TEST(ModelFileTest, AFormat1FileIsReadWithUnnamedStaticFrames) {
+  const fs::path dir = teleassist::testing::MakeTempDir("model_file_v1");
+  Json j = Json::parse(SerializeModel(MakeModel()));
+  j["format_version"] = 1;
+  j.erase("task_frames");
+  core::WriteFileAtomically(dir / "model.json", j.dump(2));
+  const TpHsmm back = LoadModel(dir / "model.json");
+  ASSERT_EQ(back.frames.size(), 2u);
+  for (const FrameInfo& f : back.frames) {
+    EXPECT_EQ(f.name, "");
+    EXPECT_FALSE(f.moving);
+  }
+  EXPECT_EQ(back.gripper.size(), 0);
+}
+
+TEST(ModelFileErrorTest, BadFrameInfoAndGripper) {
+  const std::string file = SerializeModel(MakeModelWithFrames());
+  const auto corrupt = [&](const std::function<void(Json&)>& edit) {
+    Json j = Json::parse(file);
+    edit(j);
+    return j.dump(2);
+  };
+  ExpectModelError(corrupt([](Json& j) { j["task_frames"].erase(1); }),
+                   "model.json:/task_frames: has 1 entries, expected 2 (dims.frames)");
+  ExpectModelError(corrupt([](Json& j) { j["task_frames"][1]["name"] = "handle_initial"; }),
+                   "model.json:/task_frames/1/name: name 'handle_initial' appears twice");
+  ExpectModelError(corrupt([](Json& j) { j["task_frames"][1]["varied"] = false; }),
+                   "model.json:/task_frames/1/varied: a moving frame varies");
+  ExpectModelError(corrupt([](Json& j) { j["states"][1]["gripper"] = 1.5; }),
+                   "model.json:/states/1/gripper: must be a probability in [0, 1], got 1.5");
+  ExpectModelError(corrupt([](Json& j) { j["states"][2].erase("gripper"); }),
+                   "model.json:/states/2: missing key 'gripper'");
+}
+
 }  // namespace teleassist::hsmm

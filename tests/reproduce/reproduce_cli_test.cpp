@@ -63,7 +63,8 @@ TEST(ReproduceCli, QuickPlanRunsEndToEndAndResumes) {
   EXPECT_EQ(protocols["simulation"], 2 * 4 * 2);  // tasks × modes × {train, test}
   EXPECT_EQ(protocols["offline"], 2 * 4 * 2);
   if (fs::exists(testing::ValveDataDir() / "frames.csv")) {
-    EXPECT_EQ(protocols["offline_real"], 4 * 2);  // the real recordings: one task
+    // the real recordings: one task, the paper's product and its relevance weighting
+    EXPECT_EQ(protocols["offline_real"], 4 * 2 * 2);
     EXPECT_EQ(protocols["simulation_real"], 4 * 2);
   } else {
     EXPECT_EQ(protocols["offline_real"], 0);

@@ -24,8 +24,13 @@ TEST(ReproduceOptions, CommittedPlanIsThePapersProtocol) {
   EXPECT_EQ(valve.name, "valve");
   EXPECT_EQ(valve.train, (std::vector<int>{1, 2, 3, 4, 5, 6}));
   EXPECT_EQ(valve.test, (std::vector<int>{7, 8}));
-  ASSERT_EQ(valve.models.size(), 2u);
-  EXPECT_EQ(valve.models[0].states, 7);  // the paper's K
+  ASSERT_EQ(valve.models.size(), 3u);
+  EXPECT_EQ(valve.models[0].states, 7);  // the paper's K, frames and product
+  EXPECT_EQ(valve.models[0].frames, (std::vector<std::string>{"handle_initial", "open"}));
+  EXPECT_EQ(valve.models[0].weighting, hsmm::FrameWeighting::kProduct);
+  EXPECT_TRUE(valve.models[1].frames.empty());  // every recorded frame, relevance-weighted
+  EXPECT_EQ(valve.models[1].weighting, hsmm::FrameWeighting::kRelevance);
+  EXPECT_EQ(valve.models[2].weighting, hsmm::FrameWeighting::kProduct);
   EXPECT_EQ(full.tasks[0].models[0].states, 2);
   EXPECT_EQ(full.real_valve_trial_config.filename(), "replay_real_demo.yaml");
   EXPECT_TRUE(fs::exists(full.real_valve_trial_config));
@@ -73,6 +78,12 @@ TEST(ReproduceOptions, EveryBadKeyAndValueNamesItsPlace) {
       {"modes: [dc]\ntasks:\n  - {name: target, demos: demos.yaml, train: [1], test: [2], "
        "models: [{name: a, states: 0}]}\n",
        "tasks[0].models[0].states: must be >= 1"},
+      {"modes: [dc]\ntasks:\n  - {name: target, demos: demos.yaml, train: [1], test: [2], "
+       "models: [{name: a, states: 2, frames: [target, target]}]}\n",
+       "tasks[0].models[0].frames[1]: frame 'target' is listed twice"},
+      {"modes: [dc]\ntasks:\n  - {name: target, demos: demos.yaml, train: [1], test: [2], "
+       "models: [{name: a, states: 2, frame_weighting: sum}]}\n",
+       "tasks[0].models[0].frame_weighting: expected product or relevance, got 'sum'"},
       {"modes: [dc]\n" + task + "table2: {repeats: 0}\n", "table2.repeats: must be >= 1"},
       {"modes: [dc]\n" + task + "video: {width: 321}\n", "video: width and height must be even"},
       {"modes: [dc]\n" + task + "real_valve_data: {folder: ., trial_config: none.yaml}\n",

@@ -95,9 +95,9 @@ TEST(SweepExpansion, GoldenIdsStableAcrossRunsAndCheckouts) {
   // Golden IDs: they change when the resolved config changes (a new trial-config key or default,
   // which is a different trial) -- then update this list from `teleassist sweep --dry-run`.
   const std::vector<std::string> golden = {
-      "79b27aac027d879e", "b852df8b5d964391", "90aca992b571a73d", "6c4c05d1c106fd5a",
-      "fa8c4534887e19e7", "b5736efd1678e7e0", "07d3d8d4c8c03606", "61ca4e355b4d6949",
-      "86d3f850d5b729c5", "0e91337c47777b92", "fe919f485ff350af", "8cb1d062e7119478"};
+      "49c3812b267c0b36", "2485e4cafb529835", "f1a11f83d391b529", "0695d2eb74b28d7a",
+      "35ad32d4222aaeb7", "91a56996182942fc", "25195c915df466de", "25021eae3e8e5f4d",
+      "8a8dd5b24b1dce71", "a4f2f03da2ca0ed2", "33087b88c9869dbf", "a4d44aaa573912d4"};
   for (std::size_t i = 0; i < golden.size(); ++i) {
     EXPECT_EQ(a.trials[i].id, golden[i]) << "trial " << i;
   }

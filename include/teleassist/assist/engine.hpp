@@ -11,8 +11,9 @@
 ///     request, or the trial's schedule, switches the mode (an event);
 ///  2. when the sensed frames moved (beyond kFrameChangeTolerance), every task model is
 ///     re-adapted (no allocation);
-///  3. every task's filter takes the observation: the operator's command, or the remote arm when
-///     the active policy acts by itself (Policy::observes_arm); with task recognition on, the
+///  3. every task's filter takes the observation: the operator's command, the remote arm, or none
+///     (prediction on the durations alone) as the active policy says (Policy::observation(): an
+///     autonomous policy executing its plan predicts); with task recognition on, the
 ///     task whose filter explains the recent stream best (exponential forgetting of the
 ///     log-likelihood) becomes the current task;
 ///  4. an operator command outside the current model's support (every state's Mahalanobis
@@ -79,6 +80,9 @@ struct AssistOptions {
   /// command moved by the change of the expected input position, Σ_i P_i μ̃_i^I, over that time.
   /// Applies to the policies that follow the operator.
   bool delay_aware = false;
+  /// How the model-based policies fuse a model's frames (GMR's product, the plan's states): the
+  /// paper's product or weighted by frame relevance (hsmm/relevance.hpp).
+  hsmm::FrameWeighting frame_weighting = hsmm::FrameWeighting::kRelevance;
   /// Plan tracking (autonomous control): the finite-horizon LQT's R = r·I, its preview window and
   /// how often it is re-solved (control::RecedingHorizonTracker).
   double lqt_r = 10.0;
@@ -185,7 +189,9 @@ class Engine {
   void Start(const EngineInput& in);
   void TakeCommand(const EngineInput& in, EngineOutput* out);
   void Switch(int mode, bool requested, double time, EngineOutput* out);
-  void AdaptIfMoved(const teleop::TaskObjects& objects, bool force);
+  void AdaptIfMoved(const teleop::TaskObjects& objects, double time, bool force);
+  bool PoseFrames(const std::vector<teleop::TaskFrameId>& ids, const teleop::TaskObjects& objects,
+                  std::vector<core::Pose>& frames, bool moving_due, bool* any_moving) const;
   void Observe(const core::Pose& X_obs, double elapsed);
   void Recognize(EngineOutput* out);
   bool CheckSupport(const PolicyInput& in, EngineOutput* out);
@@ -207,9 +213,12 @@ class Engine {
   bool started_ = false, activate_ = false, out_of_support_ = false;
   bool gripper_closed_ = false;
   double initial_angle_ = 0.0, last_time_ = 0.0;
-  std::vector<std::vector<core::Pose>> task_frames_;  // of the last adaptation, per task
-  std::vector<hsmm::FilterInput> filter_in_;          // per task
+  std::vector<std::vector<core::Pose>> task_frames_;   // of the last adaptation, per task
+  std::vector<std::vector<core::Pose>> phase_frames_;  // of the phase model's, per task
+  std::vector<double> moving_adapted_s_;      // when a task's moving frames were last adapted
+  std::vector<hsmm::FilterInput> filter_in_;  // per task
   OperatorCommand command_;
+  bool predict_only_ = false;  // this tick's filter step predicts only (Observation::kPrediction)
   // scratch
   std::vector<core::Pose> scratch_frames_;
   Eigen::VectorXd xi_;

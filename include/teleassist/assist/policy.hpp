@@ -29,6 +29,7 @@
 #include "teleassist/hsmm/adapt.hpp"
 #include "teleassist/hsmm/forward.hpp"
 #include "teleassist/hsmm/plan.hpp"
+#include "teleassist/hsmm/relevance.hpp"
 #include "teleassist/hsmm/support.hpp"
 #include "teleassist/hsmm/tp_hsmm.hpp"
 #include "teleassist/teleop/packets.hpp"
@@ -61,6 +62,9 @@ struct TaskModel {
   std::unique_ptr<hsmm::SupportChecker> support;     ///< the out-of-support test of the pose model
   hsmm::FilterOutput belief;                         ///< the filter's output of the last tick
   bool filter_started = false;
+  /// The task frame each model frame is adapted to (by the model's frame names; the paper's frames
+  /// for a model file without names), for the pose model and the phase model.
+  std::vector<teleop::TaskFrameId> frames, phase_frames;
   /// Pose of this model's end-effector site in the tracked site's frame (identity when the trial
   /// tracks the site the model was learned on; the grasp point vs the tool tip otherwise).
   core::Pose site_offset;
@@ -116,6 +120,16 @@ struct PolicyOutput {
   double alpha = std::numeric_limits<double>::quiet_NaN();  ///< arbitration weight, when it has one
 };
 
+/// What the task filter observes while a policy is active (Policy::observation()).
+enum class Observation {
+  kCommand,     ///< the operator's command (the operator does the task)
+  kArm,         ///< the remote arm
+  kPrediction,  ///< nothing: the filter advances on the durations alone (Eq. 10 with emission 1),
+                ///< as while the policy executes its own plan: observing the arm that tracks the
+                ///< plan would only echo the plan back, and a state whose spread holds the arm
+                ///< would stretch its duration to the longest the model allows
+};
+
 /// One assistance mode.
 class Policy {
  public:
@@ -129,9 +143,10 @@ class Policy {
   /// One control tick. No allocation, no throw. On a status that is not usable the engine falls
   /// back to direct control for the tick.
   virtual core::Status Step(const PolicyInput& input, PolicyOutput* output) = 0;
-  /// True when, while this mode is active, the task filter should observe the remote arm rather
-  /// than the operator's command (autonomous control: the arm, not the operator, does the task).
-  virtual bool observes_arm() const { return false; }
+  /// What the task filter observes while this mode is active (autonomous control: it acts by
+  /// itself, so not the operator's command). Anything but kCommand also skips the support test
+  /// and the delay-aware prediction of the command, which guard policies that follow the operator.
+  virtual Observation observation() const { return Observation::kCommand; }
 };
 
 /// Base of every policy's options (its `assistance.<name>:` section), so that the trial's resolved
@@ -151,6 +166,8 @@ struct PolicyContext {
   /// Direct control's reference covariance (the trial's tracking σ), for policies that pass the
   /// operator through.
   Matrix7d direct_covariance = Matrix7d::Identity() * 1e-4;
+  /// How a model's frames are fused (assistance.frame_weighting).
+  hsmm::FrameWeighting frame_weighting = hsmm::FrameWeighting::kRelevance;
 };
 
 /// `X ⊗ offset` as a 7-vector [p; q] (the pose of a site at `offset` in X's frame).
@@ -168,5 +185,40 @@ bool IsIdentity(const core::Pose& offset);
 /// model without states. On the valve: frame 0 gives the grasp state (the handle at the initial
 /// angle), frame 1 the final one (the handle at the open angle).
 int StateNearestFrameOrigin(const hsmm::TpHsmm& model, int frame);
+
+/// The joint of the object the remote hand holds, when the model has a moving frame on it.
+///
+/// A moving frame (TpHsmm::frames, e.g. the valve's `handle`) moves with its object; while the
+/// remote gripper holds that object (TaskObjects::held), the object and the frame move with the
+/// hand. Seen from that frame the held hand stands still, so the frame says where the hand holds
+/// the object, not where to take it: its Gaussians would pin the reference to wherever the hand
+/// already is (the valve never turns). What it does say is the constraint: the hand moves on the
+/// object's joint (a circle about the valve's axis). The model-based policies therefore, while
+/// holding, take the reference to be the hand carried along that joint toward where the other
+/// information goes (the operator's command in shared control and virtual fixtures, the plan in
+/// autonomous control), which needs no knowledge of the task beyond the model's frames.
+struct HeldJoint {
+  bool held = false;         ///< the hand holds the object of a moving frame with a joint
+  teleop::FrameJoint joint;  ///< how that object moves
+};
+/// HeldJoint of `frames` (a model's task frames) with the sensed objects.
+HeldJoint FindHeldJoint(const std::vector<teleop::TaskFrameId>& frames,
+                        const teleop::TaskObjects& objects);
+
+/// The operator's turn of a held object (shared control and virtual fixtures while holding): the
+/// reference is the hand carried about the joint by the command's turn since the hold began (the
+/// signed angle about the joint from the hand to the command, less that angle when the hold
+/// began, so a command held off the handle by a misperception turns from where the hand holds),
+/// within ±max_lead, with direct control's covariance: the operator drives the object, its joint
+/// is the constraint.
+class HeldTurn {
+ public:
+  /// `start`: the hold begins this tick.
+  void Step(const HeldJoint& held, const core::Pose& X_hand, const core::Pose& X_command,
+            bool start, double max_lead_rad, const Matrix7d& covariance, PolicyOutput* out);
+
+ private:
+  double offset_ = 0.0;  // the command's angle from the hand when the hold began (rad)
+};
 
 }  // namespace teleassist::assist

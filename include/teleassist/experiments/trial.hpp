@@ -93,6 +93,10 @@ struct TrialOptions {
   /// simulated time, in the demonstration format plus a gripper column) and frames.csv (its task
   /// frames): what `teleassist demos` collects.
   double demonstration_period_s = 0.0;
+  /// The task frames the demonstration records (teleop::TaskFrameName; empty: the paper's, i.e.
+  /// the target, or the valve's handle_initial and open): static ones into frames.csv, moving ones
+  /// (the valve's `handle`) with a pose per sample into frames_moving.csv.
+  std::vector<std::string> demonstration_frames;
   bool quiet = false;  ///< no progress on stderr
 
   /// The defaults with the project's files under `source_dir`.
@@ -163,9 +167,16 @@ struct DemosResult {
   int demonstrations = 0;
   std::vector<double> completion_time_s;
 };
+
 DemosResult RecordDemonstrations(const std::filesystem::path& config,
                                  const std::filesystem::path& source_dir,
                                  const std::filesystem::path& out_dir, bool quiet);
+
+/// The names of the task frames a demos config records, in frames.csv's order (its `frames:`, or
+/// the paper's frames of `task` when it has none): the `frame_names` to learn its demonstrations
+/// with (hsmm::LearnOptions). @throws core::ConfigError as RecordDemonstrations.
+std::vector<std::string> DemonstrationFrameNames(const std::filesystem::path& config,
+                                                 teleop::TaskKind task);
 
 /// What the loop shows an observer after each control tick (TrialHooks::on_tick). Pointers into the
 /// runner's state, valid during the call only; read-only (the loop is the batch trial's).

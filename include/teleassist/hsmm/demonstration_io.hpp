@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -39,11 +40,15 @@ core::Quat4 RenormaliseQuaternion(const core::Quat4& q);
 /// Column names of a demonstration file: the 8 required ones and the 7 optional velocity ones.
 extern const std::vector<std::string> kDemoPoseColumns;      // t x y z qw qx qy qz
 extern const std::vector<std::string> kDemoVelocityColumns;  // dx dy dz dqw dqx dqy dqz
-/// Optional annotation columns of recordings (teleassist demos writes `gripper`): read past, not
-/// learned from.
+/// Optional annotation columns of recordings (teleassist demos writes `gripper`): `gripper` is kept
+/// in Demonstration::gripper (the learner's per-state gripper), `mode` is read past.
 extern const std::vector<std::string> kDemoAnnotationColumns;  // gripper mode
 /// Column names of a frames file, in the order they are written.
 extern const std::vector<std::string> kFramesColumns;  // demo frame x y z qw qx qy qz
+/// Column names of a moving-frames file (one row per demo, frame and sample).
+extern const std::vector<std::string> kMovingFramesColumns;  // demo frame t x y z qw qx qy qz
+/// File name of the moving frames beside a frames file (`frames_moving.csv`).
+extern const char* const kMovingFramesFile;
 
 /// The task frames of every demonstration, as read from a frames file.
 struct FramesTable {
@@ -51,6 +56,19 @@ struct FramesTable {
   std::map<int, std::vector<core::Pose>> poses;  ///< demo id -> P frame poses (frame 1 first)
   std::map<int, int> first_line;                 ///< demo id -> line of its first row
   int num_frames = 0;                            ///< P, the same for every demo
+};
+
+/// The moving frames of every demonstration, as read from a moving-frames file: per demo and
+/// frame id, the samples in file order.
+struct MovingFramesTable {
+  struct Track {
+    Eigen::VectorXd t;     ///< sample times (s), strictly increasing
+    Eigen::MatrixXd pose;  ///< N×7, x y z qw qx qy qz (unit quaternions, each in the hemisphere of
+                           ///< its predecessor)
+    std::vector<int> line;  ///< line of every sample
+  };
+  std::string file;
+  std::map<int, std::map<int, Track>> tracks;  ///< demo id -> frame id -> samples
 };
 
 /// Reads one demonstration file (frames left empty). Column order is free; the velocity columns are
@@ -68,12 +86,26 @@ Demonstration ParseDemonstrationCsv(const std::string& text, const std::string& 
 ///         id, duplicate (demo, frame) row, a missing frame, different frame counts, bad
 ///         quaternion).
 FramesTable ReadFramesCsv(const std::filesystem::path& path);
-FramesTable ParseFramesCsv(const std::string& text, const std::string& file);
+/// `moving_ids`: the frame ids a moving-frames file gives; they count as present in the 1..P
+/// check and get a placeholder (identity) pose in `poses`.
+FramesTable ParseFramesCsv(const std::string& text, const std::string& file,
+                           const std::set<int>& moving_ids = {});
+
+/// Reads a moving-frames file (`demo,frame,t,x,y,z,qw,qx,qy,qz`, any column order): per demo and
+/// frame the rows of its samples, t strictly increasing. The frame ids are those of the frames
+/// file's numbering (1..P over both files; a frame is in one file only).
+/// @throws MissingInputError, FileFormatError (missing or unknown column, non-integer id, t not
+///         increasing within a (demo, frame), bad quaternion, no rows).
+MovingFramesTable ReadMovingFramesCsv(const std::filesystem::path& path);
+MovingFramesTable ParseMovingFramesCsv(const std::string& text, const std::string& file);
 
 /// The N of a file named `demo_<N>.csv` (N a positive integer), or nothing.
 std::optional<int> DemoIdFromFileName(const std::filesystem::path& file);
 
-/// Loads demonstrations and attaches their frames.
+/// Loads demonstrations and attaches their frames: the static ones from `frames_file`, the moving
+/// ones (time-varying task parameters) from `frames_moving.csv` beside it when that file exists.
+/// A moving frame must have a row at every sample of its demonstration, with the sample's time
+/// (equal to 1e-9 s), and no other rows.
 ///
 /// Which rows of the frames file belong to which file: when every file is named `demo_<N>.csv`,
 /// file `demo_<N>.csv` takes the rows with `demo` = N (so a subset such as demo_2.csv demo_5.csv
@@ -102,8 +134,10 @@ std::vector<Demonstration> LoadDemonstrationFolder(const std::filesystem::path& 
 /// @throws IoError when the file cannot be written.
 void WriteDemonstration(const std::filesystem::path& path, const Demonstration& demo);
 
-/// Writes a frames file for `demos`, demo i (1-based position) taking id i.
-/// @pre every demo has the same, non-zero number of frames (std::invalid_argument otherwise).
+/// Writes a frames file for `demos`, demo i (1-based position) taking id i: the static frames
+/// there, and the moving ones (if any) in `frames_moving.csv` beside it.
+/// @pre every demo has the same, non-zero number of frames, moving in the same places, with a
+///      pose per sample (std::invalid_argument otherwise).
 /// @throws IoError.
 void WriteFrames(const std::filesystem::path& path, const std::vector<Demonstration>& demos);
 

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "teleassist/core/status.hpp"
+#include "teleassist/hsmm/relevance.hpp"
 #include "teleassist/hsmm/tp_hsmm.hpp"
 
 namespace teleassist::hsmm {
@@ -53,6 +54,22 @@ struct GmrOptions {
   /// LearnOptions::reg_relative > 0 the floor differs per dimension: pass it here.
   double copy_floor_factor = 4.0;
   double copy_regularization = 0.0;
+  /// How the frames' predictions are fused: the paper's product, or weighted by frame relevance
+  /// (relevance.hpp): frame j's covariance Σ̃_t^{O j} divided by w_j(x) = Σ_k h_k(x) w_kj, its
+  /// states' relevance under the responsibilities of Eq. (7). The Jacobian includes ∂w_j/∂x.
+  FrameWeighting weighting = FrameWeighting::kProduct;
+  /// Which marginal Eq. (7)'s responsibilities are taken under. kInput: the paper's,
+  /// h_k ∝ π_k N(x | μ̃_k^{x_j}, Σ̃_k^{x_j}); the input block of A_j is the identity (Eq. 1), so this
+  /// is the state's input as it was in the demonstrations, in global coordinates, blurred over
+  /// their configurations, and a configuration none of them had (the valve at an angle between
+  /// two trained ones, a target 7 cm outside) puts the operator's pose in the states of the
+  /// nearest trained configuration. kAdaptedOutput (pose input only): h_k ∝ π_k N(x | μ̄_k, Σ̄_k)
+  /// with N(μ̄_k, Σ̄_k) the product over the frames (weighted as `weighting` says) of the state's
+  /// adapted output marginals: where the hand is in state k in this configuration, which is what
+  /// the operator's pose is evidence of (in the demonstrations input and output are one pose).
+  /// Eq. (8)–(9) are unchanged.
+  enum class Responsibility { kInput, kAdaptedOutput };
+  Responsibility responsibility = Responsibility::kInput;
 };
 
 /// Output of one GMR query; MakeResult() sizes it, Step() then writes without allocating.
@@ -66,6 +83,9 @@ struct GmrResult {
   /// h_i(x) of Eq. (7), K × P; exactly 0 for a state below 1e-18 of the frame's largest on the
   /// fixed-size path (Gmr::kLogNegligibleResponsibility), which then skips it
   Eigen::MatrixXd responsibility;
+  /// w_j(x) of each frame in the product (P): 1 for the plain product, the relevance otherwise;
+  /// frame_covariance[j] is already divided by it
+  Eigen::VectorXd frame_weight;
   bool valid = false;  ///< true when Step() returned kOk (outputs otherwise unspecified)
 };
 
@@ -103,6 +123,12 @@ class Gmr {
   ///         kNotPositiveDefinite (an input block of the adaptation, or a per-frame or the fused
   ///         output covariance, is not positive definite). result->valid = (return == kOk).
   core::Status Step(const Eigen::Ref<const Eigen::VectorXd>& input, GmrResult* result);
+  /// Step() with Eq. (7)'s responsibilities given (K, non-negative, summing to 1): the HSMM's
+  /// forward variable P(state k | ξ_1..t) of the online filter, so that the states follow their
+  /// learned sequence and durations instead of the nearest input marginal (Tanwani & Calinon's
+  /// time-dependent GMR). The Jacobian takes them as constant. kSizeMismatch on a wrong size.
+  core::Status Step(const Eigen::Ref<const Eigen::VectorXd>& input,
+                    const Eigen::Ref<const Eigen::VectorXd>& responsibility, GmrResult* result);
   /// Step() for a model whose input is the phase variable s (D_in = 1); the Jacobian is dμ̂/ds.
   core::Status StepPhase(double s, GmrResult* result);
   /// Forgets the previous quaternion (the next prediction chooses w ≥ 0). No throw.
@@ -120,6 +146,9 @@ class Gmr {
 
  private:
   core::Status Refresh();
+  /// The responsibilities' Gaussians from the adapted output marginals
+  /// (GmrOptions::responsibility).
+  core::Status AdaptedOutputResponsibility();
   /// Eq. (5)–(9) and the product on x_ (already in the model's hemisphere): sizes fixed at compile
   /// time for the pose layouts, dynamic otherwise; the same arithmetic.
   template <int DI, int DO>
@@ -135,6 +164,19 @@ class Gmr {
                                                           const Eigen::Matrix<double, DO, 1>& v,
                                                           const GmrResult* result) const;
   core::Status StepDynamic(GmrResult* result);
+  /// The responsibilities of frame j into logw_ (normalised, negligible ones exactly 0): given
+  /// (external_), or Eq. (7) under the responsibility Gaussians with g_[n] = L⁻¹ (x − μ).
+  template <int DI>
+  void Responsibilities(int j);
+  core::Status Run(const Eigen::Ref<const Eigen::VectorXd>& input, GmrResult* result);
+  /// Relevance: w_j = Σ_k h_k w_kj of frame j and its gradient Σ_k h_k (g_k − ḡ) w_kj (when the
+  /// Jacobian is computed), then Σ̃_t^{O j} ← Σ̃_t^{O j} / w_j. No allocation.
+  void WeighFrame(int j, GmrResult* result);
+  /// (∂Σ_j'/∂x) v of the weighted frame covariance Σ_j' = Σ_j / w_j from M_j = (∂Σ_j/∂x) v:
+  /// (M_j − (Σ_j' v) ∇w_jᵀ) / w_j.
+  template <int DI, int DO>
+  Eigen::Matrix<double, DO, DI> WeightedDerivative(int j, const Eigen::Matrix<double, DO, 1>& v,
+                                                   const GmrResult* result) const;
   /// Frames the fixed-size path keeps on the stack; more go through StepDynamic().
   static constexpr int kMaxFixedFrames = 4;
   /// log of the responsibility, relative to the largest, below which a state is skipped in the
@@ -150,8 +192,11 @@ class Gmr {
   bool cached_ = false;
   // per frame j, state k (index j*K + k)
   std::vector<Eigen::LLT<Eigen::MatrixXd>> llt_in_;
-  std::vector<Eigen::VectorXd> inv_diag_in_;  // 1 / diag(L) of llt_in_ (the fixed-size solves)
-  std::vector<double> log_norm_;              // log π_k − ½(D_in log 2π + log|Σ^II|)
+  // the Gaussian of Eq. (7)'s responsibilities: the input marginal (llt_in_, mu_in_) or the
+  // adapted output product (GmrOptions::responsibility), its 1 / diag(L) for the fixed-size solves
+  std::vector<Eigen::LLT<Eigen::MatrixXd>> resp_llt_;
+  std::vector<Eigen::VectorXd> resp_mu_, resp_inv_diag_;
+  std::vector<double> log_norm_;  // log π_k − ½(D_in log 2π + log|Σ|) of that Gaussian
   std::vector<Eigen::VectorXd> mu_in_, mu_out_;
   std::vector<Eigen::MatrixXd> gain_;      // A_k = Σ^OI Σ^II⁻¹ (D_out × D_in)
   std::vector<Eigen::MatrixXd> cond_cov_;  // Eq. (9), or Σ^OO of a copy (frame, state)
@@ -159,6 +204,10 @@ class Gmr {
   std::vector<double> cond_max_eig_;
   std::vector<Eigen::VectorXd> m_, g_;  // per query: conditional mean, −Σ^II⁻¹ (x − μ^I)
   std::vector<Eigen::LLT<Eigen::MatrixXd>> llt_frame_;  // of Σ̃_t^{O j}
+  Eigen::MatrixXd relevance_;                           // w_kj (K × P), when weighted
+  const Eigen::VectorXd* external_ = nullptr;           // given responsibilities of this query
+  Eigen::VectorXd external_h_;
+  Eigen::MatrixXd frame_dw_;  // ∇w_j per frame (D_in × P)
   Eigen::VectorXd x_, r_, logw_, gbar_, v_, tmp_out_, eta_, phase_;
   Eigen::MatrixXd M_, sum_precision_, lambda_block_, tmp_oo_, tmp_oi_;
   Eigen::LLT<Eigen::MatrixXd> llt_sum_;

@@ -50,6 +50,9 @@ struct LearnOptions {
   bool phase_input = false;             ///< see the file comment
   double phase_steepness = 8.0;         ///< k of the logistic phase, see LogisticPhase()
   std::vector<std::string> data_files;  ///< copied into TrainingInfo for provenance
+  /// Names of the P task frames (TpHsmm::frames), in the data's order; empty: unnamed. The engine
+  /// adapts a named frame to the task frame of that name (teleop::TaskFrameNames).
+  std::vector<std::string> frame_names;
   /// Called after every E-step with the iteration (1-based) and the log-likelihood.
   std::function<void(int iteration, double log_likelihood)> progress;
 };
@@ -74,13 +77,29 @@ struct LearnReport {
   std::vector<Eigen::VectorXi> viterbi;  ///< most likely state sequence of every demonstration
 };
 
+/// A static frame whose pose differs between demonstrations by more than this (m, and 1 − |q·q'|)
+/// varied (FrameInfo::varied); values stored with 9 significant digits differ by less.
+inline constexpr double kFrameVariedTolerance = 1e-6;
+
+/// The frames' names and kinds of a model learned from `demos`: names from the options, moving as
+/// in the data, varied when a static frame's pose differs between demonstrations.
+std::vector<FrameInfo> FrameInfos(const std::vector<Demonstration>& demos,
+                                  const LearnOptions& options);
+
+/// The demonstrations with only frames `keep` (0-based, in that order; e.g. the paper's two
+/// static valve frames out of demonstrations that also recorded the moving handle).
+/// @throws std::invalid_argument for an index out of range or given twice.
+std::vector<Demonstration> SelectFrames(const std::vector<Demonstration>& demos,
+                                        const std::vector<int>& keep);
+
 /// Learns a TP-HSMM. Deterministic: the same data and options give the identical model.
 /// @param report optional.
 /// @throws core::FileFormatError (bad data, exit 65) naming the demonstration and sample when no
 ///         state explains a sample during EM;
 /// @throws std::invalid_argument on bad options (K < 1, reg_absolute ≤ 0, ...) or demonstrations
 ///         (none, fewer samples than K, pose not N×7, non-finite values, time not increasing,
-///         differing frame counts), naming the demonstration's source.
+///         differing frame counts or kinds, a moving frame without a pose per sample, frame
+///         names that are not one per frame), naming the demonstration's source.
 TpHsmm LearnTpHsmm(const std::vector<Demonstration>& demos, const LearnOptions& options,
                    LearnReport* report = nullptr);
 

@@ -21,7 +21,7 @@ namespace teleassist::hsmm {
 /// Value of the "format" key.
 inline constexpr const char* kModelFormatName = "teleassist-tphsmm";
 /// The newest "format_version" this build reads and the one it writes.
-inline constexpr int kModelFormatVersion = 1;
+inline constexpr int kModelFormatVersion = 2;
 
 /// Largest accepted |Σ_k p_k − 1| of the initial, mixing and transition-row probabilities: files
 /// written by other tools with ~7 significant digits must load, a mistyped value must not.

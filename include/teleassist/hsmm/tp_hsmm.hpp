@@ -22,6 +22,20 @@ struct TrainingInfo {
   bool phase_input = false;  ///< the input is a phase variable s ∈ [0, 1] (virtual fixtures)
 };
 
+/// What the model knows of one of its task frames, besides its Gaussians.
+struct FrameInfo {
+  /// The task frame it is adapted to online (teleop::TaskFrameNames: "target"; the valve's
+  /// "handle_initial", "handle", "open"); empty for a model file that does not say (format 1).
+  std::string name;
+  /// A time-varying task parameter: the data had the frame's pose at every sample (the handle that
+  /// turns with the valve), and online it follows the sensed object.
+  bool moving = false;
+  /// The frame's pose differed between the demonstrations (always true for a moving frame). A
+  /// frame that never varied carries no evidence that the data is relative to it rather than to
+  /// the world (frame relevance, relevance.hpp).
+  bool varied = true;
+};
+
 /// Parameters θ_h of a TP-HSMM with K states, P frames and D dimensions.
 ///
 /// Layout of an observation ξ (D = D_in + D_out): the first `input_dim` entries are the input part
@@ -47,6 +61,12 @@ struct TpHsmm {
   Eigen::VectorXd duration_std;   ///< σ_i^S in steps (K), floored
   int s_max = 0;                  ///< longest duration evaluated, p_i(s) on s = 1..s_max
   double dt = 0.1;                ///< sample period of the demonstrations (s)
+  /// P entries: the frames' names and kinds (empty names, static and varied when the file has
+  /// none).
+  std::vector<FrameInfo> frames;
+  /// P(gripper closed | state i) from the demonstrations' gripper annotation (K), or empty when
+  /// the data had none.
+  Eigen::VectorXd gripper;
 
   TrainingInfo training;
 

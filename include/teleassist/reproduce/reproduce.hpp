@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "teleassist/hsmm/relevance.hpp"
 #include "teleassist/stats/resample.hpp"
 #include "teleassist/teleop/task.hpp"
 
@@ -34,6 +35,11 @@ namespace teleassist::reproduce {
 struct ModelVariant {
   std::string name;  ///< e.g. `paper`, `testbed`
   int states = 7;
+  /// The task frames it learns with, by name (e.g. the paper's `[handle_initial, open]`); empty:
+  /// every frame the demonstrations recorded.
+  std::vector<std::string> frames;
+  /// How its trials and its offline paths fuse the frames (assistance.frame_weighting).
+  hsmm::FrameWeighting weighting = hsmm::FrameWeighting::kRelevance;
 };
 
 struct TaskPlan {

@@ -46,6 +46,9 @@ struct TaskObjects {
   core::Pose X_valve;        ///< valve axis frame `valve_base`: origin on the axis, z along it
   core::Pose X_handle;       ///< grasp site `valve_handle` (turns with the valve)
   core::Pose X_target;       ///< screwdriver target site `target_site` (z: the tool's approach)
+  /// The remote gripper holds the object (the valve handle): what the remote side senses of its
+  /// own grasp (the weld in the simulation; finger position and force on a real gripper).
+  bool held = false;
 };
 
 /// Remote side → operator side.

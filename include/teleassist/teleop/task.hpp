@@ -9,6 +9,7 @@
 /// about the axis line through X_valve's origin. θ = 0 is open.
 
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -57,6 +58,41 @@ std::vector<core::Pose> TaskFrames(TaskKind kind, const TaskObjects& objects, do
 /// Same into `frames` (resized to the frame count: no allocation once it has the capacity).
 void TaskFrames(TaskKind kind, const TaskObjects& objects, double initial_angle, double open_angle,
                 std::vector<core::Pose>* frames);
+
+/// The named task frames a task offers, that a model's frames are adapted to (TpHsmm::frames):
+/// target — `target` (the target site); valve — `handle_initial` (the handle at θ0, static, the
+/// paper's frame 1), `handle` (the handle where it is now: it turns with the valve, a moving
+/// frame) and `open` (the handle at the open angle, static, the paper's frame 2).
+enum class TaskFrameId : int { kTarget = 0, kHandleInitial = 1, kHandle = 2, kOpen = 3 };
+std::string_view TaskFrameName(TaskFrameId id);
+/// The frame of that name among the task's frames; nothing for a name the task does not have.
+std::optional<TaskFrameId> FindTaskFrame(TaskKind kind, std::string_view name);
+/// The names of the task's frames, in the order above ("target"; "handle_initial, handle, open").
+std::string TaskFrameNames(TaskKind kind);
+/// True for a frame that moves during the task (the valve's `handle`).
+bool TaskFrameMoves(TaskFrameId id);
+/// The frames a model file without names (format 1) is taken to have: the paper's (target:
+/// {target}; valve: {handle_initial, open}), or nothing when P does not fit them.
+std::vector<TaskFrameId> DefaultTaskFrames(TaskKind kind, int num_frames);
+/// Pose of a named frame (W) given the sensed objects, the initial and the open valve angle.
+core::Pose TaskFramePose(TaskFrameId id, const TaskObjects& objects, double initial_angle,
+                         double open_angle);
+
+/// How a moving task frame moves: about an axis line fixed in W (a revolute joint, the valve's
+/// hinge), so that a pose held in the frame moves on a circle about that line. Angles follow
+/// RotateAboutValveAxis()'s sense for the valve.
+struct FrameJoint {
+  bool revolute = false;                            ///< false: the frame does not move
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< a point on the axis (W)
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< unit direction of the axis (W)
+};
+/// The joint a frame moves by (the valve's hinge for `handle`; none for the others).
+FrameJoint TaskFrameJoint(TaskFrameId id, const TaskObjects& objects);
+/// The pose X carried by angle δ (rad) about the joint's axis line.
+core::Pose RotateAbout(const FrameJoint& joint, const core::Pose& X, double delta);
+/// The signed angle (rad) about the joint that carries point `from` onto the half-plane of point
+/// `to` (both projected onto the plane normal to the axis), in (−π, π].
+double AngleAbout(const FrameJoint& joint, const Eigen::Vector3d& from, const Eigen::Vector3d& to);
 
 /// Success criteria (configured per trial).
 struct SuccessCriteria {

@@ -1,8 +1,14 @@
 // Shared control (SC, paper Sec. II-D.1): GMR of the remote pose given the operator's, fused over
 // the task frames (Eq. 4–9); the tracker's LQR weighs it with Σ̂⁻¹, so low variance corrects
-// strongly. The reference twist is the GMR mean's, μ̇ = J ẋ (J the GMR Jacobian).
+// strongly. The reference twist is the GMR mean's, μ̇ = J ẋ (J the GMR Jacobian). The fusion is the
+// paper's product or weighted by frame relevance (assistance.frame_weighting, hsmm/relevance.hpp).
 //
-// Valve, beyond the paper (option valve_grasp, on in valve_sc.yaml). The valve model gives the
+// Holding the object of a moving frame (policy.hpp, HeldJoint; the valve model with its `handle`
+// frame): the reference is the hand carried along the object's joint by the operator's turn
+// (HeldTurn), within ±turn_lead_deg, with direct control's covariance. Nothing here knows the task.
+//
+// Valve, a comparison rule from before the moving frame (option valve_grasp, off by default and in
+// every example config). The valve model gives the
 // operator almost no say near the handle: the base frame (the open pose) is a copy frame
 // (hsmm::Gmr: its output marginal replaces the regression) and the handle frame, whose input is
 // the global pose, learns no input-output coupling there (correlation 0.02–0.07 in states 7–13),
@@ -59,12 +65,29 @@ class SharedPolicy : public Policy {
     /// valve: not holding the handle, GMR on the states up to the grasp state (its hand at the
     /// sensed handle); holding it, the command's turn about the sensed valve axis
     bool valve_grasp = false;
-    /// valve, holding: the reference leads the hand on the arc by at most this (as AC's)
+    /// holding: the reference leads the hand on the object's joint by at most this (as AC's)
     double turn_lead_deg = 10.0;
+    /// Eq. (7)'s responsibilities: the online filter's forward variable (the HSMM's state
+    /// sequence and durations), the states' adapted output, or the paper's input marginal
+    /// (hsmm::GmrOptions::responsibility)
+    enum class Responsibility { kFilter, kAdaptedOutput, kInput };
+    Responsibility responsibility = Responsibility::kFilter;
     static Options Parse(const core::ConfigNode* section) {
       Options o;
       if (section == nullptr) return o;
-      section->ExpectKeys({"feed_forward", "fuse_operator", "valve_grasp", "turn_lead_deg"});
+      section->ExpectKeys(
+          {"feed_forward", "fuse_operator", "valve_grasp", "turn_lead_deg", "responsibility"});
+      const std::string r = section->GetString("responsibility", "filter");
+      if (r == "filter") {
+        o.responsibility = Responsibility::kFilter;
+      } else if (r == "adapted_output") {
+        o.responsibility = Responsibility::kAdaptedOutput;
+      } else if (r == "input") {
+        o.responsibility = Responsibility::kInput;
+      } else {
+        section->Child("responsibility")
+            .Fail("expected filter, adapted_output or input, got '" + r + "'");
+      }
       o.feed_forward = section->GetBool("feed_forward", o.feed_forward);
       o.fuse_operator = section->GetBool("fuse_operator", o.fuse_operator);
       o.valve_grasp = section->GetBool("valve_grasp", o.valve_grasp);
@@ -79,10 +102,16 @@ class SharedPolicy : public Policy {
       w.Bool("fuse_operator", fuse_operator,
              "reference: the GMR's Gaussian times the operator's (direct control's covariance)");
       w.Bool("valve_grasp", valve_grasp,
-             "valve: reach on the states up to the grasp (at the sensed handle); held, the "
-             "command's turn about the sensed axis");
+             "valve, a comparison rule: reach on the states up to the grasp (at the sensed "
+             "handle); held, the command's turn about the sensed axis");
       w.Number("turn_lead_deg", turn_lead_deg,
-               "valve, holding: the reference leads the hand on the arc by at most this (deg)");
+               "holding: the reference leads the hand on the object's joint by at most this (deg)");
+      w.String("responsibility",
+               responsibility == Responsibility::kFilter          ? "filter"
+               : responsibility == Responsibility::kAdaptedOutput ? "adapted_output"
+                                                                  : "input",
+               "Eq. 7: the online filter's forward variable, the states' adapted output (this "
+               "configuration), or the paper's input marginal");
     }
   };
 
@@ -93,6 +122,10 @@ class SharedPolicy : public Policy {
     bool any = false;
     hsmm::GmrOptions g;
     g.compute_jacobian = options.feed_forward;
+    g.weighting = context.frame_weighting;
+    g.responsibility = options.responsibility == Options::Responsibility::kAdaptedOutput
+                           ? hsmm::GmrOptions::Responsibility::kAdaptedOutput
+                           : hsmm::GmrOptions::Responsibility::kInput;
     for (TaskModel* task : context.tasks) {
       gmr_.push_back(task->model ? std::make_unique<hsmm::Gmr>(*task->adapted, g) : nullptr);
       result_.push_back(task->model ? gmr_.back()->MakeResult() : hsmm::GmrResult{});
@@ -118,11 +151,20 @@ class SharedPolicy : public Policy {
     if (gmr == nullptr) return core::Status::kNoSupport;
     Reach* reach = in.objects != nullptr ? reach_[k].get() : nullptr;
     const bool was_held = held_;
-    held_ = reach != nullptr && Holding(in);
+    HeldJoint joint;
+    if (reach != nullptr && Holding(in)) {
+      // the comparison rule: the hand at the handle with the gripper closed
+      joint.held = true;
+      joint.joint = teleop::TaskFrameJoint(teleop::TaskFrameId::kHandle, *in.objects);
+    } else if (in.objects != nullptr) {
+      joint = FindHeldJoint(in.task->frames, *in.objects);
+    }
+    held_ = joint.held;
     out->gripper = -1;
     out->V_ff.setZero();
     if (held_) {
-      Turn(in, !was_held, out);
+      turn_.Step(joint, in.arm->X_WE, in.command.X, !was_held, options_.turn_lead_deg * kDegree,
+                 hold_covariance_, out);
       return core::Status::kOk;
     }
     const Vector7d x = PoseTimes(in.command.X, in.task->site_offset);
@@ -155,11 +197,18 @@ class SharedPolicy : public Policy {
     // packets (100 Hz by default) while the engine ticks at the control rate (1 kHz), and the same
     // input gives the same result (the hemisphere rule then keeps the previous one's)
     Cache& cache = reach != nullptr ? reach->cache : cache_[k];
-    if (!cache.valid || cache.generation != generation || cache.x != x) {
+    // the filter's belief as Eq. (7)'s responsibilities (the reach rule's model has states of its
+    // own, so it keeps Eq. 7)
+    const bool filter = options_.responsibility == Options::Responsibility::kFilter &&
+                        reach == nullptr && in.task->filter_started &&
+                        in.task->belief.occupancy.size() == in.task->model->num_states;
+    const int steps = filter ? in.task->filter->steps() : -1;
+    if (!cache.valid || cache.generation != generation || cache.x != x || cache.steps != steps) {
       cache.valid = false;
-      const core::Status status = gmr->Step(x, &r);
+      const core::Status status =
+          filter ? gmr->Step(x, in.task->belief.occupancy, &r) : gmr->Step(x, &r);
       if (status != core::Status::kOk) return status;
-      cache = {true, generation, x};
+      cache = {true, generation, x, steps};
     }
     out->kind = ReferenceKind::kPose;
     out->mu = r.mean;
@@ -197,6 +246,7 @@ class SharedPolicy : public Policy {
     bool valid = false;
     std::uint64_t generation = 0;
     Vector7d x = Vector7d::Zero();
+    int steps = -1;  // the filter's grid steps of the belief used (−1: Eq. 7)
   };
   // The valve's reach model: the task model's states 0..g (g the grasp state), the grasp state's
   // hand at the handle of frame 0, with its own adaptation (the engine's frames) and GMR.
@@ -310,22 +360,6 @@ class SharedPolicy : public Policy {
     return (in.arm->X_WE.p - in.objects->X_handle.p).norm() <= kHoldRadius_m;
   }
 
-  // Holding: the hand rotated about the sensed valve axis by δ, the command's turn since the hold
-  // began (the signed angle from the hand to the command about the axis, less that angle at the
-  // start), within ±turn_lead_deg, tracked with direct control's covariance.
-  void Turn(const PolicyInput& in, bool start, PolicyOutput* out) {
-    const core::Pose& X_valve = in.objects->X_valve;
-    const double angle = teleop::AngleAboutValveAxis(X_valve, in.arm->X_WE.p, in.command.X.p);
-    if (start) hold_offset_ = angle;
-    const double lead = options_.turn_lead_deg * kDegree;
-    const double delta = std::clamp(std::remainder(angle - hold_offset_, 2.0 * kPi), -lead, lead);
-    const core::Pose X = teleop::RotateAboutValveAxis(X_valve, in.arm->X_WE, delta);
-    out->kind = ReferenceKind::kPose;
-    out->plan = nullptr;
-    out->mu << X.p, X.q;
-    out->Sigma = hold_covariance_;
-  }
-
   static constexpr double kPi = 3.14159265358979323846;
   static constexpr double kDegree = kPi / 180.0;
   // a hand holding the handle stays at it (the grasp weld); twice the grasp tolerance (2 cm)
@@ -346,7 +380,7 @@ class SharedPolicy : public Policy {
   std::vector<Cache> cache_;                   // per task: the input of the result in result_
   std::vector<std::unique_ptr<Reach>> reach_;  // per task: the valve's reach model, or null
   bool held_ = false;
-  double hold_offset_ = 0.0;  // the command's angle from the hand at the start of the hold (rad)
+  HeldTurn turn_;
 };
 
 }  // namespace

@@ -69,12 +69,19 @@ class VirtualFixturePolicy : public Policy {
     /// Fuse the path with the operator's command (file comment, "Operator"): the reference is the
     /// product N(μ̂_s, Σ̂_s) · N(ξ^x, Σ_dc), Σ_dc direct control's tracking covariance.
     bool fuse_operator = false;
+    /// holding the object of a moving frame: the reference leads the hand on the object's joint
+    /// by at most this (the operator's turn, as shared control's)
+    double turn_lead_deg = 10.0;
 
     static Options Parse(const core::ConfigNode* section) {
       Options o;
       if (section == nullptr) return o;
-      section->ExpectKeys(
-          {"K_sigma", "B_sigma", "max_rate", "orientation_weight", "start", "fuse_operator"});
+      section->ExpectKeys({"K_sigma", "B_sigma", "max_rate", "orientation_weight", "start",
+                           "fuse_operator", "turn_lead_deg"});
+      o.turn_lead_deg = section->GetDouble("turn_lead_deg", o.turn_lead_deg);
+      if (!(o.turn_lead_deg > 0.0 && o.turn_lead_deg <= 90.0)) {
+        section->Child("turn_lead_deg").Fail("must be in (0, 90]");
+      }
       const auto non_negative = [&](const char* key, double fallback) {
         const double v = section->GetDouble(key, fallback);
         if (!(v >= 0.0) || !std::isfinite(v)) section->Child(key).Fail("must be >= 0");
@@ -107,20 +114,26 @@ class VirtualFixturePolicy : public Policy {
                "phase at a switch into vfc: search (nearest to the command) or keep (the last)");
       w.Bool("fuse_operator", fuse_operator,
              "reference: the path's Gaussian times the operator's (direct control's covariance)");
+      w.Number("turn_lead_deg", turn_lead_deg,
+               "holding: the reference leads the hand on the object's joint by at most this (deg)");
     }
   };
 
   VirtualFixturePolicy(const PolicyContext& context, const Options& options)
-      : options_(options), operator_precision_(context.direct_covariance.inverse()) {
+      : options_(options),
+        operator_precision_(context.direct_covariance.inverse()),
+        hold_covariance_(context.direct_covariance) {
     weight_ << 1.0, 1.0, 1.0, Eigen::Vector4d::Constant(options.orientation_weight);
     bool any = false;
     for (TaskModel* task : context.tasks) {
       fixtures_.emplace_back(options.dynamics);
       Fixture& f = fixtures_.back();
       if (!task->phase_model) continue;
-      f.gmr = std::make_unique<hsmm::Gmr>(*task->adapted_phase);
+      hsmm::GmrOptions gmr_options;
+      gmr_options.weighting = context.frame_weighting;
+      f.gmr = std::make_unique<hsmm::Gmr>(*task->adapted_phase, gmr_options);
       f.result = f.gmr->MakeResult();
-      hsmm::GmrOptions path_options;
+      hsmm::GmrOptions path_options = gmr_options;
       path_options.compute_jacobian = false;
       f.path_gmr = std::make_unique<hsmm::Gmr>(*task->adapted_phase, path_options);
       f.path_result = f.path_gmr->MakeResult();
@@ -174,6 +187,19 @@ class VirtualFixturePolicy : public Policy {
       if (status != core::Status::kOk) return status;
     }
     const double rate = in.command.valid ? f.dynamics.rate() : 0.0;
+    // holding the object of a moving frame: the operator's turn on its joint (policy.hpp)
+    const bool was_held = held_;
+    const HeldJoint joint =
+        in.objects != nullptr ? FindHeldJoint(in.task->phase_frames, *in.objects) : HeldJoint{};
+    held_ = joint.held && in.command.valid;
+    if (held_) {
+      turn_.Step(joint, in.arm->X_WE, in.command.X, !was_held, options_.turn_lead_deg * kDegree,
+                 hold_covariance_, out);
+      out->gripper = -1;
+      out->phase = f.dynamics.s();
+      out->alpha = std::numeric_limits<double>::quiet_NaN();
+      return core::Status::kOk;
+    }
 
     // the path's pose at s, its covariance and twist J_s ṡ = [ṗ; 2 vec(q̇ ⊗ q*)]
     out->kind = ReferenceKind::kPose;
@@ -295,6 +321,10 @@ class VirtualFixturePolicy : public Policy {
 
   Options options_;
   Matrix7d operator_precision_;  // Σ_dc⁻¹
+  Matrix7d hold_covariance_;     // Σ_dc: the held hand's reference on the joint
+  HeldTurn turn_;
+  bool held_ = false;
+  static constexpr double kDegree = 3.14159265358979323846 / 180.0;
   Vector7d weight_;
   std::vector<Fixture> fixtures_;  // per task
 };
