@@ -70,6 +70,12 @@ if(TELEASSIST_BUILD_TESTS)
   add_subdirectory(tests/live)  # skips, saying why, without GLFW, Xvfb or xdotool
   add_subdirectory(tests/slurm)  # skips, saying why, without root or slurm-wlm and munge
 endif()
+# fuzz targets, one per reader of user files (tests/fuzz, docs/FUZZING.md): corpus replays in every
+# build with tests, libFuzzer programs with TELEASSIST_FUZZ (preset fuzz)
+if(TELEASSIST_BUILD_TESTS OR TELEASSIST_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
+endif()
 if(TELEASSIST_BUILD_BENCHMARKS AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/tests/bench/CMakeLists.txt")
   add_subdirectory(tests/bench)
 endif()

@@ -18,11 +18,9 @@ function(teleassist_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} teleassist::testing GTest::gtest GTest::gmock
                         GTest::gtest_main teleassist::options)
-  # LeakSanitizer suppressions (read only in the sanitizer preset) for leaks inside libOSMesa
+  # the sanitizers' options (TeleassistOptions.cmake; read only in sanitizer builds)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES
-      ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/testing/lsan.supp:print_suppressions=0"
-      TIMEOUT 600)
+    PROPERTIES ENVIRONMENT "${TELEASSIST_TEST_ENVIRONMENT}" TIMEOUT 600)
 endfunction()
 
 # teleassist_add_benchmark(<name> SOURCES ... LIBS ...): built with the tests, run on demand.

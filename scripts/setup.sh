@@ -14,6 +14,7 @@ packages=(
   libglfw3-dev xvfb xdotool           # teleassist live: the window (GLFW), its tests (Xvfb + xdotool)
   libspnav-dev                        # teleassist live: a 3D mouse (optional; needs spacenavd to run)
   slurm-wlm munge                     # tests/slurm: a single-node Slurm for scripts/slurm/
+  clang libclang-rt-14-dev            # scripts/fuzz.sh, preset fuzz: libFuzzer under ASan + UBSan
 )
 
 missing=()

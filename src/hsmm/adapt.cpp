@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "prepared_llt.hpp"
 #include "teleassist/gauss/gaussian.hpp"
 #include "teleassist/hsmm/model_file.hpp"
 
@@ -81,11 +82,11 @@ AdaptedModel::AdaptedModel(const TpHsmm& model) : model_(&model) {
   for (int j = 0; j < P; ++j) MakeTaskFrameInto(core::Pose(), din, &frames_[j]);
   mean_.assign(K, Eigen::VectorXd::Zero(D));
   covariance_.assign(K, Eigen::MatrixXd::Identity(D, D));
-  llt_.assign(K, Eigen::LLT<Eigen::MatrixXd>(D));
+  llt_.assign(K, detail::PreparedLlt(D));
   log_det_.assign(K, 0.0);
-  llt_input_.assign(K, Eigen::LLT<Eigen::MatrixXd>(din));
+  llt_input_.assign(K, detail::PreparedLlt(din));
   log_det_input_.assign(K, 0.0);
-  llt_frame_ = Eigen::LLT<Eigen::MatrixXd>(D);
+  llt_frame_ = detail::PreparedLlt(D);
   tmp_dd_.resize(D, D);
   sum_precision_.resize(D, D);
   sum_eta_.resize(D);

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "fixed_cholesky.hpp"
+#include "prepared_llt.hpp"
 #include "teleassist/core/quaternion.hpp"
 #include "teleassist/gauss/gaussian.hpp"
 #include "teleassist/gauss/logsumexp.hpp"
@@ -34,7 +35,7 @@ Gmr::Gmr(const AdaptedModel& adapted, const GmrOptions& options)
         "Gmr(): copy_floor_factor and copy_regularization must be finite and >= 0");
   }
   const int n = K_ * P_;
-  llt_in_.assign(n, Eigen::LLT<Eigen::MatrixXd>(din_));
+  llt_in_.assign(n, detail::PreparedLlt(din_));
   inv_diag_in_.assign(n, Eigen::VectorXd::Zero(din_));
   log_norm_.assign(n, 0.0);
   mu_in_.assign(n, Eigen::VectorXd::Zero(din_));
@@ -43,7 +44,7 @@ Gmr::Gmr(const AdaptedModel& adapted, const GmrOptions& options)
   cond_cov_.assign(n, Eigen::MatrixXd::Zero(dout_, dout_));
   m_.assign(n, Eigen::VectorXd::Zero(dout_));
   g_.assign(n, Eigen::VectorXd::Zero(din_));
-  llt_frame_.assign(P_, Eigen::LLT<Eigen::MatrixXd>(dout_));
+  llt_frame_.assign(P_, detail::PreparedLlt(dout_));
   x_.resize(din_);
   r_.resize(din_);
   logw_.resize(K_);
@@ -57,7 +58,7 @@ Gmr::Gmr(const AdaptedModel& adapted, const GmrOptions& options)
   lambda_block_.resize(dout_, dout_);
   tmp_oo_.resize(dout_, dout_);
   tmp_oi_.resize(dout_, din_);
-  llt_sum_ = Eigen::LLT<Eigen::MatrixXd>(dout_);
+  llt_sum_ = detail::PreparedLlt(dout_);
   // copy frames (class comment): λ_max(Σ^{O|I}) of the local parameters against the floor
   copy_.assign(n, 0);
   cond_max_eig_.assign(n, 0.0);

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "prepared_llt.hpp"
 #include "teleassist/core/quaternion.hpp"
 #include "teleassist/hsmm/adapt.hpp"
 
@@ -41,7 +42,7 @@ SupportChecker::SupportChecker(const AdaptedModel& adapted, const SupportOptions
   if (!(bound_ > 0.0) || !std::isfinite(bound_)) {
     throw std::invalid_argument("SupportChecker(): bound must be finite and > 0 (0 = default)");
   }
-  llt_.assign(K_, Eigen::LLT<Eigen::MatrixXd>(din_));
+  llt_.assign(K_, detail::PreparedLlt(din_));
   mu_.assign(K_, Eigen::VectorXd::Zero(din_));
   r_.resize(din_);
 }

@@ -8,10 +8,12 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <map>
 #include <mutex>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "teleassist/core/atomic_file.hpp"
 #include "teleassist/core/csv.hpp"
@@ -116,6 +118,45 @@ void PreValidate(const tinyxml2::XMLDocument& doc, const std::string& file) {
   }
 }
 
+/// Refuses a link that is the child of two joints and a loop of joints. urdfdom links a parent to
+/// its children through shared pointers, so either makes a cycle that it never frees (a leak per
+/// file read, found by tests/fuzz) and reports only as "two root links" or "no root link".
+void CheckJointTree(const tinyxml2::XMLElement* robot, const std::string& file) {
+  std::map<std::string, std::pair<std::string, std::string>> parent_of;  // child: parent, joint
+  for (const tinyxml2::XMLElement* joint = robot->FirstChildElement("joint"); joint != nullptr;
+       joint = joint->NextSiblingElement("joint")) {
+    const tinyxml2::XMLElement* parent = joint->FirstChildElement("parent");
+    const tinyxml2::XMLElement* child = joint->FirstChildElement("child");
+    if (parent == nullptr || child == nullptr || parent->Attribute("link") == nullptr ||
+        child->Attribute("link") == nullptr) {
+      continue;  // urdfdom reports these
+    }
+    const char* name_attr = joint->Attribute("name");
+    const std::string name = name_attr != nullptr ? name_attr : "";
+    const std::string child_link = child->Attribute("link");
+    const auto [it, inserted] =
+        parent_of.emplace(child_link, std::make_pair(parent->Attribute("link"), name));
+    if (!inserted) {
+      throw core::FileFormatError(file, JointPlace(name),
+                                  "link " + Quote(child_link) + " is already the child of joint " +
+                                      Quote(it->second.second));
+    }
+  }
+  for (const auto& [child, parent_joint] : parent_of) {
+    std::string link = parent_joint.first;
+    for (std::size_t steps = 0; steps <= parent_of.size(); ++steps) {
+      if (link == child) {
+        throw core::FileFormatError(file, JointPlace(parent_joint.second),
+                                    "closes a loop of joints (link " + Quote(child) +
+                                        " would be its own ancestor)");
+      }
+      const auto up = parent_of.find(link);
+      if (up == parent_of.end()) break;
+      link = up->second.first;
+    }
+  }
+}
+
 urdf::ModelInterfaceSharedPtr ParseChecked(const std::string& xml, const std::string& file) {
   tinyxml2::XMLDocument doc;
   if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
@@ -123,6 +164,7 @@ urdf::ModelInterfaceSharedPtr ParseChecked(const std::string& xml, const std::st
                                 std::string("malformed XML: ") + doc.ErrorName());
   }
   PreValidate(doc, file);
+  CheckJointTree(doc.FirstChildElement("robot"), file);
   return ParseWithUrdfdom(xml, file);
 }
 
