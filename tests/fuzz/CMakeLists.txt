@@ -86,3 +86,8 @@ teleassist_add_fuzz_target(urdf LIBS teleassist::robot
   SEEDS models/baxter/*.urdf tests/data/robot/*.urdf)
 teleassist_add_fuzz_target(stage LIBS teleassist::robot teleassist::sim
   SEEDS scenes/*.xml tests/data/robot/*_stage.xml)
+
+# the findings' messages (findings_test.cpp), in the builds with tests
+if(TELEASSIST_BUILD_TESTS)
+  teleassist_add_test(fuzz_findings_test SOURCES findings_test.cpp LIBS teleassist::robot)
+endif()
