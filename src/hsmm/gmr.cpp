@@ -7,6 +7,7 @@
 #include <string>
 
 #include "fixed_cholesky.hpp"
+#include "prepared_llt.hpp"
 #include "teleassist/core/quaternion.hpp"
 #include "teleassist/gauss/gaussian.hpp"
 #include "teleassist/gauss/logsumexp.hpp"
@@ -34,8 +35,8 @@ Gmr::Gmr(const AdaptedModel& adapted, const GmrOptions& options)
         "Gmr(): copy_floor_factor and copy_regularization must be finite and >= 0");
   }
   const int n = K_ * P_;
-  llt_in_.assign(n, Eigen::LLT<Eigen::MatrixXd>(din_));
-  resp_llt_.assign(n, Eigen::LLT<Eigen::MatrixXd>(din_));
+  llt_in_.assign(n, detail::PreparedLlt(din_));
+  resp_llt_.assign(n, detail::PreparedLlt(din_));
   resp_mu_.assign(n, Eigen::VectorXd::Zero(din_));
   resp_inv_diag_.assign(n, Eigen::VectorXd::Zero(din_));
   if (options_.responsibility == GmrOptions::Responsibility::kAdaptedOutput && din_ != dout_) {
@@ -50,7 +51,7 @@ Gmr::Gmr(const AdaptedModel& adapted, const GmrOptions& options)
   cond_cov_.assign(n, Eigen::MatrixXd::Zero(dout_, dout_));
   m_.assign(n, Eigen::VectorXd::Zero(dout_));
   g_.assign(n, Eigen::VectorXd::Zero(din_));
-  llt_frame_.assign(P_, Eigen::LLT<Eigen::MatrixXd>(dout_));
+  llt_frame_.assign(P_, detail::PreparedLlt(dout_));
   x_.resize(din_);
   r_.resize(din_);
   logw_.resize(K_);
@@ -64,7 +65,7 @@ Gmr::Gmr(const AdaptedModel& adapted, const GmrOptions& options)
   lambda_block_.resize(dout_, dout_);
   tmp_oo_.resize(dout_, dout_);
   tmp_oi_.resize(dout_, din_);
-  llt_sum_ = Eigen::LLT<Eigen::MatrixXd>(dout_);
+  llt_sum_ = detail::PreparedLlt(dout_);
   frame_dw_ = Eigen::MatrixXd::Zero(din_, P_);
   external_h_ = Eigen::VectorXd::Zero(K_);
   if (options_.weighting == FrameWeighting::kRelevance) relevance_ = FrameRelevance(*model_);
