@@ -6,6 +6,7 @@
 #include <map>
 #include <new>
 
+#include "teleassist/core/config.hpp"
 #include "teleassist/core/error.hpp"
 #include "teleassist/core/log.hpp"
 
@@ -17,9 +18,82 @@ std::map<std::string, CommandSetup>& Registry() {
   return registry;
 }
 
+/// A line of an error message longer than this keeps its start and its end: the safety net for
+/// messages that echo a huge value whole (the config reader caps its own echoes at 200 bytes).
+constexpr std::size_t kMaxLineBytes = 1000;
+
+/// `at` moved back to the start of a UTF-8 character.
+std::size_t CharacterStart(const std::string& text, std::size_t at) {
+  while (at > 0 && (static_cast<unsigned char>(text[at]) & 0xc0) == 0x80) --at;
+  return at;
+}
+
+std::string CapLines(const std::string& message) {
+  std::string out;
+  std::size_t begin = 0;
+  while (begin <= message.size()) {
+    const std::size_t end = std::min(message.find('\n', begin), message.size());
+    const std::string line = message.substr(begin, end - begin);
+    if (line.size() <= kMaxLineBytes) {
+      out += line;
+    } else {
+      const std::size_t head = CharacterStart(line, 2 * kMaxLineBytes / 3);
+      const std::size_t tail = CharacterStart(line, line.size() - kMaxLineBytes / 3);
+      out += line.substr(0, head) + "\xe2\x80\xa6 (" + std::to_string(tail - head) +
+             " bytes left out) \xe2\x80\xa6" + line.substr(tail);
+    }
+    if (end < message.size()) out += '\n';
+    begin = end + 1;
+  }
+  return out;
+}
+
 int Fail(core::ExitCode code, const std::string& message) {
-  std::fprintf(stderr, "error: %s\n", message.c_str());
+  std::fprintf(stderr, "error: %s\n", CapLines(message).c_str());
   return static_cast<int>(code);
+}
+
+/// The names of the commands of `app`, for messages.
+std::string CommandNames(CLI::App& app) {
+  std::string names;
+  for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+  }
+  return names;
+}
+
+/// The problem with a command word of the command line that names no command (`teleassist
+/// frobnicate`, also with --help, and `teleassist model frobnicate`), or "". CLI11 would say "A
+/// subcommand is required", and with --help print the main help and exit 0.
+std::string UnknownCommand(CLI::App& program, int argc, char** argv) {
+  CLI::App* app = &program;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--") break;
+    if (arg.size() > 1 && arg[0] == '-') {
+      const CLI::Option* option = app->get_option_no_throw(arg);
+      if (option != nullptr && arg.find('=') == std::string::npos &&
+          option->get_items_expected_min() > 0) {
+        ++i;  // its value
+      }
+      continue;
+    }
+    const std::vector<CLI::App*> commands = app->get_subcommands([](CLI::App*) { return true; });
+    if (commands.empty()) return "";
+    CLI::App* next = nullptr;
+    for (CLI::App* c : commands) next = c->check_name(arg) ? c : next;
+    if (next != nullptr) {
+      app = next;
+      continue;
+    }
+    if (!app->get_options([](const CLI::Option* o) { return o->get_positional(); }).empty()) {
+      return "";  // a positional argument of this command
+    }
+    const std::string of = app == &program ? "" : " of '" + app->get_name() + "'";
+    return "unknown command '" + core::EchoValue(arg) + "'" + of +
+           " (commands: " + CommandNames(*app) + ")";
+  }
+  return "";
 }
 
 }  // namespace
@@ -39,6 +113,9 @@ int RunProgram(int argc, char** argv) {
   program.add_option("--log-level", log_level, "trace, debug, info, warn, error or off");
   program.parse_complete_callback([&log_level] { core::InitLogging(log_level); });
   for (const std::pair<const std::string, CommandSetup>& entry : Registry()) entry.second(program);
+  const std::string unknown = UnknownCommand(program, argc, argv);
+  if (!unknown.empty())
+    return Fail(core::ExitCode::kUsage, unknown + " (run with --help for usage)");
   try {
     program.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,7 +1,10 @@
 #include "teleassist/core/config.hpp"
 
+#include <yaml-cpp/depthguard.h>
+
 #include <charconv>
 #include <cmath>
+#include <unordered_map>
 
 #include "teleassist/core/atomic_file.hpp"
 #include "teleassist/core/error.hpp"
@@ -9,10 +12,127 @@
 namespace teleassist::core {
 namespace {
 
+/// A config nests at most this deep (the root map is level 0): deeper is an authoring error, and
+/// the limit keeps every recursive walk of a node tree small.
+constexpr int kMaxDepth = 64;
+/// Values visited by the check, aliases followed: a "billion laughs" document stops here.
+constexpr long kMaxValues = 1000000;
+
 std::string PlaceOf(const YAML::Mark& mark) {
   if (mark.line < 0) return "";
   return std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
 }
+
+/// Length of the UTF-8 sequence at text[at], or 0 when it is not valid (truncated, overlong, a
+/// surrogate, above U+10FFFF, a stray continuation byte).
+std::size_t Utf8SequenceAt(std::string_view text, std::size_t at) {
+  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
+  const unsigned char b0 = byte(at);
+  if (b0 < 0x80) return 1;
+  std::size_t n = 0;
+  unsigned lo = 0x80, hi = 0xbf;  // the allowed range of the second byte
+  if (b0 >= 0xc2 && b0 <= 0xdf) {
+    n = 2;
+  } else if (b0 >= 0xe0 && b0 <= 0xef) {
+    n = 3;
+    if (b0 == 0xe0) lo = 0xa0;  // overlong
+    if (b0 == 0xed) hi = 0x9f;  // surrogates
+  } else if (b0 >= 0xf0 && b0 <= 0xf4) {
+    n = 4;
+    if (b0 == 0xf0) lo = 0x90;  // overlong
+    if (b0 == 0xf4) hi = 0x8f;  // above U+10FFFF
+  } else {
+    return 0;
+  }
+  if (at + n > text.size()) return 0;
+  if (byte(at + 1) < lo || byte(at + 1) > hi) return 0;
+  for (std::size_t i = 2; i < n; ++i) {
+    if (byte(at + i) < 0x80 || byte(at + i) > 0xbf) return 0;
+  }
+  return n;
+}
+
+/// Offset of the first byte that is not valid UTF-8, or npos.
+std::size_t FirstInvalidUtf8(std::string_view text) {
+  for (std::size_t at = 0; at < text.size();) {
+    const std::size_t n = Utf8SequenceAt(text, at);
+    if (n == 0) return at;
+    at += n;
+  }
+  return std::string_view::npos;
+}
+
+std::string Hex(unsigned char byte) {
+  static const char* const digits = "0123456789abcdef";
+  return std::string("0x") + digits[byte >> 4] + digits[byte & 15];
+}
+
+/// The checks every document passes before any reader sees it: keys are unique plain values, text
+/// is UTF-8, nesting and size are bounded. Errors are at the offending node's line:column.
+class DocumentCheck {
+ public:
+  explicit DocumentCheck(const std::string& file) : file_(file) {}
+
+  void Node(const YAML::Node& node, const std::string& path, int depth) {
+    if (++values_ > kMaxValues) {
+      Fail(node.Mark(), path,
+           "more than " + std::to_string(kMaxValues) +
+               " values (counting every alias): a config is far smaller");
+    }
+    if (depth > kMaxDepth) {
+      Fail(node.Mark(), path,
+           "nested more than " + std::to_string(kMaxDepth) +
+               " levels deep (a config nests at most " + std::to_string(kMaxDepth) + ")");
+    }
+    if (node.IsScalar()) {
+      Text(node.Scalar(), node.Mark(), path, "the value");
+    } else if (node.IsSequence()) {
+      for (std::size_t i = 0; i < node.size(); ++i) {
+        Node(node[i], path + "[" + std::to_string(i) + "]", depth + 1);
+      }
+    } else if (node.IsMap()) {
+      Map(node, path, depth);
+    }
+  }
+
+ private:
+  void Map(const YAML::Node& node, const std::string& path, int depth) {
+    std::unordered_map<std::string, YAML::Mark> seen;
+    for (YAML::const_iterator it = node.begin(); it != node.end(); ++it) {
+      const YAML::Node key = it->first;  // a copy: `it->` is a proxy that dies here
+      if (!key.IsScalar()) {
+        Fail(key.Mark(), path, "a map key must be a plain value (text or a number)");
+      }
+      const std::string& name = key.Scalar();
+      Text(name, key.Mark(), path, "a key");
+      const std::string child = path.empty() ? name : path + "." + name;
+      const auto [first, fresh] = seen.emplace(name, key.Mark());
+      if (!fresh) {
+        throw ConfigError(file_, PlaceOf(key.Mark()),
+                          "key '" + EchoValue(child) + "' appears twice, at " +
+                              PlaceOf(first->second) + " and " + PlaceOf(key.Mark()));
+      }
+      Node(it->second, child, depth + 1);
+    }
+  }
+
+  void Text(const std::string& text, const YAML::Mark& mark, const std::string& path,
+            const char* what) {
+    const std::size_t bad = FirstInvalidUtf8(text);
+    if (bad == std::string_view::npos) return;
+    Fail(mark, path,
+         "not valid UTF-8 (byte " + Hex(static_cast<unsigned char>(text[bad])) + " at offset " +
+             std::to_string(bad) + " of " + what + ")");
+  }
+
+  [[noreturn]] void Fail(const YAML::Mark& mark, const std::string& path,
+                         const std::string& problem) const {
+    throw ConfigError(file_, PlaceOf(mark), path.empty() ? problem : path + ": " + problem);
+  }
+
+  const std::string& file_;
+  long values_ = 0;
+};
 
 std::string JoinKeys(const std::vector<std::string>& keys) {
   std::string out;
@@ -30,11 +150,20 @@ ConfigNode ConfigNode::LoadFile(const std::filesystem::path& path) {
 }
 
 ConfigNode ConfigNode::Parse(const std::string& text, const std::string& file) {
+  YAML::Node root;
   try {
-    return ConfigNode(YAML::Load(text), std::make_shared<const std::string>(file), "");
+    root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    // yaml-cpp's own guard (its message is "bad file")
+    throw ConfigError(file, PlaceOf(e.mark),
+                      "nested more than " + std::to_string(kMaxDepth) +
+                          " levels deep (a config nests at most " + std::to_string(kMaxDepth) +
+                          ")");
   } catch (const YAML::Exception& e) {
-    throw ConfigError(file, PlaceOf(e.mark), "not valid YAML: " + e.msg);
+    throw ConfigError(file, PlaceOf(e.mark), "not valid YAML: " + EchoValue(e.msg));
   }
+  DocumentCheck(file).Node(root, "", 0);
+  return ConfigNode(std::move(root), std::make_shared<const std::string>(file), "");
 }
 
 std::string ConfigNode::Place() const { return node_ ? PlaceOf(node_.Mark()) : ""; }
@@ -70,8 +199,9 @@ void ConfigNode::ExpectKeys(const std::vector<std::string>& allowed) const {
     for (const std::string& a : allowed) known = known || a == key;
     if (!known) {
       const std::string where = path_.empty() ? key : path_ + "." + key;
-      throw ConfigError(*file_, PlaceOf(it->first.Mark()),
-                        "unknown key '" + where + "' (expected one of: " + JoinKeys(allowed) + ")");
+      throw ConfigError(
+          *file_, PlaceOf(it->first.Mark()),
+          "unknown key '" + EchoValue(where) + "' (expected one of: " + JoinKeys(allowed) + ")");
     }
   }
 }
@@ -99,7 +229,7 @@ double ConfigNode::AsDouble() const {
   const char* end = s.data() + s.size();
   std::from_chars_result r = std::from_chars(s.data(), end, value);
   if (s.empty() || r.ec != std::errc() || r.ptr != end || !std::isfinite(value)) {
-    Fail("expected a finite number, got '" + s + "'");
+    Fail("expected a finite number, got '" + EchoValue(s) + "'");
   }
   return value;
 }
@@ -111,8 +241,36 @@ int ConfigNode::AsInt() const {
   const char* end = s.data() + s.size();
   std::from_chars_result r = std::from_chars(s.data(), end, value);
   if (s.empty() || r.ec != std::errc() || r.ptr != end)
-    Fail("expected an integer, got '" + s + "'");
+    Fail("expected an integer, got '" + EchoValue(s) + "'");
   return value;
+}
+
+std::uint64_t ConfigNode::AsUint64() const {
+  if (!node_.IsScalar()) Fail("expected an integer");
+  const std::string s = node_.Scalar();
+  std::uint64_t value = 0;
+  const char* end = s.data() + s.size();
+  std::from_chars_result r = std::from_chars(s.data(), end, value);  // no sign accepted
+  if (s.empty() || r.ec != std::errc() || r.ptr != end) {
+    Fail("expected an integer 0..18446744073709551615, got '" + EchoValue(s) + "'");
+  }
+  return value;
+}
+
+std::string EchoValue(std::string_view text, std::size_t max_bytes) {
+  std::string out;
+  for (std::size_t at = 0; at < text.size();) {
+    const std::size_t n = Utf8SequenceAt(text, at);
+    const unsigned char b = static_cast<unsigned char>(text[at]);
+    const bool escape = n == 0 || b < 0x20 || b == 0x7f;
+    const std::string piece = escape ? "\\x" + Hex(b).substr(2) : std::string(text.substr(at, n));
+    if (out.size() + piece.size() > max_bytes) {
+      return out + "\xe2\x80\xa6 (" + std::to_string(text.size()) + " bytes)";
+    }
+    out += piece;
+    at += escape ? 1 : n;
+  }
+  return out;
 }
 
 bool ConfigNode::AsBool() const {
@@ -120,7 +278,7 @@ bool ConfigNode::AsBool() const {
   const std::string s = node_.Scalar();
   if (s == "true") return true;
   if (s == "false") return false;
-  Fail("expected true or false, got '" + s + "'");
+  Fail("expected true or false, got '" + EchoValue(s) + "'");
 }
 
 std::string ConfigNode::AsString() const {

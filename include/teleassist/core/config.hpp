@@ -11,10 +11,12 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <filesystem>
 #include <initializer_list>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace teleassist::core {
@@ -64,6 +66,8 @@ class ConfigNode {
   /// This node's own value.
   double AsDouble() const;
   int AsInt() const;
+  /// An integer 0 .. 2^64 − 1 (seeds).
+  std::uint64_t AsUint64() const;
   bool AsBool() const;
   std::string AsString() const;
   Eigen::VectorXd AsVector(int size = -1) const;
@@ -78,5 +82,9 @@ class ConfigNode {
   std::shared_ptr<const std::string> file_;
   std::string path_;
 };
+
+/// `text` as an error message may echo it: at most `max_bytes` bytes (cut on a character
+/// boundary, then "… (N bytes)"), control characters and bytes that are not UTF-8 as `\xNN`.
+std::string EchoValue(std::string_view text, std::size_t max_bytes = 200);
 
 }  // namespace teleassist::core
