@@ -1,9 +1,12 @@
 // `teleassist trial <trial.yaml>`: one teleoperation trial, headless and deterministic.
+#include <charconv>
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 
 #include "command.hpp"
+#include "teleassist/core/config.hpp"
 #include "teleassist/core/error.hpp"
 #include "teleassist/experiments/trial.hpp"
 
@@ -19,6 +22,18 @@ struct TrialArgs {
   std::string seed;
 };
 
+/// `--seed`: digits only (std::stoull would take "-5" as 2^64 - 5, which config.yaml then keeps).
+std::uint64_t ParseSeed(const std::string& text) {
+  std::uint64_t seed = 0;
+  const char* end = text.data() + text.size();
+  const std::from_chars_result r = std::from_chars(text.data(), end, seed);
+  if (text.empty() || r.ec != std::errc() || r.ptr != end) {
+    throw core::UsageError("trial: --seed '" + core::EchoValue(text) +
+                           "' is not an integer 0..18446744073709551615");
+  }
+  return seed;
+}
+
 void RunTrialCommand(const TrialArgs& args) {
   if (args.print_defaults) {
     std::cout << experiments::DefaultConfigYaml(TELEASSIST_SOURCE_DIR);
@@ -28,13 +43,7 @@ void RunTrialCommand(const TrialArgs& args) {
     throw core::UsageError("trial: a config file is required (or --print-defaults)");
   experiments::TrialOptions options =
       experiments::LoadTrialConfig(args.config, TELEASSIST_SOURCE_DIR);
-  if (!args.seed.empty()) {
-    try {
-      options.seed = std::stoull(args.seed);
-    } catch (const std::exception&) {
-      throw core::UsageError("trial: --seed '" + args.seed + "' is not a non-negative integer");
-    }
-  }
+  if (!args.seed.empty()) options.seed = ParseSeed(args.seed);
   if (args.video && !options.video) options.video = experiments::TrialVideo{};
   if (options.video && options.video->render.camera.empty())
     options.video->render.camera = "overview";

@@ -11,11 +11,13 @@
 #include "teleassist/core/csv.hpp"
 #include "teleassist/core/error.hpp"
 #include "teleassist/experiments/trial.hpp"
+#include "teleassist/robot/stage.hpp"
 
 namespace teleassist::experiments {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr int kMaxImageSize = 8192;  ///< video width and height (as `teleassist render`)
 
 // BAXTER.md: a comfortable start pose for the right arm used by other simulators; left mirrored
 const double kRemoteStart[7] = {0.403, -0.636, 0.114, 1.432, 0.735, 1.205, -0.269};
@@ -164,8 +166,10 @@ void ParseVideo(const core::ConfigNode& node, TrialOptions* o) {
   video.render.height = node.GetInt("height", video.render.height);
   video.video.fps = node.GetInt("fps", video.video.fps);
   if (video.render.width < 2 || video.render.width % 2 || video.render.height < 2 ||
-      video.render.height % 2) {
-    node.Fail("width and height must be even and >= 2 (yuv420p video)");
+      video.render.height % 2 || video.render.width > kMaxImageSize ||
+      video.render.height > kMaxImageSize) {
+    node.Fail(
+        fmt::format("width and height must be even and 2..{} (yuv420p video)", kMaxImageSize));
   }
   if (video.video.fps < 1 || video.video.fps > 1000) node.Child("fps").Fail("fps must be 1..1000");
   o->png_frames = node.GetBool("png_frames", o->png_frames);
@@ -173,6 +177,127 @@ void ParseVideo(const core::ConfigNode& node, TrialOptions* o) {
     o->video = video;
   } else {
     o->video.reset();
+  }
+}
+
+/// The longest trial (simulated s): far beyond any experiment, and every step count stays exact.
+constexpr double kMaxTrialS = 1e6;
+/// Relative slack when a rate must divide the physics rate or a period span whole steps.
+constexpr double kWholeSlack = 1e-9;
+
+/// The node of the dotted key `key`, or its nearest section present (the key is then absent and
+/// at its default).
+core::ConfigNode NodeOf(const core::ConfigNode& root, const std::string& key, bool* present) {
+  core::ConfigNode node = root;
+  std::size_t at = 0;
+  *present = true;
+  while (at <= key.size()) {
+    const std::size_t dot = std::min(key.find('.', at), key.size());
+    const std::string part = key.substr(at, dot - at);
+    if (!node.IsMap() || !node.Has(part)) {
+      *present = false;
+      return node;
+    }
+    node = node.Child(part);
+    at = dot + 1;
+  }
+  return node;
+}
+
+/// A timing error at `key` (or at its section when the key is absent): the message names the key
+/// and its value, and says when the value is the default.
+class TimingCheck {
+ public:
+  TimingCheck(const core::ConfigNode& root, const TrialOptions& o)
+      : root_(root), dt_(robot::StageTimestep(o.compose.stage)), stage_(o.compose.stage.string()) {}
+
+  double dt() const { return dt_; }
+  double physics_hz() const { return 1.0 / dt_; }
+  std::string Physics() const {
+    return fmt::format("the physics rate {} Hz of {} (timestep {} s)",
+                       core::FormatNumber(physics_hz()), stage_, core::FormatNumber(dt_));
+  }
+  std::string Step() const {
+    return fmt::format("a physics step ({} s of {})", core::FormatNumber(dt_), stage_);
+  }
+  /// Whole physics steps in `period`, or 0 when it is not a whole number of them.
+  long WholeSteps(double period) const {
+    const double steps = period / dt_;
+    const double rounded = std::round(steps);
+    return std::abs(steps - rounded) <= kWholeSlack * steps ? static_cast<long>(rounded) : 0;
+  }
+
+  [[noreturn]] void Fail(const std::string& key, double value, const char* unit,
+                         const std::string& problem) const {
+    bool present = false;
+    const core::ConfigNode node = NodeOf(root_, key, &present);
+    throw core::ConfigError(root_.file(), node.Place(),
+                            fmt::format("{}: {} {}{} {}", key, core::FormatNumber(value), unit,
+                                        present ? "" : " (the default)", problem));
+  }
+
+ private:
+  const core::ConfigNode& root_;
+  double dt_;
+  std::string stage_;
+};
+
+void CheckDuration(const TimingCheck& c, const std::string& key, double value) {
+  if (value > kMaxTrialS) {
+    c.Fail(key, value, "s",
+           fmt::format("is longer than the longest trial ({} s)", core::FormatNumber(kMaxTrialS)));
+  }
+}
+
+/// Every rate and period against what the loop honours: the physics steps at the stage's
+/// timestep, control ticks fall on physics steps, packets and demonstration samples on control
+/// ticks, log rows and video frames on physics steps.
+void CheckTiming(const core::ConfigNode& root, const TrialOptions& o) {
+  const TimingCheck c(root, o);
+  CheckDuration(c, "time_limit_s", o.time_limit_s);
+  CheckDuration(c, "linger_s", o.linger_s);
+  CheckDuration(c, "log_period_s", o.log_period_s);
+  CheckDuration(c, "demonstration_period_s", o.demonstration_period_s);
+  if (o.time_limit_s < c.dt())
+    c.Fail("time_limit_s", o.time_limit_s, "s", "is shorter than " + c.Step());
+  const double rate = o.control_rate_hz;
+  if (rate > c.physics_hz() * (1.0 + kWholeSlack)) {
+    c.Fail("control.rate_hz", rate, "Hz",
+           "is above " + c.Physics() + ": control ticks fall on physics steps");
+  }
+  if (c.WholeSteps(1.0 / rate) == 0) {
+    const double steps = std::floor(c.physics_hz() / rate);
+    c.Fail("control.rate_hz", rate, "Hz",
+           fmt::format("is not the physics rate {} Hz divided by a whole number (control ticks "
+                       "fall on physics steps of {}, timestep {} s): e.g. {} or {} Hz",
+                       core::FormatNumber(c.physics_hz()), o.compose.stage.string(),
+                       core::FormatNumber(c.dt()), core::FormatNumber(c.physics_hz() / steps),
+                       core::FormatNumber(c.physics_hz() / (steps + 1))));
+  }
+  for (const auto& [key, channel] :
+       {std::pair<const char*, const delay::ChannelOptions*>{"uplink.send_rate_hz", &o.uplink},
+        {"downlink.send_rate_hz", &o.downlink}}) {
+    if (channel->send_rate_hz > rate * (1.0 + kWholeSlack)) {
+      c.Fail(key, channel->send_rate_hz, "Hz",
+             fmt::format("is above the control rate {} Hz: packets are sent on control ticks",
+                         core::FormatNumber(rate)));
+    }
+  }
+  if (o.log_period_s < c.dt() * (1.0 - kWholeSlack)) {
+    c.Fail("log_period_s", o.log_period_s, "s", "is shorter than " + c.Step());
+  }
+  if (c.WholeSteps(o.log_period_s) == 0) {
+    c.Fail("log_period_s", o.log_period_s, "s",
+           "is not a whole number of physics steps (" + c.Step() + "): rows are written on them");
+  }
+  if (o.video && o.video->video.fps > c.physics_hz() * (1.0 + kWholeSlack)) {
+    c.Fail("video.fps", o.video->video.fps, "frames per second",
+           "is above " + c.Physics() + ": frames are rendered on physics steps");
+  }
+  if (o.demonstration_period_s > 0.0 && o.demonstration_period_s * rate < 1.0 - kWholeSlack) {
+    c.Fail("demonstration_period_s", o.demonstration_period_s, "s",
+           fmt::format("is shorter than a control tick ({} s): samples are taken on control ticks",
+                       core::FormatNumber(1.0 / rate)));
   }
 }
 
@@ -228,11 +353,7 @@ TrialOptions ParseTrialConfig(const core::ConfigNode& root,
   TrialOptions o = TrialOptions::Defaults(source_dir);
   o.config_file = root.file();
   o.name = root.GetString("name", o.name);
-  if (root.Has("seed")) {
-    const int seed = root.GetInt("seed");
-    if (seed < 0) root.Child("seed").Fail("seed must be >= 0");
-    o.seed = static_cast<std::uint64_t>(seed);
-  }
+  if (root.Has("seed")) o.seed = root.Child("seed").AsUint64();
   if (root.Has("scene")) {
     const core::ConfigNode scene = root.Child("scene");
     scene.ExpectKeys({"stage", "arm", "torso", "tool"});
@@ -259,6 +380,7 @@ TrialOptions ParseTrialConfig(const core::ConfigNode& root,
   if (root.Has("reference")) o.reference_path = Resolve(base, root.GetString("reference"));
   if (root.Has("video")) ParseVideo(root.Child("video"), &o);
   o.demonstration_period_s = NonNegative(root, "demonstration_period_s", o.demonstration_period_s);
+  CheckTiming(root, o);
   return o;
 }
 

@@ -153,7 +153,7 @@ void EmitControl(YamlWriter& w, const TrialOptions& o) {
 std::string Emit(const TrialOptions& o, bool comments) {
   YamlWriter w(comments);
   w.String("name", o.name, "label of the trial");
-  w.Int("seed", static_cast<long>(o.seed), "seed of every random choice (operator, delay lines)");
+  w.Raw("seed", std::to_string(o.seed), "seed of every random choice (operator, delay lines)");
   w.Begin("scene", "composition of the workcell (paths relative to this file's folder)");
   w.String("stage", o.compose.stage.string());
   w.String("arm", o.compose.arm_urdf.string());

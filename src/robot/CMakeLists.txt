@@ -1,7 +1,7 @@
 # Module robot: URDF arm descriptions, the MJCF scene composer, DH kinematics. Never MuJoCo.
 find_package(console_bridge REQUIRED)
 teleassist_add_module(robot
-  SOURCES arm_description.cpp dh.cpp workcell.cpp
+  SOURCES arm_description.cpp dh.cpp stage.cpp workcell.cpp
   PUBLIC teleassist::core Eigen3::Eigen
   PRIVATE urdfdom::urdfdom_model console_bridge::console_bridge tinyxml2::tinyxml2)
 

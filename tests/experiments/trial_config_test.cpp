@@ -109,7 +109,7 @@ TEST(TrialConfigTest, EveryBadKeyAndValueNamesItsPlace) {
       {"control: {remote_tracker: {sigma: 1}}\n", "unknown key 'control.remote_tracker.sigma'"},
       {"video: {width: 321}\n", "video: width and height must be even"},
       {"clutch: {tool: [0, 0, 0, 0]}\n", "trial.yaml:1:16: clutch.tool: quaternion has zero norm"},
-      {"seed: -3\n", "trial.yaml:1:7: seed: seed must be >= 0"},
+      {"seed: -3\n", "trial.yaml:1:7: seed: expected an integer 0..18446744073709551615, got '-3'"},
       {"time_limit_s: abc\n", "trial.yaml:1:15: time_limit_s"},
   };
   for (const auto& [text, expected] : cases) {
@@ -120,9 +120,81 @@ TEST(TrialConfigTest, EveryBadKeyAndValueNamesItsPlace) {
   }
 }
 
+TEST(TrialConfigTest, RatesAndPeriodsAreBoundedByWhatTheLoopHonours) {
+  // the project stage steps the physics at 1 kHz (timestep 0.001 s)
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"control: {rate_hz: 2000}\n",
+       "trial.yaml:1:20: control.rate_hz: 2000 Hz is above the physics rate 1000 Hz"},
+      {"control: {rate_hz: 1e308}\n", "control.rate_hz: 1e+308 Hz is above the physics rate"},
+      {"control: {rate_hz: 300}\n",
+       "trial.yaml:1:20: control.rate_hz: 300 Hz is not the physics rate 1000 Hz divided by a "
+       "whole number"},
+      {"uplink: {send_rate_hz: 2000}\n",
+       "trial.yaml:1:24: uplink.send_rate_hz: 2000 Hz is above the control rate 1000 Hz"},
+      {"control: {rate_hz: 100}\ndownlink: {send_rate_hz: 200}\n",
+       "trial.yaml:2:26: downlink.send_rate_hz: 200 Hz is above the control rate 100 Hz"},
+      {"log_period_s: 0.0001\n",
+       "trial.yaml:1:15: log_period_s: 0.0001 s is shorter than a physics step (0.001 s of "},
+      {"log_period_s: 0.0015\n",
+       "trial.yaml:1:15: log_period_s: 0.0015 s is not a whole number of physics steps"},
+      {"log_period_s: 1e300\n", "log_period_s: 1e+300 s is longer than the longest trial"},
+      {"time_limit_s: 1e300\n", "trial.yaml:1:15: time_limit_s: 1e+300 s is longer than"},
+      {"time_limit_s: 0.0001\n", "time_limit_s: 0.0001 s is shorter than a physics step"},
+      {"linger_s: 1e300\n", "linger_s: 1e+300 s is longer than"},
+      {"video: {enabled: true, fps: 1000}\ncontrol: {rate_hz: 500}\nscene: {stage: STAGE}\n",
+       "video.fps: 1000 frames per second is above the physics rate 500 Hz"},
+      {"video: {width: 100000, height: 2}\n", "video: width and height must be even and 2..8192"},
+      {"control: {rate_hz: 100}\ndemonstration_period_s: 0.001\n",
+       "trial.yaml:2:25: demonstration_period_s: 0.001 s is shorter than a control tick (0.01 s)"},
+      // the default rate against a coarser stage: the message says which rate is at fault
+      {"scene: {stage: STAGE}\n",
+       "trial.yaml:1:1: control.rate_hz: 1000 Hz (the default) is above the physics rate 500 Hz "
+       "of STAGE (timestep 0.002 s)"},
+  };
+  // a stage stepped at 500 Hz: the project stage with another timestep
+  const std::filesystem::path dir = testing::MakeTempDir("trial_rates");
+  std::string stage = core::ReadFile(testing::SourceDir() / "scenes/workcell.xml");
+  const std::string from = "timestep=\"0.001\"";
+  ASSERT_NE(stage.find(from), std::string::npos);
+  stage.replace(stage.find(from), from.size(), "timestep=\"0.002\"");
+  const std::filesystem::path stage_file = dir / "stage_500hz.xml";
+  core::WriteFileAtomically(stage_file, stage);
+  for (auto [text, expected] : cases) {
+    for (std::string* s : {&text, &expected}) {
+      for (std::size_t at; (at = s->find("STAGE")) != std::string::npos;) {
+        s->replace(at, 5, stage_file.string());
+      }
+    }
+    const std::string message = ErrorOf(text);
+    EXPECT_NE(message.find(expected), std::string::npos)
+        << "config:\n"
+        << text << "message: " << message << "\nexpected to contain: " << expected;
+  }
+  // what the loop honours passes: rates dividing the physics rate, periods of whole steps
+  const TrialOptions o = Parse(
+      "control: {rate_hz: 250}\nuplink: {send_rate_hz: 250}\ndownlink: {send_rate_hz: 30}\n"
+      "log_period_s: 0.004\nvideo: {enabled: true, fps: 1000}\ndemonstration_period_s: 0.004\n");
+  EXPECT_DOUBLE_EQ(o.control_rate_hz, 250);
+  EXPECT_NO_THROW(Parse("control: {rate_hz: 333.33333333333333}\n"));
+}
+
+TEST(TrialConfigTest, SeedsAreAny64BitUnsignedInteger) {
+  EXPECT_EQ(Parse("seed: 18446744073709551615\n").seed, 18446744073709551615ull);
+  const TrialOptions o = Parse("seed: 4000000000\n");
+  EXPECT_EQ(o.seed, 4000000000ull);
+  const std::string resolved = ResolvedConfigYaml(o);
+  EXPECT_NE(resolved.find("seed: 4000000000"), std::string::npos) << resolved;
+  EXPECT_EQ(Parse(resolved).seed, 4000000000ull);
+  EXPECT_EQ(ResolvedConfigYaml(Parse(ResolvedConfigYaml(Parse("seed: 18446744073709551615\n")))),
+            ResolvedConfigYaml(Parse("seed: 18446744073709551615\n")));
+}
+
 TEST(TrialConfigTest, RelativePathsAreRelativeToTheConfigsFolder) {
   const std::filesystem::path dir = testing::MakeTempDir("trial_paths");
   std::filesystem::create_directories(dir / "configs");
+  // the parse reads the stage's physics timestep (the rates are bounded by it)
+  std::filesystem::copy_file(testing::SourceDir() / "scenes/workcell.xml",
+                             dir / "configs" / "stage.xml");
   core::WriteFileAtomically(dir / "configs" / "t.yaml",
                             "operator: {kind: recorded, recorded: {file: ../rec/demo.csv}}\n"
                             "scene: {stage: stage.xml}\nreference: ../rec/demo.csv\n");

@@ -274,8 +274,10 @@ TEST(TrialTest, DivergedSimulationEndsWithExit70AndIncompleteOutputs) {
   std::string stage = core::ReadFile(testing::SourceDir() / "scenes" / "workcell.xml");
   stage = std::regex_replace(stage, std::regex("timestep=\"0.001\""), "timestep=\"0.2\"");
   core::WriteFileAtomically(dir / "stage.xml", stage);
-  TrialOptions o =
-      Config(std::string(kTarget) + "scene: {stage: '" + (dir / "stage.xml").string() + "'}\n");
+  // every rate and period within what a 5 Hz physics loop honours
+  TrialOptions o = Config(std::string(kTarget) + "scene: {stage: '" + (dir / "stage.xml").string() +
+                          "'}\ncontrol: {rate_hz: 5}\nuplink: {send_rate_hz: 5}\n"
+                          "downlink: {send_rate_hz: 5}\nlog_period_s: 0.2\n");
   o.time_limit_s = 200;
   try {
     RunTrial(o, dir / "out");

@@ -1,0 +1,43 @@
+#include "teleassist/robot/stage.hpp"
+
+#include <tinyxml2.h>
+
+#include <charconv>
+#include <cmath>
+#include <string>
+
+#include "teleassist/core/atomic_file.hpp"
+#include "teleassist/core/config.hpp"
+#include "teleassist/core/error.hpp"
+
+namespace teleassist::robot {
+
+double StageTimestep(const std::filesystem::path& stage) {
+  const std::string file = stage.string();
+  const std::string text = core::ReadFile(stage);
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(text.c_str(), text.size()) != tinyxml2::XML_SUCCESS) {
+    throw core::FileFormatError(file, std::to_string(doc.ErrorLineNum()),
+                                std::string("malformed XML: ") + doc.ErrorName());
+  }
+  const tinyxml2::XMLElement* mujoco = doc.FirstChildElement("mujoco");
+  if (mujoco == nullptr) throw core::FileFormatError(file, "", "no <mujoco> element");
+  double timestep = kMujocoDefaultTimestep;
+  for (const tinyxml2::XMLElement* option = mujoco->FirstChildElement("option"); option != nullptr;
+       option = option->NextSiblingElement("option")) {
+    const char* attribute = option->Attribute("timestep");
+    if (attribute == nullptr) continue;
+    const std::string value = attribute;
+    const char* end = value.data() + value.size();
+    const std::from_chars_result r = std::from_chars(value.data(), end, timestep);
+    if (value.empty() || r.ec != std::errc() || r.ptr != end || !std::isfinite(timestep) ||
+        !(timestep > 0.0)) {
+      throw core::FileFormatError(file, std::to_string(option->GetLineNum()),
+                                  "<option timestep=\"" + core::EchoValue(value) +
+                                      "\">: expected a finite number of seconds > 0");
+    }
+  }
+  return timestep;
+}
+
+}  // namespace teleassist::robot
