@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "teleassist/core/atomic_file.hpp"
 #include "teleassist/core/config.hpp"
 #include "teleassist/core/csv.hpp"
 #include "teleassist/core/error.hpp"
@@ -11,13 +12,45 @@
 namespace teleassist::operators {
 namespace {
 
-Recording FromTable(const core::CsvTable& table) {
+const char* const kKnownColumns[] = {"t",  "x",  "y",   "z",   "qw",  "qx",  "qy",      "qz",  "dx",
+                                     "dy", "dz", "dqw", "dqx", "dqy", "dqz", "gripper", "mode"};
+
+/// Throws at the header's line:column for a column a recording does not have (docs/FORMATS.md:
+/// any other column is an error; `grip` for `gripper` would otherwise be ignored).
+void CheckColumns(const core::CsvTable& table, const std::string& text) {
+  // the header: the first line neither blank nor a '#' comment, as core::ParseCsv reads it
+  std::size_t begin = 0;
+  int line = 1;
+  for (;; ++line) {
+    const std::size_t end = std::min(text.find('\n', begin), text.size());
+    const std::size_t first = text.find_first_not_of(" \t\r", begin);
+    if (end == text.size() || (first < end && text[first] != '#')) break;
+    begin = end + 1;
+  }
+  std::size_t at = begin;  // start of the current field in the header line
+  for (const std::string& column : table.columns) {
+    const std::size_t start = text.find_first_not_of(" \t", at);
+    bool known = false;
+    for (const char* k : kKnownColumns) known = known || column == k;
+    if (!known) {
+      throw core::FileFormatError(
+          table.file, std::to_string(line) + ":" + std::to_string(start - begin + 1),
+          "unknown column '" + core::EchoValue(column) +
+              "' (a recording has t,x,y,z,qw,qx,qy,qz and optionally gripper, mode and "
+              "dx,dy,dz,dqw,dqx,dqy,dqz (ignored))");
+    }
+    at = text.find(',', at) + 1;
+  }
+}
+
+Recording FromTable(const core::CsvTable& table, const std::string& text) {
   const std::string& file = table.file;
   // required columns first, so a missing one is reported before any row
   const int it = table.ColumnIndex("t");
   const int ix = table.ColumnIndex("x"), iy = table.ColumnIndex("y"), iz = table.ColumnIndex("z");
   const int iqw = table.ColumnIndex("qw"), iqx = table.ColumnIndex("qx");
   const int iqy = table.ColumnIndex("qy"), iqz = table.ColumnIndex("qz");
+  CheckColumns(table, text);
   const int igripper = table.HasColumn("gripper") ? table.ColumnIndex("gripper") : -1;
   const int imode = table.HasColumn("mode") ? table.ColumnIndex("mode") : -1;
 
@@ -85,11 +118,11 @@ void Require(bool condition, const std::string& what) {
 }  // namespace
 
 Recording ReadRecording(const std::filesystem::path& path) {
-  return FromTable(core::ReadCsv(path));
+  return ParseRecording(core::ReadFile(path), path.string());
 }
 
 Recording ParseRecording(const std::string& text, const std::string& file) {
-  return FromTable(core::ParseCsv(text, file));
+  return FromTable(core::ParseCsv(text, file), text);
 }
 
 RecordedOptions ParseRecordedOptions(const core::ConfigNode& node) {

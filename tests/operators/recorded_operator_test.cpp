@@ -96,6 +96,26 @@ TEST(RecordingTest, EveryBadFileNamesFileLineAndProblem) {
   EXPECT_THROW(ReadRecording("/nonexistent/rec.csv"), core::MissingInputError);
 }
 
+TEST(RecordingTest, AnUnknownColumnIsAnErrorAtItsLineAndColumn) {
+  // `grip` for `gripper`: was ignored, so the replay silently kept the gripper open
+  EXPECT_EQ(FormatErrorOf("t,x,y,z,qw,qx,qy,qz,grip\n0,0,0,0,1,0,0,0,1\n1,0,0,0,1,0,0,0,1\n"),
+            "rec.csv:1:21: unknown column 'grip' (a recording has t,x,y,z,qw,qx,qy,qz and "
+            "optionally gripper, mode and dx,dy,dz,dqw,dqx,dqy,dqz (ignored))");
+  // after comments and blank lines, with spaces around the names
+  EXPECT_EQ(FormatErrorOf("# rec\n\nt, x, y, z, qw, qx, qy, qz,  Mode\n0,0,0,0,1,0,0,0,1\n"
+                          "1,0,0,0,1,0,0,0,1\n"),
+            "rec.csv:3:30: unknown column 'Mode' (a recording has t,x,y,z,qw,qx,qy,qz and "
+            "optionally gripper, mode and dx,dy,dz,dqw,dqx,dqy,dqz (ignored))");
+  // the demonstration format's velocity columns and the annotations are known
+  const Recording rec = ParseRecording(
+      "t,x,y,z,qw,qx,qy,qz,dx,dy,dz,dqw,dqx,dqy,dqz,gripper,mode\n"
+      "0,0,0,0,1,0,0,0,0,0,0,0,0,0,0,1,2\n1,0,0,0,1,0,0,0,0,0,0,0,0,0,0,0,0\n",
+      "rec.csv");
+  EXPECT_EQ(rec.gripper, (std::vector<bool>{true, false}));
+  // and the real recordings (with velocities) load
+  EXPECT_NO_THROW(ReadRecording(testing::ValveDataDir() / "demo_1.csv"));
+}
+
 TEST(RecordedOperatorTest, ExactAtSamplesLinearAndSlerpBetween) {
   const Recording rec = Sample();
   RecordedOperator op;
