@@ -8,12 +8,16 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
 #include "teleassist/core/atomic_file.hpp"
+#include "teleassist/core/config.hpp"
 #include "teleassist/core/csv.hpp"
 #include "teleassist/core/error.hpp"
 
@@ -68,11 +72,72 @@ urdf::ModelInterfaceSharedPtr ParseWithUrdfdom(const std::string& xml, const std
   return model;
 }
 
+/// Attributes that hold numbers (one or several, space-separated) in the URDF elements urdfdom
+/// reads; `value` is the mass.
+// clang-format off
+const char* const kNumericAttributes[] = {
+    "value", "ixx", "ixy", "ixz", "iyy", "iyz", "izz", "xyz", "rpy", "lower", "upper", "velocity",
+    "effort", "damping", "friction", "size", "radius", "length", "rgba", "multiplier", "offset",
+    "soft_lower_limit", "soft_upper_limit", "k_position", "k_velocity", "rising", "falling",
+    "scale"};
+// clang-format on
+
+/// `text` as a number, when the whole of it is one (strtod: also nan, inf, and ±HUGE_VAL on
+/// overflow); nullopt otherwise, which urdfdom reports itself.
+std::optional<double> NumberOf(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size()) return std::nullopt;
+  return v;
+}
+
+/// Non-finite numbers in the attributes of `e` and, recursively, of its children: urdfdom reads
+/// `nan` as 0 in some places and gives no line numbers, tinyxml2 does. `owner` names the link or
+/// joint for messages. A mass must also be > 0.
+void CheckNumbers(const tinyxml2::XMLElement* e, const std::string& file, std::string owner) {
+  const std::string tag = e->Name();
+  if ((tag == "link" || tag == "joint") && e->Attribute("name") != nullptr) {
+    owner = tag + " " + Quote(e->Attribute("name")) + ": ";
+  }
+  const std::string line = std::to_string(e->GetLineNum());
+  if (tag == "mass") {
+    const char* value = e->Attribute("value");
+    const std::optional<double> mass = NumberOf(value != nullptr ? value : "");
+    if (value != nullptr && (!mass || !std::isfinite(*mass) || !(*mass > 0.0))) {
+      throw core::FileFormatError(
+          file, line,
+          owner + "mass " + core::EchoValue(value) + " is not a finite positive number");
+    }
+  }
+  for (const tinyxml2::XMLAttribute* a = e->FirstAttribute(); a != nullptr; a = a->Next()) {
+    bool numeric = false;
+    for (const char* name : kNumericAttributes)
+      numeric = numeric || std::strcmp(a->Name(), name) == 0;
+    if (!numeric) continue;
+    std::istringstream tokens(a->Value());
+    for (std::string token; tokens >> token;) {
+      const std::optional<double> v = NumberOf(token);
+      if (v && !std::isfinite(*v)) {
+        throw core::FileFormatError(
+            file, line,
+            owner + "<" + tag + " " + a->Name() + "=\"" + core::EchoValue(a->Value()) +
+                "\">: " + core::EchoValue(token) + " is not a finite number");
+      }
+    }
+  }
+  for (const tinyxml2::XMLElement* child = e->FirstChildElement(); child != nullptr;
+       child = child->NextSiblingElement()) {
+    CheckNumbers(child, file, owner);
+  }
+}
+
 /// Checks on the raw XML that urdfdom does not make (it silently defaults a missing lower/upper to
 /// 0) or reports without naming the joint or link.
 void PreValidate(const tinyxml2::XMLDocument& doc, const std::string& file) {
   const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
   if (robot == nullptr) throw core::FileFormatError(file, "", "no <robot> element");
+  CheckNumbers(robot, file, "");
   std::set<std::string> in_joints;
   for (const tinyxml2::XMLElement* joint = robot->FirstChildElement("joint"); joint != nullptr;
        joint = joint->NextSiblingElement("joint")) {

@@ -176,7 +176,7 @@ TEST(UrdfErrors, EachBrokenFileNamesTheFileThePlaceAndTheProblem) {
   EXPECT_THAT(LoadError(Data("non_pd_inertia.urdf")),
               HasSubstr("non_pd_inertia.urdf:link 'link2': inertia is not positive definite"));
   EXPECT_THAT(LoadError(Data("zero_mass.urdf")),
-              HasSubstr("zero_mass.urdf:link 'link1': mass 0 is not positive"));
+              HasSubstr("zero_mass.urdf:8: link 'link1': mass 0 is not a finite positive number"));
   EXPECT_THAT(LoadError(Data("malformed.urdf")), ContainsRegex("malformed.urdf:[0-9]+: "));
   EXPECT_THAT(LoadError(Data("malformed.urdf")), HasSubstr("malformed XML: XML_ERROR_"));
 }
@@ -238,6 +238,44 @@ TEST(UrdfErrors, JointAndGeometryProblems) {
   EXPECT_THAT(ParseError(triangle),
               HasSubstr("inline.urdf:link 'moving': inertia violates the triangle inequality"));
   EXPECT_THAT(ParseError("<urdf/>"), HasSubstr("inline.urdf: no <robot> element"));
+}
+
+TEST(UrdfErrors, NonFiniteNumbersNameTheLineOfTheirElement) {
+  // urdfdom gives no line numbers, and read a mass of nan as 0 ("mass 0 is not positive")
+  const auto with = [](const std::string& from, const std::string& to) {
+    std::string xml = OneJoint();
+    xml.replace(xml.find(from), from.size(), to);
+    return xml;
+  };
+  EXPECT_EQ(ParseError(with("<mass value=\"1\"/>", "<mass value=\"nan\"/>")),
+            "inline.urdf:4: link 'moving': mass nan is not a finite positive number");
+  EXPECT_EQ(ParseError(with("<mass value=\"1\"/>", "<mass value=\"-inf\"/>")),
+            "inline.urdf:4: link 'moving': mass -inf is not a finite positive number");
+  EXPECT_EQ(ParseError(with("<mass value=\"1\"/>", "<mass value=\"-2\"/>")),
+            "inline.urdf:4: link 'moving': mass -2 is not a finite positive number");
+  EXPECT_EQ(ParseError(with("ixx=\"0.01\"", "ixx=\"INF\"")),
+            "inline.urdf:4: link 'moving': <inertia ixx=\"INF\">: INF is not a finite number");
+  EXPECT_EQ(ParseError(with("<axis xyz=\"0 0 1\"/>", "<axis xyz=\"0 NaN 1\"/>")),
+            "inline.urdf:9: joint 'j': <axis xyz=\"0 NaN 1\">: NaN is not a finite number");
+  EXPECT_EQ(ParseError(with("lower=\"-1\"", "lower=\"-1e999\"")),
+            "inline.urdf:10: joint 'j': <limit lower=\"-1e999\">: -1e999 is not a finite number");
+  EXPECT_EQ(ParseError(OneJoint("revolute", "0 0 1", "-1",
+                                "<visual><origin rpy=\"0 0 nan\"/><geometry><box size=\"1 1 1\"/>"
+                                "</geometry></visual>")),
+            "inline.urdf:5: link 'moving': <origin rpy=\"0 0 nan\">: nan is not a finite number");
+  EXPECT_EQ(ParseError(OneJoint("revolute", "0 0 1", "-1",
+                                "<collision><geometry>\n<sphere radius=\"inf\"/></geometry>"
+                                "</collision>")),
+            "inline.urdf:6: link 'moving': <sphere radius=\"inf\">: inf is not a finite number");
+  // a name that reads as a number is still a name
+  std::string named_nan = with("name=\"moving\"", "name=\"nan\"");
+  named_nan.replace(named_nan.find("link=\"moving\""), 13, "link=\"nan\"");
+  EXPECT_EQ(ParseError(named_nan), "");
+  // the mount reader makes the same checks
+  EXPECT_THROW(ParseMountUrdf(R"(<robot name="m"><link name="b"><inertial><mass value="nan"/>
+      <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link></robot>)",
+                              "mount.urdf"),
+               core::FileFormatError);
 }
 
 TEST(UrdfErrors, UrdfdomFailuresCarryItsMessageAndPrintNothing) {
