@@ -3,6 +3,7 @@
 
 #include <stdlib.h>
 
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -10,6 +11,7 @@
 #include <sstream>
 
 #include "teleassist/core/atomic_file.hpp"
+#include "teleassist/core/config.hpp"
 #include "teleassist/core/csv.hpp"
 #include "teleassist/core/error.hpp"
 #include "teleassist/sweep/report.hpp"
@@ -44,47 +46,102 @@ struct BaselineRow {
   std::map<std::string, double> metrics;
 };
 
+/// A field of a baseline file as a finite number; a NaN or an infinity is bad data in the
+/// baseline (65), never a regression.
+double FiniteField(const std::string& text, const std::string& file, int line,
+                   const std::string& column) {
+  double v = 0.0;
+  const char* end = text.data() + text.size();
+  const std::from_chars_result r = std::from_chars(text.data(), end, v);
+  if (text.empty() || r.ec != std::errc() || r.ptr != end) {
+    throw core::FileFormatError(
+        file, std::to_string(line),
+        "column '" + column + "': not a number ('" + core::EchoValue(text) + "')");
+  }
+  if (!std::isfinite(v)) {
+    throw core::FileFormatError(file, std::to_string(line),
+                                "column '" + column + "': " + text +
+                                    " is not a finite number (a baseline records finite metrics: "
+                                    "regress --update rewrites it)");
+  }
+  return v;
+}
+
 std::map<int, BaselineRow> ReadBaselineMetrics(const fs::path& file) {
+  const std::string name = file.string();
   std::istringstream in(core::ReadFile(file));
   std::string line;
   std::getline(in, line);
   const std::vector<std::string> header = SplitCsvLine(line);
   if (header.size() < 2 || header[0] != "index" || header[1] != "id") {
-    throw core::FileFormatError(file.string(), "1", "expected a header starting with index,id");
+    throw core::FileFormatError(name, "1", "expected a header starting with index,id");
   }
+  const auto& metrics = ReportMetrics();
   std::map<int, BaselineRow> rows;
   for (int n = 2; std::getline(in, line); ++n) {
     if (line.empty()) continue;
     const std::vector<std::string> f = SplitCsvLine(line);
     if (f.size() != header.size()) {
       throw core::FileFormatError(
-          file.string(), std::to_string(n),
+          name, std::to_string(n),
           std::to_string(f.size()) + " fields, the header has " + std::to_string(header.size()));
     }
     BaselineRow row;
     row.id = f[1];
     for (std::size_t c = 2; c < f.size(); ++c) {
-      const auto& metrics = ReportMetrics();
       if (std::find(metrics.begin(), metrics.end(), header[c]) == metrics.end()) continue;
-      try {
-        row.metrics[header[c]] = std::stod(f[c]);
-      } catch (const std::exception&) {
-        throw core::FileFormatError(file.string(), std::to_string(n),
-                                    "column '" + header[c] + "': not a number");
-      }
+      row.metrics[header[c]] = FiniteField(f[c], name, n, header[c]);
     }
-    rows[std::stoi(f[0])] = row;
+    const double index = FiniteField(f[0], name, n, "index");
+    if (!(index >= 0 && index < 1e9 && index == std::floor(index))) {
+      throw core::FileFormatError(name, std::to_string(n),
+                                  "column 'index': " + f[0] + " is not a trial index");
+    }
+    if (!rows.emplace(static_cast<int>(index), row).second) {
+      throw core::FileFormatError(name, std::to_string(n),
+                                  "column 'index': trial " + f[0] + " is listed twice");
+    }
   }
   return rows;
 }
 
+/// What a baseline holds, read and checked before any trial runs.
+struct Baseline {
+  std::map<int, BaselineRow> rows;
+  std::map<int, Eigen::MatrixXd> trajectories;  ///< by trial index
+};
+
+Baseline ReadBaseline(const fs::path& dir) {
+  Baseline b;
+  b.rows = ReadBaselineMetrics(dir / "metrics.csv");
+  for (const auto& [index, row] : b.rows) {
+    // core::ReadCsv refuses NaN and infinity with the file and line
+    b.trajectories[index] =
+        core::ReadCsv(dir / "trajectories" / (std::to_string(index) + ".csv")).values;
+  }
+  return b;
+}
+
+/// A metrics.json value as a number (booleans as 0/1). @throws FileFormatError naming the key.
+double MetricValue(const nlohmann::json& x, const fs::path& file, const std::string& key) {
+  if (x.is_boolean()) return x.get<bool>() ? 1.0 : 0.0;
+  if (!x.is_number()) {
+    throw core::FileFormatError(file.string(), "/" + key,
+                                std::string("expected a number, got ") + x.type_name());
+  }
+  return x.get<double>();
+}
+
 std::map<std::string, double> ReadMetrics(const fs::path& file) {
-  const nlohmann::json j = nlohmann::json::parse(core::ReadFile(file));
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(core::ReadFile(file));
+  } catch (const nlohmann::json::exception& e) {
+    throw core::FileFormatError(file.string(), "", std::string("not JSON: ") + e.what());
+  }
   std::map<std::string, double> m;
   for (const std::string& key : ReportMetrics()) {
-    if (!j.contains(key)) continue;
-    const nlohmann::json& x = j.at(key);
-    m[key] = x.is_boolean() ? (x.get<bool>() ? 1.0 : 0.0) : x.get<double>();
+    if (j.is_object() && j.contains(key)) m[key] = MetricValue(j.at(key), file, key);
   }
   return m;
 }
@@ -140,6 +197,8 @@ RegressResult RunRegress(const RegressOptions& options) {
   }
   const fs::path sweep_file = options.baseline / "sweep.yaml";
   const Sweep sweep = LoadSweep(sweep_file, options.source_dir, options.set);
+  // bad data in the baseline is found before minutes of trials run
+  const Baseline recorded = options.update ? Baseline{} : ReadBaseline(options.baseline);
 
   RegressResult result;
   result.trials = static_cast<int>(sweep.trials.size());
@@ -196,7 +255,7 @@ RegressResult RunRegress(const RegressOptions& options) {
     return result;
   }
 
-  const std::map<int, BaselineRow> baseline = ReadBaselineMetrics(options.baseline / "metrics.csv");
+  const std::map<int, BaselineRow>& baseline = recorded.rows;
   if (baseline.size() != sweep.trials.size()) {
     result.regressions.push_back("the baseline records " + std::to_string(baseline.size()) +
                                  " trials, the sweep has " + std::to_string(sweep.trials.size()) +
@@ -228,10 +287,7 @@ RegressResult RunRegress(const RegressOptions& options) {
             core::FormatNumber(tol.abs) + ")");
       }
     }
-    const fs::path old_file =
-        options.baseline / "trajectories" / (std::to_string(t.index) + ".csv");
-    const core::CsvTable old_table = core::ReadCsv(old_file);
-    const Eigen::MatrixXd& old_traj = old_table.values;
+    const Eigen::MatrixXd& old_traj = recorded.trajectories.at(t.index);
     const Eigen::MatrixXd new_traj = SampleTrajectory(result.out_dir / t.id / "trajectory.csv");
     const Eigen::Index n = std::min(old_traj.rows(), new_traj.rows());
     double worst_ee = 0.0, worst_valve = 0.0, at_ee = 0.0, at_valve = 0.0;

@@ -148,6 +148,10 @@ ReportSummary WriteReport(const fs::path& dir, const ReportOptions& options) {
         double v = NAN;
         if (j.contains(m)) {
           const nlohmann::json& x = j.at(m);
+          if (!x.is_boolean() && !x.is_number()) {
+            throw core::FileFormatError(file.string(), "/" + m,
+                                        std::string("expected a number, got ") + x.type_name());
+          }
           v = x.is_boolean() ? (x.get<bool>() ? 1.0 : 0.0) : x.get<double>();
         }
         row.metrics[m] = v;
