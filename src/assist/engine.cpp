@@ -31,21 +31,24 @@ bool FramesMoved(const std::vector<core::Pose>& a, const std::vector<core::Pose>
 
 int FrameCount(teleop::TaskKind kind) { return kind == teleop::TaskKind::kValve ? 2 : 1; }
 
+/// `place` is the key's line:column in the config (empty for options built in code).
 std::shared_ptr<const hsmm::TpHsmm> LoadChecked(const std::filesystem::path& file, int input_dim,
                                                 int frames, const std::string& config_file,
-                                                const std::string& key) {
+                                                const std::string& key, const std::string& place) {
   auto model = std::make_shared<const hsmm::TpHsmm>(hsmm::LoadModel(file));
+  const std::string where = place.empty() ? key : place;
+  const std::string what = place.empty() ? "" : key + ": ";
   if (model->input_dim != input_dim || model->output_dim() != 7) {
     throw core::ConfigError(
-        config_file, key,
-        fmt::format("{}: the model's input has {} entries and its output {}; this key needs "
+        config_file, where,
+        fmt::format("{}{}: the model's input has {} entries and its output {}; this key needs "
                     "input {} ({}) and a 7-D pose output",
-                    file.string(), model->input_dim, model->output_dim(), input_dim,
+                    what, file.string(), model->input_dim, model->output_dim(), input_dim,
                     input_dim == 7 ? "the operator's pose" : "the phase variable"));
   }
   if (model->num_frames != frames) {
-    throw core::ConfigError(config_file, key,
-                            fmt::format("{}: the model has {} task frames, the task has {}",
+    throw core::ConfigError(config_file, where,
+                            fmt::format("{}{}: the model has {} task frames, the task has {}", what,
                                         file.string(), model->num_frames, frames));
   }
   return model;
@@ -72,7 +75,8 @@ Engine::Engine(const AssistOptions& options, const EngineSetup& setup,
         files.task == teleop::TaskKind::kTarget ? setup.tool_tip_offset : setup.grasp_offset;
     const int frames = FrameCount(files.task);
     if (!files.model.empty()) {
-      task->model = LoadChecked(files.model, 7, frames, config_file, key + ".model");
+      task->model =
+          LoadChecked(files.model, 7, frames, config_file, key + ".model", files.model_place);
       task->adapted = std::make_unique<hsmm::AdaptedModel>(*task->model);
       task->filter = std::make_unique<hsmm::OccupancyFilter>(*task->model);
       task->predictor = std::make_unique<hsmm::OccupancyFilter>(*task->model);
@@ -83,8 +87,8 @@ Engine::Engine(const AssistOptions& options, const EngineSetup& setup,
       dim = std::max(dim, task->model->dim);
     }
     if (!files.phase_model.empty()) {
-      task->phase_model =
-          LoadChecked(files.phase_model, 1, frames, config_file, key + ".phase_model");
+      task->phase_model = LoadChecked(files.phase_model, 1, frames, config_file,
+                                      key + ".phase_model", files.phase_model_place);
       task->adapted_phase = std::make_unique<hsmm::AdaptedModel>(*task->phase_model);
     }
     tasks_.push_back(std::move(task));

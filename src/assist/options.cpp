@@ -44,8 +44,14 @@ void ParseModels(const core::ConfigNode& list, const std::filesystem::path& base
     for (const TaskModelFiles& other : o->models) {
       if (other.task == files.task) entry.Child("task").Fail("a second model for task " + task);
     }
-    if (entry.Has("model")) files.model = Resolve(base, entry.GetString("model"));
-    if (entry.Has("phase_model")) files.phase_model = Resolve(base, entry.GetString("phase_model"));
+    if (entry.Has("model")) {
+      files.model = Resolve(base, entry.GetString("model"));
+      files.model_place = entry.Child("model").Place();
+    }
+    if (entry.Has("phase_model")) {
+      files.phase_model = Resolve(base, entry.GetString("phase_model"));
+      files.phase_model_place = entry.Child("phase_model").Place();
+    }
     if (files.model.empty() && files.phase_model.empty()) entry.Fail("needs model or phase_model");
     o->models.push_back(files);
   }

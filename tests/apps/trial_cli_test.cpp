@@ -75,6 +75,21 @@ TEST(TrialCli, ASeedThatIsNotAnUnsigned64BitIntegerIsAUsageError) {
   }
 }
 
+TEST(TrialCli, AModelOfTheWrongTaskIsAnErrorAtItsKeysLineAndColumn) {
+  const fs::path dir = testing::MakeTempDir("trial_wrong_task");
+  const std::string models = (testing::SourceDir() / "models/tp_hsmm").string();
+  const fs::path config =
+      WriteConfig(dir, "t.yaml",
+                  "time_limit_s: 0.1\ntask: {kind: valve}\nassistance:\n  mode: sc\n  models:\n"
+                  "    - {task: valve, model: " +
+                      models + "/target.json}\n");
+  const ShellResult r = RunCli({"trial", config.string(), "--out", (dir / "out").string()});
+  EXPECT_EQ(r.code, 65) << r.err;
+  EXPECT_TRUE(Contains(r.err, "t.yaml:6:28: assistance.models[0].model: " + models +
+                                  "/target.json: the model has 1 task frames, the task has 2"))
+      << r.err;
+}
+
 /// The trial in `out` and its rerun from `out/config.yaml` are the same trial.
 void ExpectRerunsIdentically(const fs::path& out, const fs::path& rerun) {
   const ShellResult r =

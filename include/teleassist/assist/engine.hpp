@@ -44,6 +44,8 @@ struct TaskModelFiles {
   teleop::TaskKind task = teleop::TaskKind::kValve;
   std::filesystem::path model;        ///< pose-input model (SC, AC, recognition)
   std::filesystem::path phase_model;  ///< phase-input model (VFC), optional
+  std::string model_place = {};        ///< line:column of `model` in the config (messages)
+  std::string phase_model_place = {};  ///< and of `phase_model`
 };
 
 /// A mode switch made by the remote side at a time (not delayed: the trial's own schedule).
