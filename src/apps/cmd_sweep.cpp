@@ -2,6 +2,7 @@
 // parallel child processes with resume, shards, a progress line and a manifest.
 #include <unistd.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -22,6 +23,7 @@ struct SweepArgs {
   std::string shard = "1/1";
   bool dry_run = false;
   bool quiet = false;
+  std::uint64_t max_trials = 0;  ///< 0: the sweep file's max_trials, else the default
 };
 
 /// This program's own executable: the workers run its `trial` command.
@@ -35,23 +37,31 @@ std::filesystem::path SelfExe() {
 void RunSweepCommand(const SweepArgs& args) {
   const sweep::Shard shard = sweep::ParseShard(args.shard);
   if (args.jobs < 0) throw core::UsageError("sweep: -j must be >= 1");
-  const sweep::Sweep s = sweep::LoadSweep(args.file, TELEASSIST_SOURCE_DIR);
-  const std::filesystem::path out = args.out.empty() ? "results/sweeps/" + s.name : args.out;
   if (args.dry_run) {
-    int in_shard = 0;
-    for (const sweep::SweepTrial& t : s.trials) {
-      if (!shard.Contains(t.index)) continue;
-      ++in_shard;
-      std::printf("%4d %s", t.index, t.id.c_str());
-      for (const sweep::KeyValue& kv : t.varied)
-        std::printf("  %s=%s", kv.key.c_str(), kv.value.c_str());
-      std::printf("\n");
-    }
-    std::printf("sweep %s: %d trials, %d in shard %d/%d (dry run: nothing written)\n",
-                s.name.c_str(), static_cast<int>(s.trials.size()), in_shard, shard.index,
-                shard.count);
+    // streamed: one trial in memory at a time, whatever the sweep's size
+    const sweep::SweepPlan plan =
+        sweep::SweepPlan::Load(args.file, TELEASSIST_SOURCE_DIR, {}, args.max_trials);
+    long in_shard = 0;
+    sweep::ExpandSweep(
+        plan,
+        [&](const sweep::SweepTrial& t) {
+          if (!shard.Contains(t.index)) return;
+          ++in_shard;
+          std::printf("%4d %s", t.index, t.id.c_str());
+          for (const sweep::KeyValue& kv : t.varied) {
+            std::printf("  %s=%s", kv.key.c_str(), kv.value.c_str());
+          }
+          std::printf("\n");
+        },
+        !args.quiet);
+    std::printf("sweep %s: %llu trials, %ld in shard %d/%d (dry run: nothing written)\n",
+                plan.name().c_str(), static_cast<unsigned long long>(plan.size()), in_shard,
+                shard.index, shard.count);
     return;
   }
+  const sweep::Sweep s =
+      sweep::LoadSweep(args.file, TELEASSIST_SOURCE_DIR, {}, args.max_trials, !args.quiet);
+  const std::filesystem::path out = args.out.empty() ? "results/sweeps/" + s.name : args.out;
   sweep::RunOptions run;
   run.program = SelfExe();
   run.out_dir = out;
@@ -91,6 +101,10 @@ const CommandRegistrar kSweep("sweep", [](CLI::App& program) {
                   "run slice I of N (1-based): the trials whose index mod N is I-1");
   cmd->add_flag("--dry-run", args->dry_run, "list the trials' IDs and swept values, run nothing");
   cmd->add_flag("--quiet", args->quiet, "no progress line on stderr");
+  cmd->add_option("--max-trials", args->max_trials,
+                  "refuse a sweep of more trials (default: the sweep file's max_trials, else " +
+                      std::to_string(sweep::kDefaultMaxTrials) + ")")
+      ->check(CLI::Range(std::uint64_t{1}, sweep::kMaxTrialsCeiling));
   cmd->callback([args] { RunSweepCommand(*args); });
 });
 

@@ -166,6 +166,10 @@ ConfigNode ConfigNode::Parse(const std::string& text, const std::string& file) {
   return ConfigNode(std::move(root), std::make_shared<const std::string>(file), "");
 }
 
+ConfigNode ConfigNode::FromTree(YAML::Node root, const std::string& file) {
+  return ConfigNode(std::move(root), std::make_shared<const std::string>(file), "");
+}
+
 std::string ConfigNode::Place() const { return node_ ? PlaceOf(node_.Mark()) : ""; }
 
 void ConfigNode::Fail(const std::string& problem) const {

@@ -4,6 +4,8 @@
 
 #include <charconv>
 #include <cmath>
+#include <map>
+#include <mutex>
 #include <string>
 
 #include "teleassist/core/atomic_file.hpp"
@@ -12,7 +14,9 @@
 
 namespace teleassist::robot {
 
-double StageTimestep(const std::filesystem::path& stage) {
+namespace {
+
+double ReadStageTimestep(const std::filesystem::path& stage) {
   const std::string file = stage.string();
   const std::string text = core::ReadFile(stage);
   tinyxml2::XMLDocument doc;
@@ -37,6 +41,33 @@ double StageTimestep(const std::filesystem::path& stage) {
                                       "\">: expected a finite number of seconds > 0");
     }
   }
+  return timestep;
+}
+
+/// A stage file as last read: its timestep is known while size and modification time stay.
+struct Seen {
+  std::filesystem::file_time_type time;
+  std::uintmax_t size = 0;
+  double timestep = 0.0;
+};
+
+}  // namespace
+
+double StageTimestep(const std::filesystem::path& stage) {
+  // remembered per file: a sweep parses one trial config per trial, all on the same stage
+  static std::mutex mutex;
+  static std::map<std::filesystem::path, Seen> seen;
+  std::error_code ec_time, ec_size;
+  const std::filesystem::file_time_type time = std::filesystem::last_write_time(stage, ec_time);
+  const std::uintmax_t size = std::filesystem::file_size(stage, ec_size);
+  if (ec_time || ec_size) return ReadStageTimestep(stage);  // reports the missing file
+  const std::lock_guard<std::mutex> lock(mutex);
+  const auto it = seen.find(stage);
+  if (it != seen.end() && it->second.time == time && it->second.size == size) {
+    return it->second.timestep;
+  }
+  const double timestep = ReadStageTimestep(stage);
+  seen[stage] = Seen{time, size, timestep};
   return timestep;
 }
 

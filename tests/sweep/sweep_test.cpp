@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <set>
@@ -202,6 +203,115 @@ TEST(SweepExpansion, ExtraSettingsApplyToEveryTrialAndChangeTheIds) {
     EXPECT_NE(set.trials[i].config_yaml.find("lqr_r: 4\n"), std::string::npos);
   }
   EXPECT_THROW(ParseKeyValue("control.lqr_r"), core::UsageError);
+}
+
+TEST(SweepPlanTest, CountsWithoutExpandingAndExpandsAnyTrialOnItsOwn) {
+  // 10^5 trials: counted from the grid's shape, nothing expanded
+  const fs::path file = WriteSweep("sweep_plan",
+                                   "base: base.yaml\ngrid:\n"
+                                   "  seed: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]\n"
+                                   "  uplink.delay_s: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]\n"
+                                   "  downlink.delay_s: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]\n"
+                                   "  linger_s: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]\n"
+                                   "  time_limit_s: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]\n");
+  const SweepPlan plan = SweepPlan::Load(file, teleassist::testing::SourceDir());
+  EXPECT_EQ(plan.size(), 100000u);
+  // trial 54321: mixed-radix digits 5, 4, 3, 2, 1 of the five axes, the last fastest
+  const SweepTrial t = plan.Expand(54321);
+  EXPECT_EQ(t.index, 54321);
+  EXPECT_EQ(Value(t, "seed"), "5");
+  EXPECT_EQ(Value(t, "uplink.delay_s"), "4");
+  EXPECT_EQ(Value(t, "downlink.delay_s"), "3");
+  EXPECT_EQ(Value(t, "linger_s"), "2");
+  EXPECT_EQ(Value(t, "time_limit_s"), "2");
+  EXPECT_NE(t.config_yaml.find("\nseed: 5\n"), std::string::npos);
+  EXPECT_EQ(t.id, plan.Expand(54321).id);
+  // the streamed expansion is LoadSweep's, trial for trial
+  const Sweep whole = LoadSweep(Data() / "random.yaml", teleassist::testing::SourceDir());
+  const SweepPlan random =
+      SweepPlan::Load(Data() / "random.yaml", teleassist::testing::SourceDir());
+  std::vector<SweepTrial> streamed;
+  ExpandSweep(random, [&](const SweepTrial& trial) { streamed.push_back(trial); });
+  ASSERT_EQ(streamed.size(), whole.trials.size());
+  for (std::size_t i = 0; i < streamed.size(); ++i) {
+    EXPECT_EQ(streamed[i].id, whole.trials[i].id);
+    EXPECT_EQ(streamed[i].config_yaml, whole.trials[i].config_yaml);
+    EXPECT_EQ(random.Expand(i).id, whole.trials[i].id);
+  }
+}
+
+TEST(SweepPlanTest, ASweepAboveTheLimitIsRefusedNamingItsCount) {
+  std::string list = "[0, 1, 2, 3, 4, 5, 6, 7, 8, 9]";
+  std::string grid = "base: base.yaml\ngrid:\n";
+  for (const char* key : {"seed", "uplink.delay_s", "downlink.delay_s", "linger_s",
+                          "uplink.jitter_s", "downlink.jitter_s", "control.lqr_r"}) {
+    grid += std::string("  ") + key + ": " + list + "\n";
+  }
+  std::string e = ErrorOf(grid);  // 10^7
+  EXPECT_EQ(e.rfind("65 ", 0), 0u) << e;
+  EXPECT_NE(e.find("sweep.yaml:3:3: the sweep has 10000000 trials (10 x 10 x 10 x 10 x 10 x 10 x "
+                   "10), above the limit of 100000 (max_trials"),
+            std::string::npos)
+      << e;
+  e = ErrorOf("base: base.yaml\nrandom: {samples: 1000000000, uniform: {linger_s: [0, 1]}}\n");
+  EXPECT_NE(e.find("the sweep has 1000000000 trials (1000000000 random samples), above the "
+                   "limit of 100000"),
+            std::string::npos)
+      << e;
+  // counts beyond 64 bits do not wrap
+  std::string huge = "base: base.yaml\ngrid:\n";
+  for (int k = 0; k < 25; ++k) huge += "  k" + std::to_string(k) + ": " + list + "\n";
+  e = ErrorOf(huge);
+  EXPECT_NE(e.find("the sweep has more than 1000000000 trials"), std::string::npos) << e;
+  // the file's max_trials raises the limit, and is bounded itself
+  const fs::path file =
+      WriteSweep("sweep_limit",
+                 "base: base.yaml\nmax_trials: 1000\ngrid:\n"
+                 "  seed: " +
+                     list + "\n  linger_s: " + list + "\n  uplink.delay_s: " + list + "\n");
+  EXPECT_EQ(SweepPlan::Load(file, teleassist::testing::SourceDir()).size(), 1000u);
+  EXPECT_THROW(SweepPlan::Load(file, teleassist::testing::SourceDir(), {}, 999), core::ConfigError);
+  e = ErrorOf("base: base.yaml\nmax_trials: 0\n");
+  EXPECT_NE(e.find("sweep.yaml:2:13: max_trials: must be 1..1000000000"), std::string::npos) << e;
+}
+
+TEST(SweepErrors, SetKeysAndBaseConfigErrorsArePlacedWhereTheyWereWritten) {
+  // an unknown key in `set:`: placed at that key, and no empty value list in the message
+  std::string e = ErrorOf("base: base.yaml\nset:\n  control.lqr: 4\n");
+  EXPECT_NE(e.find("sweep.yaml:3:16: trial 0 (base base.yaml): unknown key 'control.lqr'"),
+            std::string::npos)
+      << e;
+  e = ErrorOf("base: base.yaml\nset: {uplink.delay_s: -1}\ngrid:\n  seed: [1, 2]\n");
+  EXPECT_NE(e.find("sweep.yaml:2:23: trial 0 (seed=1, base base.yaml): uplink.delay_s"),
+            std::string::npos)
+      << e;
+  // an error in the base config: at the base's line:column, with the trial it showed in
+  const fs::path file = WriteSweep("sweep_base_error", "base: base.yaml\ngrid:\n  seed: [1, 2]\n");
+  std::string base = core::ReadFile(file.parent_path() / "base.yaml");
+  base += "control: {lqr_r: -2}\n";
+  core::WriteFileAtomically(file.parent_path() / "base.yaml", base);
+  const int line = static_cast<int>(std::count(base.begin(), base.end(), '\n'));
+  try {
+    LoadSweep(file, teleassist::testing::SourceDir());
+    ADD_FAILURE() << "expected an error";
+  } catch (const core::ConfigError& error) {
+    EXPECT_EQ(std::string(error.what()),
+              (file.parent_path() / "base.yaml").string() + ":" + std::to_string(line) +
+                  ":18: control.lqr_r: -2 must be > 0 (trial 0 of sweep " + file.string() +
+                  ": seed=1)");
+  }
+  // a bad --set value is a usage error naming it
+  try {
+    LoadSweep(Data() / "golden.yaml", teleassist::testing::SourceDir(),
+              {ParseKeyValue("control.lqr=4")});
+    ADD_FAILURE() << "expected an error";
+  } catch (const core::UsageError& error) {
+    EXPECT_NE(std::string(error.what())
+                  .find("--set control.lqr: trial 0: unknown key "
+                        "'control.lqr'"),
+              std::string::npos)
+        << error.what();
+  }
 }
 
 }  // namespace

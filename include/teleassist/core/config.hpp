@@ -28,6 +28,12 @@ class ConfigNode {
   static ConfigNode LoadFile(const std::filesystem::path& path);
   /// Same from text; `file` is used in messages.
   static ConfigNode Parse(const std::string& text, const std::string& file);
+  /// A tree assembled in code from parts of checked documents (a sweep's trial: its base config
+  /// with the swept values set). No document check; nodes without a mark have no place.
+  static ConfigNode FromTree(YAML::Node root, const std::string& file);
+
+  /// The yaml-cpp node (to copy a subtree into another document).
+  const YAML::Node& yaml() const { return node_; }
 
   const std::string& file() const { return *file_; }
   /// Key path from the root, e.g. `workcell.valve.angle`; empty at the root.

@@ -11,6 +11,7 @@ namespace teleassist::robot {
 constexpr double kMujocoDefaultTimestep = 0.002;
 
 /// The physics timestep of a stage (`<mujoco><option timestep="...">`, else MuJoCo's default).
+/// Remembered per file while its size and modification time stay (a sweep asks once per trial).
 /// @throws core::MissingInputError when the stage cannot be read; core::FileFormatError
 ///         (`stage.xml:34: <option timestep> ...`) for malformed XML or a timestep that is not a
 ///         finite number > 0.

@@ -15,6 +15,7 @@
 ///     samples: 4
 ///     seed: 7
 ///     uniform: {operator.scripted.perception.valve_angle_deg: [-30, 30]}
+///   max_trials: 100000                  # optional: refuse a larger sweep (default 10^5)
 ///
 /// Every expanded trial config is the base with the keys set, parsed by
 /// experiments::ParseTrialConfig (so unknown keys and bad values are refused there, and the error
@@ -25,6 +26,8 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -55,14 +58,57 @@ struct Sweep {
   std::vector<SweepTrial> trials;        ///< in expansion order
 };
 
-/// Reads and expands a sweep file. `extra` are settings applied to every trial after the grid
-/// (the `--set` of `teleassist regress`); `source_dir` is the project's folder (defaults,
-/// `${source}` in IDs).
-/// @throws core::MissingInputError (66) for a missing sweep or base file; core::ConfigError (65)
-///         naming the sweep file, line:column, the key and the problem for an unknown or unsettable
-///         key, a bad value, an empty grid list, a bad random range, or two trials with one ID.
+/// A sweep's trial count is refused above this unless `max_trials:` (sweep file) or
+/// `--max-trials` say otherwise; a run holds every trial's resolved config (a few kB each).
+constexpr std::uint64_t kDefaultMaxTrials = 100000;
+/// The largest `max_trials` (trial indices are ints).
+constexpr std::uint64_t kMaxTrialsCeiling = 1000000000;
+
+/// A sweep file read and checked but not expanded: O(grid values) memory whatever the count.
+/// Trial n is expanded on demand in O(1) of the count (its grid position by mixed-radix digits,
+/// its random sample from the seeded stream at n), so a listing streams.
+class SweepPlan {
+ public:
+  /// Reads and checks the sweep file and its base config, counts the trials. `extra` are settings
+  /// applied to every trial after the grid (the `--set` of `teleassist regress`); `source_dir` is
+  /// the project's folder (defaults, `${source}` in IDs); `max_trials` > 0 overrides the file's
+  /// `max_trials` (default kDefaultMaxTrials).
+  /// @throws core::MissingInputError (66) for a missing sweep or base file; core::ConfigError
+  ///         (65) naming the sweep file, line:column, the key and the problem for a bad sweep
+  ///         file, and for a count above the limit (the count and the limit in the message);
+  ///         core::UsageError for a bad `extra` value or `max_trials`.
+  static SweepPlan Load(const std::filesystem::path& file, const std::filesystem::path& source_dir,
+                        const std::vector<KeyValue>& extra = {}, std::uint64_t max_trials = 0);
+
+  std::uint64_t size() const;
+  /// Trial `index` (< size()), resolved. @throws core::ConfigError for a bad trial config: at the
+  /// base config's line:column when the problem is at a key of the base, else at the sweep
+  /// file's key that set the value (the trial's index and values in the message);
+  /// core::UsageError when it is a value of `extra`.
+  SweepTrial Expand(std::uint64_t index) const;
+
+  const std::filesystem::path& file() const;
+  const std::filesystem::path& base() const;
+  const std::string& name() const;
+  const std::vector<std::string>& keys() const;
+  const std::vector<std::string>& random_keys() const;
+
+ private:
+  struct Impl;
+  std::shared_ptr<const Impl> impl_;
+};
+
+/// Expands every trial in order, handing each to `visit` (one trial alive at a time), then checks
+/// that no two trials resolve to the same config (8 bytes per trial; a duplicate is a ConfigError
+/// naming both indices). `progress`: a progress line on stderr while it takes long.
+void ExpandSweep(const SweepPlan& plan, const std::function<void(const SweepTrial&)>& visit,
+                 bool progress = false);
+
+/// Reads and expands a sweep file into memory (SweepPlan::Load, then ExpandSweep).
+/// @throws as SweepPlan::Load and ExpandSweep.
 Sweep LoadSweep(const std::filesystem::path& file, const std::filesystem::path& source_dir,
-                const std::vector<KeyValue>& extra = {});
+                const std::vector<KeyValue>& extra = {}, std::uint64_t max_trials = 0,
+                bool progress = false);
 
 /// FNV-1a 64-bit hash as 16 lowercase hex digits (also in trial manifests).
 std::string Fnv1a64(const std::string& text);
