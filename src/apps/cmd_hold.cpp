@@ -1,11 +1,15 @@
 // `teleassist hold`: the passive-hold trial (the default job of scripts/run.sh).
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
 #include "command.hpp"
 #include "teleassist/core/config.hpp"
+#include "teleassist/core/csv.hpp"
 #include "teleassist/core/error.hpp"
 #include "teleassist/experiments/hold_trial.hpp"
+#include "teleassist/robot/stage.hpp"
 
 namespace teleassist::apps {
 namespace {
@@ -21,10 +25,35 @@ struct HoldArgs {
   bool quiet = false;
 };
 
+constexpr double kMaxHoldS = 1e6;    ///< as the longest trial
+constexpr int kMaxImageSize = 8192;  ///< as `teleassist render`
+
+/// The command line's numbers against what the loop honours (the stage's physics rate).
+void CheckHoldArgs(const HoldArgs& args, const std::filesystem::path& stage) {
+  if (!(args.seconds > 0.0 && args.seconds <= kMaxHoldS)) {
+    throw core::UsageError("hold: --seconds " + core::FormatNumber(args.seconds) +
+                           " out of range (0, " + core::FormatNumber(kMaxHoldS) + "]");
+  }
+  if (!args.video) return;
+  const double physics_hz = 1.0 / robot::StageTimestep(stage);
+  if (args.fps < 1 || args.fps > 1000 || args.fps > physics_hz) {
+    throw core::UsageError("hold: --fps " + std::to_string(args.fps) + " out of range 1.." +
+                           core::FormatNumber(std::min(1000.0, physics_hz)) +
+                           " (frames are rendered on physics steps of " + stage.string() + ")");
+  }
+  if (args.width < 2 || args.width % 2 || args.width > kMaxImageSize || args.height < 2 ||
+      args.height % 2 || args.height > kMaxImageSize) {
+    throw core::UsageError("hold: --width/--height " + std::to_string(args.width) + "x" +
+                           std::to_string(args.height) + ": even and 2.." +
+                           std::to_string(kMaxImageSize) + " (H.264 yuv420p)");
+  }
+}
+
 void RunHold(const HoldArgs& args) {
   experiments::HoldTrialOptions options =
       experiments::HoldTrialOptions::Defaults(TELEASSIST_SOURCE_DIR);
   if (!args.stage.empty()) options.compose.stage = args.stage;
+  CheckHoldArgs(args, options.compose.stage);
   if (!args.arm.empty()) options.compose.arm_urdf = args.arm;
   if (!args.workcell_config.empty()) {
     const core::ConfigNode root = core::ConfigNode::LoadFile(args.workcell_config);

@@ -19,6 +19,7 @@ namespace teleassist::apps {
 namespace {
 
 constexpr int kMaxImageSize = 8192;
+constexpr double kMaxVideoS = 3600;  ///< an hour of video: the frame count stays exact
 
 struct RenderArgs {
   std::string scene;
@@ -50,8 +51,9 @@ void Run(const RenderArgs& args) {
                              std::to_string(args.height) +
                              ": a video needs an even width and height (H.264 yuv420p)");
     }
-    if (!(args.seconds > 0.0) || !std::isfinite(args.seconds)) {
-      throw core::UsageError("render: --video needs --seconds S with S > 0");
+    if (!(args.seconds > 0.0) || !(args.seconds <= kMaxVideoS)) {
+      throw core::UsageError("render: --video needs --seconds S with 0 < S <= " +
+                             std::to_string(static_cast<int>(kMaxVideoS)));
     }
     if (args.fps < 1 || args.fps > 1000) {
       throw core::UsageError("render: --fps " + std::to_string(args.fps) + " out of range 1..1000");

@@ -53,6 +53,27 @@ TEST(ProgramCli, AnUnknownCommandIsAUsageErrorAlsoWithHelp) {
   EXPECT_FALSE(Contains(missing.err, "unknown command")) << missing.err;
 }
 
+TEST(ProgramCli, HoldAndRenderRefuseDurationsAndRatesTheLoopCannotHonour) {
+  const fs::path dir = testing::MakeTempDir("program_rates");
+  const std::string out = (dir / "out").string();
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"hold", "--seconds", "1e308", "--out", out},
+        {"hold", "--seconds", "-1", "--out", out},
+        {"hold", "--video", "--fps", "5000", "--seconds", "0.01", "--out", out},
+        {"hold", "--video", "--width", "100000", "--seconds", "0.01", "--out", out},
+        {"render", (testing::SourceDir() / "scenes/workcell.xml").string(), "--video",
+         (dir / "v.mp4").string(), "--seconds", "1e308"}}) {
+    const ShellResult r = RunCli(args);
+    EXPECT_EQ(r.code, 64) << args[1] << " " << args[2] << ": " << r.err;
+    EXPECT_TRUE(Contains(r.err, "out of range") || Contains(r.err, "even and 2..8192") ||
+                Contains(r.err, "0 < S <= 3600"))
+        << r.err;
+  }
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_TRUE(Contains(RunCli({"hold", "--video", "--fps", "5000", "--out", out}).err,
+                       "--fps 5000 out of range 1..1000 (frames are rendered on physics steps"));
+}
+
 TEST(ProgramCli, AHugeValueIsNotEchoedWhole) {
   const fs::path dir = testing::MakeTempDir("program_echo");
   const std::string huge(1 << 20, 'x');
