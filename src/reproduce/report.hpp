@@ -3,8 +3,12 @@
 // (tables, plots, README). Not installed.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <filesystem>
 #include <map>
+#include <memory>
+#include <optional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -13,6 +17,8 @@
 #include "teleassist/hsmm/demonstration.hpp"
 #include "teleassist/hsmm/tp_hsmm.hpp"
 #include "teleassist/reproduce/reproduce.hpp"
+#include "teleassist/stats/paired.hpp"
+#include "teleassist/stats/proportion.hpp"
 
 namespace teleassist::reproduce {
 
@@ -38,7 +44,8 @@ struct Job {
 
 struct TaskData {
   const TaskPlan* plan = nullptr;
-  std::filesystem::path dir;  ///< its demonstrations
+  std::shared_ptr<const TaskPlan> owned_plan;  ///< `plan` when it is none of the plan's tasks
+  std::filesystem::path dir;                   ///< its demonstrations
   int count = 0;
   std::vector<core::ConfigNode> configurations;
   std::vector<std::filesystem::path> demo_files, trial_configs;
@@ -102,9 +109,80 @@ struct Stat {
 };
 Stat Summarise(const std::vector<double>& values);
 
-/// Writes table1.{md,csv}, table2.{md,csv}, models.md, plots/ and README.md into r.out_dir.
+/// Table I's statistics per (model, mode, set): the errors' mean with a BCa interval and their
+/// median with a percentile interval (stats::Summarize), seeded per cell with
+/// stats::SeedFor(seed, "table1/<protocol>/<task>/<model>/<mode>/<set>").
+using Table1Cells = std::map<ErrorKey, stats::SampleSummary>;
+Table1Cells Table1Statistics(const std::string& protocol, const std::string& task,
+                             const ErrorMap& errors, std::uint64_t seed);
+
+/// Table II's statistics of one (model, mode) of a task.
+struct Table2Cell {
+  stats::Proportion success;      ///< successful / run, Wilson interval
+  stats::SampleSummary time;      ///< completion time of the successful trials
+  bool compared = false;          ///< a mode other than dc, paired with dc
+  stats::PairedComparison vs_dc;  ///< over the trials of equal initial condition and repeat
+};
+/// Keyed by (model, mode); direct control's model is `-`.
+using Table2Cells = std::map<std::pair<std::string, std::string>, Table2Cell>;
+/// Table II's cells from the trials' metrics: each mode's trial paired with the dc trial of the
+/// same initial condition c and repeat; seeds stats::SeedFor(seed, "table2/<task>/<model>/<mode>/
+/// time" and ".../ratio_to_dc"). Trials without metrics count in `missing`.
+/// @throws core::FileFormatError for a metrics.json that is not JSON.
+Table2Cells Table2Statistics(const TaskData& data, std::uint64_t seed, int* missing);
+
+/// The plots into `dir` (report_plots.cpp): per task Table I and II as bars with their 95 %
+/// intervals, the paired ratios to DC beside the paper's, one Table I pair's paths, the model.
+/// Returns the PNG names written.
+std::vector<std::string> WritePlots(const ReproduceOptions& plan,
+                                    const std::vector<TaskData>& tasks,
+                                    const std::vector<Table1Cells>& table1,
+                                    const std::vector<Table2Cells>& table2,
+                                    const std::filesystem::path& dir);
+/// The paper's Table II time (s) of a task and mode, or its ratio to DC (NaN when absent).
+double PaperTable2(const std::string& task, const std::string& mode, bool ratio);
+/// Table I's errors of a task's trials (cm², per model, mode and set); trials without a
+/// demonstration.csv count in `missing`; every pair as a CSV row into `pairs` when given.
+ErrorMap Table1Errors(const TaskData& data, int* missing, std::ostream* pairs = nullptr);
+/// A gnuplot string literal.
+std::string GpString(const std::string& s);
+
+/// Writes table1.{md,csv}, table2.{md,csv}, models.md, plots/ and README.md into r.out_dir;
+/// `real`: Table I in simulation on the real recordings (RealValveTable1), rows `simulation_real`.
 void WriteReport(const ReproduceOptions& plan, const std::vector<TaskData>& tasks,
                  const std::vector<OfflineTable>& offline, const std::string& offline_note,
-                 const RunOptions& r, const Summary& summary);
+                 const RunOptions& r, const Summary& summary,
+                 const std::vector<TaskData>& real = {});
+
+// ---- the pipeline's trial helpers (reproduce.cpp) ----------------------------------------------
+
+/// Table I trials run this long past the longer of the two demonstrations (s).
+inline constexpr double kTable1Settle_s = 10.0;
+
+/// The trial config of `mode` for the task (`<trial_configs>/<task>_<mode>.yaml`).
+/// @throws core::MissingInputError when it does not exist; what LoadTrialConfig throws.
+experiments::TrialOptions ModeConfig(const TaskData& data, const std::string& mode,
+                                     const RunOptions& r);
+/// The learned model (and its phase twin) as the trial's only model of `task`.
+void UseModel(const LearnedModel& m, teleop::TaskKind task, experiments::TrialOptions* o);
+/// A job's identity (what the tables group by): task, model (`-` without one), mode, c.
+Job MakeJob(const TaskData& data, const LearnedModel* m, const std::string& mode, int c);
+/// Runs the jobs as one sweep in `trials_root/<name>_<hash of their IDs>`, resuming finished
+/// trials; sets each job's dir and adds to *summary.
+void RunJobs(const std::string& name, std::vector<Job>* jobs,
+             const std::filesystem::path& trials_root, const RunOptions& r, Summary* summary);
+
+// ---- Table I in simulation on the real Baxter recordings (real_valve.cpp) ----------------------
+
+/// When the plan has real_valve_data with a trial_config and the recordings are there: a K =
+/// real_valve_states model (and its phase twin) learned on `valve`'s training split of the real
+/// recordings (models/valve_real_paper*.json), and Table I's trials on them: every recording d
+/// (quick: the plan's first train and test ones) replayed in every test configuration c (full:
+/// every configuration) of the recordings, at the real placement and c's frame-1 valve angle, in
+/// every mode, no delay, through the full simulation (trial_config: the derived gripper, the
+/// path's posture). The result reads as a TaskData (task name `valve_real`, its demo_files the
+/// recordings) for the report; nullopt without the data (the offline table's note says so).
+std::optional<TaskData> RealValveTable1(const ReproduceOptions& plan, const TaskData& valve,
+                                        const RunOptions& r, Summary* summary);
 
 }  // namespace teleassist::reproduce
