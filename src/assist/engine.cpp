@@ -30,17 +30,20 @@ bool FrameMoved(const core::Pose& a, const core::Pose& b) {
 std::vector<teleop::TaskFrameId> ResolveFrames(const hsmm::TpHsmm& model, teleop::TaskKind kind,
                                                const std::filesystem::path& file,
                                                const std::string& config_file,
-                                               const std::string& key) {
+                                               const std::string& key, const std::string& place) {
+  // `place` is the key's line:column (empty for options built in code), as LoadChecked's
+  const std::string where = place.empty() ? key : place;
+  const std::string what = place.empty() ? "" : key + ": ";
   bool named = false;
   for (const hsmm::FrameInfo& f : model.frames) named |= !f.name.empty();
   if (!named) {
     std::vector<teleop::TaskFrameId> ids = teleop::DefaultTaskFrames(kind, model.num_frames);
     if (ids.empty()) {
       throw core::ConfigError(
-          config_file, key,
-          fmt::format("{}: the model has {} unnamed task frames; the {} task's frames are {} "
+          config_file, where,
+          fmt::format("{}{}: the model has {} unnamed task frames; the {} task's frames are {} "
                       "(relearn with `teleassist learn --frame-names ...`)",
-                      file.string(), model.num_frames, teleop::TaskName(kind),
+                      what, file.string(), model.num_frames, teleop::TaskName(kind),
                       teleop::TaskFrameNames(kind)));
     }
     return ids;
@@ -51,17 +54,17 @@ std::vector<teleop::TaskFrameId> ResolveFrames(const hsmm::TpHsmm& model, teleop
     const std::optional<teleop::TaskFrameId> id = teleop::FindTaskFrame(kind, f.name);
     if (!id) {
       throw core::ConfigError(
-          config_file, key,
-          fmt::format("{}: task frame {} is '{}', which the {} task does not have (its frames: "
+          config_file, where,
+          fmt::format("{}{}: task frame {} is '{}', which the {} task does not have (its frames: "
                       "{})",
-                      file.string(), j, f.name, teleop::TaskName(kind),
+                      what, file.string(), j, f.name, teleop::TaskName(kind),
                       teleop::TaskFrameNames(kind)));
     }
     if (f.moving != teleop::TaskFrameMoves(*id)) {
       throw core::ConfigError(
-          config_file, key,
-          fmt::format("{}: task frame {} ('{}') is {} in the model but {} in the task",
-                      file.string(), j, f.name, f.moving ? "moving" : "static",
+          config_file, where,
+          fmt::format("{}{}: task frame {} ('{}') is {} in the model but {} in the task",
+                      what, file.string(), j, f.name, f.moving ? "moving" : "static",
                       teleop::TaskFrameMoves(*id) ? "moving" : "static"));
     }
     ids.push_back(*id);
@@ -69,16 +72,19 @@ std::vector<teleop::TaskFrameId> ResolveFrames(const hsmm::TpHsmm& model, teleop
   return ids;
 }
 
+/// `place` is the key's line:column in the config (empty for options built in code).
 std::shared_ptr<const hsmm::TpHsmm> LoadChecked(const std::filesystem::path& file, int input_dim,
                                                 const std::string& config_file,
-                                                const std::string& key) {
+                                                const std::string& key, const std::string& place) {
   auto model = std::make_shared<const hsmm::TpHsmm>(hsmm::LoadModel(file));
+  const std::string where = place.empty() ? key : place;
+  const std::string what = place.empty() ? "" : key + ": ";
   if (model->input_dim != input_dim || model->output_dim() != 7) {
     throw core::ConfigError(
-        config_file, key,
-        fmt::format("{}: the model's input has {} entries and its output {}; this key needs "
+        config_file, where,
+        fmt::format("{}{}: the model's input has {} entries and its output {}; this key needs "
                     "input {} ({}) and a 7-D pose output",
-                    file.string(), model->input_dim, model->output_dim(), input_dim,
+                    what, file.string(), model->input_dim, model->output_dim(), input_dim,
                     input_dim == 7 ? "the operator's pose" : "the phase variable"));
   }
   return model;
@@ -104,9 +110,9 @@ Engine::Engine(const AssistOptions& options, const EngineSetup& setup,
     task->site_offset =
         files.task == teleop::TaskKind::kTarget ? setup.tool_tip_offset : setup.grasp_offset;
     if (!files.model.empty()) {
-      task->model = LoadChecked(files.model, 7, config_file, key + ".model");
-      task->frames =
-          ResolveFrames(*task->model, files.task, files.model, config_file, key + ".model");
+      task->model = LoadChecked(files.model, 7, config_file, key + ".model", files.model_place);
+      task->frames = ResolveFrames(*task->model, files.task, files.model, config_file,
+                                   key + ".model", files.model_place);
       task->adapted = std::make_unique<hsmm::AdaptedModel>(*task->model);
       task->filter = std::make_unique<hsmm::OccupancyFilter>(*task->model);
       task->predictor = std::make_unique<hsmm::OccupancyFilter>(*task->model);
@@ -117,9 +123,10 @@ Engine::Engine(const AssistOptions& options, const EngineSetup& setup,
       dim = std::max(dim, task->model->dim);
     }
     if (!files.phase_model.empty()) {
-      task->phase_model = LoadChecked(files.phase_model, 1, config_file, key + ".phase_model");
+      task->phase_model = LoadChecked(files.phase_model, 1, config_file, key + ".phase_model",
+                                      files.phase_model_place);
       task->phase_frames = ResolveFrames(*task->phase_model, files.task, files.phase_model,
-                                         config_file, key + ".phase_model");
+                                         config_file, key + ".phase_model", files.phase_model_place);
       task->adapted_phase = std::make_unique<hsmm::AdaptedModel>(*task->phase_model);
     }
     tasks_.push_back(std::move(task));
