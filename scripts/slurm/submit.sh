@@ -29,13 +29,14 @@ sweep="$(realpath "$sweep")"
 out="$(realpath -m "$out")"
 mkdir -p "$out/slurm"  # Slurm does not create the log folder
 
-# the shards that still have a trial without metrics.json (shard of trial i: i mod N + 1)
+# the shards that still have a trial without outputs.json, which a trial writes last (shard of
+# trial i: i mod N + 1; the shard's --resume also reruns damaged ones)
 # (the listing goes to stderr)
 listing="$("$program" sweep "$sweep" --dry-run 2>&1)" || { echo "submit.sh: $program sweep $sweep --dry-run failed: $listing" >&2; exit 65; }
 todo="$(awk -v n="$shards" -v out="$out" '
   $1 ~ /^[0-9]+$/ && length($2) == 16 && $2 ~ /^[0-9a-f]+$/ {
     total++
-    if (system("test -f \"" out "/" $2 "/metrics.json\"") != 0) { left++; need[$1 % n + 1] = 1 }
+    if (system("test -f \"" out "/" $2 "/outputs.json\"") != 0) { left++; need[$1 % n + 1] = 1 }
   }
   END {
     s = ""; for (i = 1; i <= n; i++) if (i in need) s = s (s == "" ? "" : ",") i

@@ -1,5 +1,6 @@
-// `teleassist sweep <sweep.yaml>`: a grid (and seeded random samples) of trial configs, run in
-// parallel child processes with resume, shards, a progress line and a manifest.
+// `teleassist sweep <sweep.yaml>`: a grid (and seeded random samples) of trial configs, run on
+// persistent worker processes with resume, shards, a progress line and a manifest; and
+// `teleassist sweep-worker`, the worker (hidden: the runner starts it, worker.hpp).
 #include <unistd.h>
 
 #include <cstdio>
@@ -8,8 +9,11 @@
 
 #include "command.hpp"
 #include "teleassist/core/error.hpp"
+#include "teleassist/experiments/trial_cache.hpp"
 #include "teleassist/sweep/runner.hpp"
 #include "teleassist/sweep/sweep.hpp"
+#include "teleassist/sweep/worker.hpp"
+#include "trial_command.hpp"
 
 namespace teleassist::apps {
 namespace {
@@ -22,6 +26,9 @@ struct SweepArgs {
   std::string shard = "1/1";
   bool dry_run = false;
   bool quiet = false;
+  bool verify = false;
+  bool process_per_trial = false;
+  double timeout_s = 0.0;
 };
 
 /// This program's own executable: the workers run its `trial` command.
@@ -35,6 +42,7 @@ std::filesystem::path SelfExe() {
 void RunSweepCommand(const SweepArgs& args) {
   const sweep::Shard shard = sweep::ParseShard(args.shard);
   if (args.jobs < 0) throw core::UsageError("sweep: -j must be >= 1");
+  if (!(args.timeout_s >= 0)) throw core::UsageError("sweep: --timeout must be >= 0 s");
   const sweep::Sweep s = sweep::LoadSweep(args.file, TELEASSIST_SOURCE_DIR);
   const std::filesystem::path out = args.out.empty() ? "results/sweeps/" + s.name : args.out;
   if (args.dry_run) {
@@ -57,8 +65,11 @@ void RunSweepCommand(const SweepArgs& args) {
   run.out_dir = out;
   run.jobs = args.jobs;
   run.resume = args.resume;
+  run.verify = args.verify;
   run.shard = shard;
   run.progress = !args.quiet;
+  run.timeout_s = args.timeout_s;
+  run.trials_per_worker = args.process_per_trial ? 1 : 0;
   const sweep::RunSummary r = sweep::RunSweep(s, run);
   std::printf(
       "sweep %s: %d trials in shard %d/%d: %d ran, %d skipped (complete), %d failed, "
@@ -74,8 +85,10 @@ void RunSweepCommand(const SweepArgs& args) {
   if (r.failed > 0) {
     std::string list;
     for (const std::string& f : r.failures) list += "\n  " + f;
-    throw core::InternalError(std::to_string(r.failed) + " trial(s) failed (their output in " +
-                              (out / "failed").string() + "):" + list);
+    // 74 when every trial failed on I/O (a full disk), 65/66 alike; otherwise 70
+    throw core::Error(static_cast<core::ExitCode>(sweep::FailureExitCode(r)),
+                      std::to_string(r.failed) + " trial(s) failed (their output in " +
+                          (out / "failed").string() + "):" + list);
   }
 }
 
@@ -91,7 +104,34 @@ const CommandRegistrar kSweep("sweep", [](CLI::App& program) {
                   "run slice I of N (1-based): the trials whose index mod N is I-1");
   cmd->add_flag("--dry-run", args->dry_run, "list the trials' IDs and swept values, run nothing");
   cmd->add_flag("--quiet", args->quiet, "no progress line on stderr");
+  cmd->add_flag("--verify", args->verify,
+                "with --resume: check every finished trial's outputs against the hashes in its "
+                "outputs.json (reads every file; sizes are always checked)");
+  cmd->add_option("--timeout", args->timeout_s,
+                  "kill a trial running longer than this (wall-clock seconds; a failure)");
+  cmd->add_flag("--process-per-trial", args->process_per_trial,
+                "a fresh worker process for every trial (no compiled scene or model reused)");
   cmd->callback([args] { RunSweepCommand(*args); });
+});
+
+// the worker: trials from the runner, one after another, with one cache
+const CommandRegistrar kSweepWorker("sweep-worker", [](CLI::App& program) {
+  auto out = std::make_shared<std::string>();
+  CLI::App* cmd =
+      program.add_subcommand("sweep-worker", "a sweep's trial worker (started by sweep)");
+  cmd->group("");  // hidden from --help
+  cmd->add_option("--out", *out, "the sweep folder it works for (shown by ps)");
+  cmd->callback([out] {  // `out` lives as long as the option that writes it
+    experiments::TrialCache cache;
+    sweep::ServeTrials(
+        [&cache](const std::filesystem::path& config, const std::filesystem::path& trial_out) {
+          // what `teleassist trial <config> --out <trial_out> --quiet` runs, with the cache
+          const experiments::TrialOptions options =
+              TrialOptionsFor(config.string(), {}, "", false, true);
+          const experiments::TrialResult r = experiments::RunTrial(options, trial_out, cache);
+          PrintTrialSummary(options, r, trial_out.string());
+        });
+  });
 });
 
 }  // namespace

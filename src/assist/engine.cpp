@@ -31,10 +31,13 @@ bool FramesMoved(const std::vector<core::Pose>& a, const std::vector<core::Pose>
 
 int FrameCount(teleop::TaskKind kind) { return kind == teleop::TaskKind::kValve ? 2 : 1; }
 
-std::shared_ptr<const hsmm::TpHsmm> LoadChecked(const std::filesystem::path& file, int input_dim,
+std::shared_ptr<const hsmm::TpHsmm> LoadChecked(const EngineSetup& setup,
+                                                const std::filesystem::path& file, int input_dim,
                                                 int frames, const std::string& config_file,
                                                 const std::string& key) {
-  auto model = std::make_shared<const hsmm::TpHsmm>(hsmm::LoadModel(file));
+  std::shared_ptr<const hsmm::TpHsmm> model =
+      setup.load_model ? setup.load_model(file)
+                       : std::make_shared<const hsmm::TpHsmm>(hsmm::LoadModel(file));
   if (model->input_dim != input_dim || model->output_dim() != 7) {
     throw core::ConfigError(
         config_file, key,
@@ -72,7 +75,7 @@ Engine::Engine(const AssistOptions& options, const EngineSetup& setup,
         files.task == teleop::TaskKind::kTarget ? setup.tool_tip_offset : setup.grasp_offset;
     const int frames = FrameCount(files.task);
     if (!files.model.empty()) {
-      task->model = LoadChecked(files.model, 7, frames, config_file, key + ".model");
+      task->model = LoadChecked(setup, files.model, 7, frames, config_file, key + ".model");
       task->adapted = std::make_unique<hsmm::AdaptedModel>(*task->model);
       task->filter = std::make_unique<hsmm::OccupancyFilter>(*task->model);
       task->predictor = std::make_unique<hsmm::OccupancyFilter>(*task->model);
@@ -84,7 +87,7 @@ Engine::Engine(const AssistOptions& options, const EngineSetup& setup,
     }
     if (!files.phase_model.empty()) {
       task->phase_model =
-          LoadChecked(files.phase_model, 1, frames, config_file, key + ".phase_model");
+          LoadChecked(setup, files.phase_model, 1, frames, config_file, key + ".phase_model");
       task->adapted_phase = std::make_unique<hsmm::AdaptedModel>(*task->phase_model);
     }
     tasks_.push_back(std::move(task));

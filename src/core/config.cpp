@@ -14,6 +14,40 @@ std::string PlaceOf(const YAML::Mark& mark) {
   return std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
 }
 
+// a copy of `node` built from new nodes (YAML::Clone keeps a mark of line 1, column 1)
+YAML::Node Rebuilt(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Map: {
+      YAML::Node map(YAML::NodeType::Map);
+      for (YAML::const_iterator it = node.begin(); it != node.end(); ++it) {
+        map[it->first.Scalar()] = Rebuilt(it->second);
+      }
+      return map;
+    }
+    case YAML::NodeType::Sequence: {
+      YAML::Node list(YAML::NodeType::Sequence);
+      for (const YAML::Node& element : node) list.push_back(Rebuilt(element));
+      return list;
+    }
+    case YAML::NodeType::Scalar:
+      return YAML::Node(node.Scalar());
+    default:
+      return YAML::Node(YAML::NodeType::Null);
+  }
+}
+
+std::vector<std::string> SplitDotted(const std::string& text) {
+  std::vector<std::string> parts(1);
+  for (const char c : text) {
+    if (c == '.') {
+      parts.emplace_back();
+    } else {
+      parts.back() += c;
+    }
+  }
+  return parts;
+}
+
 std::string JoinKeys(const std::vector<std::string>& keys) {
   std::string out;
   for (const std::string& k : keys) out += (out.empty() ? "" : ", ") + k;
@@ -35,6 +69,10 @@ ConfigNode ConfigNode::Parse(const std::string& text, const std::string& file) {
   } catch (const YAML::Exception& e) {
     throw ConfigError(file, PlaceOf(e.mark), "not valid YAML: " + e.msg);
   }
+}
+
+ConfigNode ConfigNode::FromNode(YAML::Node root, const std::string& file) {
+  return ConfigNode(std::move(root), std::make_shared<const std::string>(file), "");
 }
 
 std::string ConfigNode::Place() const { return node_ ? PlaceOf(node_.Mark()) : ""; }
@@ -162,6 +200,28 @@ Eigen::VectorXd ConfigNode::GetVector(const std::string& key, int size) const {
 Eigen::VectorXd ConfigNode::GetVector(const std::string& key,
                                       const Eigen::VectorXd& fallback) const {
   return Has(key) ? Child(key).AsVector(static_cast<int>(fallback.size())) : fallback;
+}
+
+std::string SetConfigKey(YAML::Node root, const std::string& dotted, const YAML::Node& value) {
+  const std::vector<std::string> parts = SplitDotted(dotted);
+  for (const std::string& p : parts) {
+    if (p.empty()) return "'" + dotted + "' is not a dotted key path (an empty part)";
+  }
+  YAML::Node cur = root;
+  std::string prefix;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    prefix += (i ? "." : "") + parts[i];
+    const YAML::Node next = cur[parts[i]];
+    if (!next.IsDefined() || next.IsNull()) {
+      cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
+    } else if (!next.IsMap()) {
+      return "'" + prefix + "' is a value, not a section, so '" + dotted + "' cannot be set";
+    }
+    YAML::Node child = cur[parts[i]];
+    cur.reset(child);
+  }
+  cur[parts.back()] = Rebuilt(value);
+  return "";
 }
 
 }  // namespace teleassist::core

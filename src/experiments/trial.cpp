@@ -13,6 +13,7 @@
 #include "teleassist/core/csv.hpp"
 #include "teleassist/core/error.hpp"
 #include "teleassist/core/log.hpp"
+#include "teleassist/experiments/trial_cache.hpp"
 #include "teleassist/render/image.hpp"
 #include "teleassist/sim/arm.hpp"
 #include "teleassist/sim/handlers.hpp"
@@ -65,11 +66,18 @@ void EngageWeld(mjModel* m, const mjData* d, const ObjectIds& ids) {
   m->eq_active[ids.weld] = 1;
 }
 
-std::unique_ptr<operators::Operator> MakeOperator(const TrialOptions& o,
-                                                  const core::Pose& X_start) {
+// a recording, read through the cache when there is one
+std::shared_ptr<const operators::Recording> ReadRecording(const std::filesystem::path& file,
+                                                          TrialCache* cache) {
+  if (cache != nullptr) return cache->Recording(file);
+  return std::make_shared<const operators::Recording>(operators::ReadRecording(file));
+}
+
+std::unique_ptr<operators::Operator> MakeOperator(const TrialOptions& o, const core::Pose& X_start,
+                                                  TrialCache* cache) {
   if (o.operator_kind == OperatorKind::kRecorded) {
     auto op = std::make_unique<operators::RecordedOperator>();
-    op->Reset(operators::ReadRecording(o.recorded.file), o.recorded);
+    op->Reset(*ReadRecording(o.recorded.file, cache), o.recorded);
     return op;
   }
   auto op = std::make_unique<operators::ScriptedOperator>();
@@ -98,15 +106,33 @@ void CheckStartPose(const TrialOptions& o, const char* key, const Eigen::VectorX
   if (!problem.empty()) throw core::ConfigError(o.config_file, key, problem);
 }
 
+// The trial's own model: a working copy of its compiled scene (the grasp writes eq_data and
+// toggles eq_active, which live in mjModel in MuJoCo 2.2.2). scene.xml is written first, so that
+// the compiler's errors name it. With a cache (a sweep worker) composition and compilation happen
+// once per scene; without, every time.
+sim::Model LoadScene(const robot::ComposeOptions& compose, const std::filesystem::path& out_dir,
+                     TrialCache* cache) {
+  const std::filesystem::path scene = out_dir / "scene.xml";
+  if (cache == nullptr) {
+    const std::string mjcf = robot::ComposeWorkcell(compose);
+    core::WriteFileAtomically(scene, mjcf);
+    return sim::Model::FromString(mjcf, scene.string());
+  }
+  const std::shared_ptr<CachedScene> cached = cache->Compose(compose);
+  core::WriteFileAtomically(scene, cached->mjcf);
+  return cache->Compile(cached.get(), scene.string()).Copy();
+}
+
 // Everything one trial holds: model, data, stages, their inputs and outputs (preallocated).
 class Runner {
  public:
-  Runner(const TrialOptions& options, const std::filesystem::path& out_dir, const TrialHooks& hooks)
+  Runner(const TrialOptions& options, const std::filesystem::path& out_dir, const TrialHooks& hooks,
+         TrialCache* cache)
       : o_(options),
         hooks_(hooks),
+        cache_(cache),
         out_dir_(out_dir),
-        mjcf_(robot::ComposeWorkcell(options.compose)),
-        model_(Load(mjcf_, out_dir)),
+        model_(LoadScene(options.compose, out_dir, cache)),
         data_(model_),
         m_(model_.get_mutable()),
         d_(data_.get()),
@@ -131,12 +157,6 @@ class Runner {
   TrialResult Run();
 
  private:
-  static sim::Model Load(const std::string& mjcf, const std::filesystem::path& out_dir) {
-    const std::filesystem::path scene = out_dir / "scene.xml";
-    core::WriteFileAtomically(scene, mjcf);
-    return sim::Model::FromString(mjcf, scene.string());
-  }
-
   void ResetStages();
   void ControlTick(double t);
   void OperatorSide(double t);
@@ -164,8 +184,8 @@ class Runner {
 
   const TrialOptions& o_;
   const TrialHooks& hooks_;  // live runs: their operator and tick observer (empty for batch runs)
+  TrialCache* cache_;        // a sweep worker's scenes, model files and recordings; or nullptr
   std::filesystem::path out_dir_;
-  std::string mjcf_;
   sim::Model model_;
   sim::Data data_;
   mjModel* m_;
@@ -248,12 +268,18 @@ assist::EngineSetup Runner::EngineSetupOf(double control_dt) const {
 }
 
 void Runner::ResetStages() {
-  operator_ = hooks_.make_operator ? hooks_.make_operator(X_start_) : MakeOperator(o_, X_start_);
+  operator_ =
+      hooks_.make_operator ? hooks_.make_operator(X_start_) : MakeOperator(o_, X_start_, cache_);
   drive_.Reset(master_.limits(), o_.master_drive, &drive_out_);
   uplink_.Reset(o_.uplink, o_.seed * 2 + 1);
   downlink_.Reset(o_.downlink, o_.seed * 2 + 2);
   const double control_dt = 1.0 / o_.control_rate_hz;
   engine_setup_ = EngineSetupOf(control_dt);
+  if (cache_ != nullptr) {
+    engine_setup_.load_model = [cache = cache_](const std::filesystem::path& file) {
+      return cache->Model(file);
+    };
+  }
   engine_ = std::make_unique<assist::Engine>(o_.assistance, engine_setup_, o_.config_file);
   engine_out_ = engine_->MakeOutput();
   controller_.Reset(assist::ControllerOptionsFor(o_.assistance, *engine_, control_dt, o_.lqr_r));
@@ -272,7 +298,7 @@ void Runner::ResetStages() {
     timing.schedule.clear();
     reference_start_s_ = timing.start_s;
     reference_.emplace();
-    reference_->Reset(operators::ReadRecording(o_.reference_path), timing);
+    reference_->Reset(*ReadRecording(o_.reference_path, cache_), timing);
   }
 }
 
@@ -469,12 +495,12 @@ void Runner::LogRow(double t) {
   row.downlink_age_s = down_rx_.has_packet ? down_rx_.age_s : -1.0;
   row.ref = X_ref_;
   row.ee = remote_state_.X_WE;
-  row.master_q = master_state_.q;
-  row.master_qd = master_state_.qd;
-  row.master_tau = drive_out_.tau;
-  row.remote_q = remote_state_.q;
-  row.remote_qd = remote_state_.qd;
-  row.remote_tau = tracker_out_.tau;
+  row.master_q = &master_state_.q;
+  row.master_qd = &master_state_.qd;
+  row.master_tau = &drive_out_.tau;
+  row.remote_q = &remote_state_.q;
+  row.remote_qd = &remote_state_.qd;
+  row.remote_tau = &tracker_out_.tau;
   row.valve_angle = objects_.valve_angle;
   row.contacts = d_->ncon;
   row.task = engine_out_.task;
@@ -497,7 +523,8 @@ void Runner::LogRow(double t) {
 
 TrialResult Runner::Run() {
   int states = static_cast<int>(engine_out_.occupancy.size());
-  log_ = std::make_unique<internal::TrialLog>(out_dir_, states, engine_->num_tasks());
+  log_ =
+      std::make_unique<internal::TrialLog>(out_dir_, states, engine_->num_tasks(), o_.log_columns);
   const double dt = m_->opt.timestep;
   const long control_every = std::max(1L, std::lround(1.0 / (o_.control_rate_hz * dt)));
   const long log_every = std::max(1L, std::lround(o_.log_period_s / dt));
@@ -596,6 +623,7 @@ void Runner::Finish(TrialResult* r) {
   core::WriteFileAtomically(out_dir_ / "config.yaml", resolved);
   core::WriteFileAtomically(out_dir_ / "manifest.json", internal::ManifestJson(o_, resolved));
   core::WriteFileAtomically(out_dir_ / "metrics.json", internal::MetricsJson(o_, *r));
+  WriteOutputsManifest(out_dir_);  // last: its presence says the folder is complete
 }
 
 // demonstration.csv (t, pose, gripper; times from the first sample) and frames.csv of this trial
@@ -622,22 +650,32 @@ void Runner::WriteDemonstration() const {
   frames.Commit();
 }
 
+TrialResult Run(const TrialOptions& options, const std::filesystem::path& out_dir,
+                const TrialHooks& hooks, TrialCache* cache) {
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw core::IoError(out_dir.string(), "cannot create folder: " + ec.message());
+  Runner runner(options, out_dir, hooks, cache);
+  const TrialResult result = runner.Run();
+  if (!result.complete)
+    throw TrialDivergedError(result.divergence + " (outputs marked incomplete)");
+  return result;
+}
+
 }  // namespace
 
 TrialResult RunTrial(const TrialOptions& options, const std::filesystem::path& out_dir) {
-  return RunTrial(options, out_dir, TrialHooks{});
+  return Run(options, out_dir, TrialHooks{}, nullptr);
 }
 
 TrialResult RunTrial(const TrialOptions& options, const std::filesystem::path& out_dir,
                      const TrialHooks& hooks) {
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec) throw core::IoError(out_dir.string(), "cannot create folder: " + ec.message());
-  Runner runner(options, out_dir, hooks);
-  const TrialResult result = runner.Run();
-  if (!result.complete)
-    throw core::InternalError(result.divergence + " (outputs marked incomplete)");
-  return result;
+  return Run(options, out_dir, hooks, nullptr);
+}
+
+TrialResult RunTrial(const TrialOptions& options, const std::filesystem::path& out_dir,
+                     TrialCache& cache) {
+  return Run(options, out_dir, TrialHooks{}, &cache);
 }
 
 }  // namespace teleassist::experiments

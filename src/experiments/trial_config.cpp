@@ -11,6 +11,7 @@
 #include "teleassist/core/csv.hpp"
 #include "teleassist/core/error.hpp"
 #include "teleassist/experiments/trial.hpp"
+#include "trial_log.hpp"
 
 namespace teleassist::experiments {
 namespace {
@@ -220,8 +221,8 @@ std::string TrialOptions::master_site() const {
 TrialOptions ParseTrialConfig(const core::ConfigNode& root,
                               const std::filesystem::path& source_dir) {
   root.ExpectKeys({"name", "seed", "scene", "task", "operator", "clutch", "uplink", "downlink",
-                   "assistance", "control", "time_limit_s", "linger_s", "log_period_s", "reference",
-                   "video", "demonstration_period_s"});
+                   "assistance", "control", "time_limit_s", "linger_s", "log", "log_period_s",
+                   "reference", "video", "demonstration_period_s"});
   const std::filesystem::path folder = std::filesystem::path(root.file()).parent_path();
   const std::filesystem::path base =
       folder.empty() ? std::filesystem::current_path() : std::filesystem::absolute(folder);
@@ -255,7 +256,7 @@ TrialOptions ParseTrialConfig(const core::ConfigNode& root,
   CheckStartPose(root, "remote_q0", o.remote_q0);
   o.time_limit_s = Positive(root, "time_limit_s", o.time_limit_s);
   o.linger_s = NonNegative(root, "linger_s", o.linger_s);
-  o.log_period_s = Positive(root, "log_period_s", o.log_period_s);
+  internal::ParseLogOptions(root, &o);  // log: {period_s, columns} (or the older log_period_s)
   if (root.Has("reference")) o.reference_path = Resolve(base, root.GetString("reference"));
   if (root.Has("video")) ParseVideo(root.Child("video"), &o);
   o.demonstration_period_s = NonNegative(root, "demonstration_period_s", o.demonstration_period_s);

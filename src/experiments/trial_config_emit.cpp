@@ -181,7 +181,18 @@ std::string Emit(const TrialOptions& o, bool comments) {
   EmitControl(w, o);
   w.Number("time_limit_s", o.time_limit_s, "the trial ends here at the latest (s)");
   w.Number("linger_s", o.linger_s, "keep running this long after success (s)");
-  w.Number("log_period_s", o.log_period_s, "one trajectory.csv row every this much simulated time");
+  w.Begin("log", "trajectory.csv");
+  w.Number("period_s", o.log_period_s, "one row every this much simulated time");
+  std::string columns = "[";
+  for (const std::string& c : o.log_columns) {
+    columns += columns.size() > 1 ? ", \"" : "\"";
+    for (const char ch : c)
+      columns += ch == '"' || ch == '\\' ? std::string("\\") + ch : std::string(1, ch);
+    columns += '"';
+  }
+  w.Raw("columns", columns + "]",
+        "names or patterns ('*': any run of characters), e.g. [ee_*, valve_angle]; t always");
+  w.End();
   if (!o.reference_path.empty()) {
     w.String("reference", o.reference_path.string(), "path to compare with");
   }

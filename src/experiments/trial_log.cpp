@@ -1,11 +1,18 @@
 #include "trial_log.hpp"
 
+#include <fmt/compile.h>
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "teleassist/core/atomic_file.hpp"
 #include "teleassist/core/csv.hpp"
+#include "teleassist/core/error.hpp"
 #include "teleassist/core/hash.hpp"
 #include "teleassist/sim/arm.hpp"
 
@@ -81,15 +88,96 @@ std::vector<std::string> TrajectoryColumns(int states, int tasks) {
   return c;
 }
 
-TrialLog::TrialLog(const std::filesystem::path& out_dir, int states, int tasks)
+namespace {
+
+// `*` matches any run of characters (none included)
+bool Matches(const char* pattern, const char* name) {
+  if (*pattern == '\0') return *name == '\0';
+  if (*pattern == '*')
+    return Matches(pattern + 1, name) || (*name != '\0' && Matches(pattern, name + 1));
+  return *pattern == *name && Matches(pattern + 1, name + 1);
+}
+
+bool MatchesAny(const std::vector<std::string>& patterns, const std::string& name) {
+  for (const std::string& p : patterns) {
+    if (Matches(p.c_str(), name.c_str())) return true;
+  }
+  return false;
+}
+
+double Period(const core::ConfigNode& node) {
+  const double v = node.AsDouble();
+  if (!(v > 0.0) || !std::isfinite(v)) node.Fail(core::FormatNumber(v) + " must be > 0");
+  return v;
+}
+
+}  // namespace
+
+bool IsTrajectoryColumnPattern(const std::string& pattern) {
+  // every column name some trial has: the fixed ones, and p_state_<i>, p_task_<m> for any i, m
+  std::vector<std::string> names = TrajectoryColumns(0, 0);
+  for (int i = 0; i < 100; ++i) {
+    names.push_back("p_state_" + std::to_string(i));
+    names.push_back("p_task_" + std::to_string(i));
+  }
+  return MatchesAny({pattern}, "p_state_1000") || MatchesAny({pattern}, "p_task_1000") ||
+         std::any_of(names.begin(), names.end(),
+                     [&pattern](const std::string& n) { return MatchesAny({pattern}, n); });
+}
+
+std::vector<int> TrajectoryColumnSelection(const std::vector<std::string>& columns,
+                                           const std::vector<std::string>& patterns) {
+  std::vector<int> selected;
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    if (columns[i] == "t" || MatchesAny(patterns, columns[i]))
+      selected.push_back(static_cast<int>(i));
+  }
+  return selected;
+}
+
+void ParseLogOptions(const core::ConfigNode& root, TrialOptions* o) {
+  if (root.Has("log_period_s") && root.Has("log")) {
+    root.Child("log_period_s")
+        .Fail("the log period is given twice: keep log.period_s (log_period_s is its older name)");
+  }
+  if (root.Has("log_period_s")) o->log_period_s = Period(root.Child("log_period_s"));
+  if (!root.Has("log")) return;
+  const core::ConfigNode log = root.Child("log");
+  log.ExpectKeys({"period_s", "columns"});
+  if (log.Has("period_s")) o->log_period_s = Period(log.Child("period_s"));
+  if (!log.Has("columns")) return;
+  const core::ConfigNode columns = log.Child("columns");
+  const std::vector<core::ConfigNode> elements = columns.Elements();  // refuses a non-list
+  if (elements.empty())
+    columns.Fail("an empty list (t is always written; '*' selects every column)");
+  o->log_columns.clear();
+  for (const core::ConfigNode& c : elements) {
+    const std::string pattern = c.AsString();
+    if (!IsTrajectoryColumnPattern(pattern)) {
+      c.Fail("'" + pattern +
+             "' matches no trajectory.csv column (docs/FORMATS.md lists them; '*' "
+             "matches any run of characters, e.g. 'ee_*')");
+    }
+    o->log_columns.push_back(pattern);
+  }
+}
+
+TrialLog::TrialLog(const std::filesystem::path& out_dir, int states, int tasks,
+                   const std::vector<std::string>& columns)
     : trajectory_(out_dir / "trajectory.csv"),
       events_(out_dir / "events.csv"),
       states_(states),
       tasks_(tasks > 1 ? tasks : 0) {
-  const std::vector<std::string> columns = TrajectoryColumns(states, tasks);
-  core::WriteCsvHeader(trajectory_.stream(), columns);
+  const std::vector<std::string> all = TrajectoryColumns(states, tasks);
+  selected_ = TrajectoryColumnSelection(all, columns);
+  std::vector<std::string> names;
+  for (const int i : selected_) names.push_back(all[static_cast<std::size_t>(i)]);
+  core::WriteCsvHeader(trajectory_.stream(), names);
   events_.stream() << "t,event,value,detail\n";
-  row_.resize(static_cast<Eigen::Index>(columns.size()));
+  row_.resize(static_cast<Eigen::Index>(all.size()));
+  // the longest shortest-round-trip double is 24 characters (-2.2250738585072014e-308), plus a
+  // separator: the buffer never grows after this
+  text_.reserve(25 * selected_.size() + 1);
 }
 
 void TrialLog::Row(const TrajectoryRow& r) {
@@ -108,7 +196,7 @@ void TrialLog::Row(const TrajectoryRow& r) {
   at = PutPose(&row_, at, r.ref);
   at = PutPose(&row_, at, r.ee);
   for (const Eigen::VectorXd* v :
-       {&r.master_q, &r.master_qd, &r.master_tau, &r.remote_q, &r.remote_qd, &r.remote_tau}) {
+       {r.master_q, r.master_qd, r.master_tau, r.remote_q, r.remote_qd, r.remote_tau}) {
     at = PutVector(&row_, at, *v);
   }
   row_(at++) = r.valve_angle;
@@ -134,9 +222,15 @@ void TrialLog::Row(const TrajectoryRow& r) {
     } else {
       row_.segment(at, tasks_).setZero();
     }
-    at += tasks_;
   }
-  core::WriteCsvRow(trajectory_.stream(), row_);
+  // "{}": the shortest round-trip form, the text core::FormatNumber gives
+  text_.clear();
+  for (std::size_t k = 0; k < selected_.size(); ++k) {
+    if (k > 0) text_.push_back(',');
+    fmt::format_to(std::back_inserter(text_), FMT_COMPILE("{}"), row_(selected_[k]));
+  }
+  text_.push_back('\n');
+  trajectory_.stream().write(text_.data(), static_cast<std::streamsize>(text_.size()));
 }
 
 void TrialLog::Event(double t, const std::string& event, double value, const std::string& detail) {
@@ -192,3 +286,91 @@ std::string ManifestJson(const TrialOptions& options, const std::string& resolve
 }
 
 }  // namespace teleassist::experiments::internal
+
+namespace teleassist::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+
+// FNV-1a 64 of a file's content, read in chunks (the value core::Fnv1a64 gives for its text)
+std::string FileHash(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw core::IoError(file.string(), "cannot read");
+  std::uint64_t h = 14695981039346656037ull;
+  char chunk[1 << 16];
+  while (in) {
+    in.read(chunk, sizeof chunk);
+    const std::streamsize n = in.gcount();
+    for (std::streamsize i = 0; i < n; ++i) {
+      h ^= static_cast<unsigned char>(chunk[i]);
+      h *= 1099511628211ull;
+    }
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+bool Listed(const fs::path& relative) {
+  const std::string name = relative.filename().string();
+  if (name.empty() || name.front() == '.') return false;  // an AtomicFile's temporary
+  const std::string whole = relative.generic_string();
+  return whole != "outputs.json" && whole != "trial.log" && whole != "run.json";
+}
+
+}  // namespace
+
+void WriteOutputsManifest(const fs::path& trial_dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(trial_dir, ec), end; !ec && it != end;
+       it.increment(ec)) {
+    if (!it->is_regular_file(ec)) continue;
+    const fs::path relative = it->path().lexically_relative(trial_dir);
+    if (Listed(relative)) names.push_back(relative.generic_string());
+  }
+  if (ec) throw core::IoError(trial_dir.string(), "cannot list the outputs: " + ec.message());
+  std::sort(names.begin(), names.end());
+  nlohmann::ordered_json files = nlohmann::ordered_json::array();
+  for (const std::string& name : names) {
+    nlohmann::ordered_json f;
+    f["name"] = name;
+    f["bytes"] = fs::file_size(trial_dir / name);
+    f["fnv1a64"] = FileHash(trial_dir / name);
+    files.push_back(f);
+  }
+  nlohmann::ordered_json m;
+  m["format"] = "teleassist-outputs/1";
+  m["files"] = files;
+  core::WriteFileAtomically(trial_dir / "outputs.json", m.dump(2) + "\n");
+}
+
+std::string OutputsProblem(const fs::path& trial_dir, bool check_hashes) {
+  const fs::path manifest = trial_dir / "outputs.json";
+  std::error_code ec;
+  if (!fs::is_regular_file(manifest, ec)) return "no outputs.json (unfinished or damaged)";
+  const nlohmann::json m = nlohmann::json::parse(core::ReadFile(manifest), nullptr, false);
+  if (m.is_discarded() || !m.contains("files") || !m["files"].is_array()) {
+    return "outputs.json is not an outputs manifest";
+  }
+  for (const nlohmann::json& f : m["files"]) {
+    if (!f.contains("name") || !f["name"].is_string() || !f.contains("bytes") ||
+        !f["bytes"].is_number_unsigned() || !f.contains("fnv1a64") || !f["fnv1a64"].is_string()) {
+      return "outputs.json has a malformed entry";
+    }
+    const std::string name = f["name"];
+    const fs::path file = trial_dir / name;
+    if (!fs::is_regular_file(file, ec)) return name + " is missing";
+    const std::uintmax_t bytes = fs::file_size(file, ec);
+    if (ec || bytes != f["bytes"].get<std::uintmax_t>()) {
+      return name + " has " + std::to_string(bytes) + " bytes, outputs.json says " +
+             std::to_string(f["bytes"].get<std::uintmax_t>());
+    }
+    if (check_hashes && FileHash(file) != f["fnv1a64"].get<std::string>()) {
+      return name + ": its content differs from outputs.json's hash";
+    }
+  }
+  return "";
+}
+
+}  // namespace teleassist::experiments

@@ -3,18 +3,22 @@
 // and at the end metrics.json and manifest.json. Every file goes through core::AtomicFile, so an
 // interrupted trial leaves no half-written file behind.
 
+#include <fmt/format.h>
+
 #include <Eigen/Core>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "teleassist/core/atomic_file.hpp"
+#include "teleassist/core/config.hpp"
 #include "teleassist/core/quaternion.hpp"
 #include "teleassist/experiments/trial.hpp"
 
 namespace teleassist::experiments::internal {
 
-/// One row of trajectory.csv (the runner fills it at every log period).
+/// One row of trajectory.csv (the runner fills it at every log period). The vectors are the
+/// runner's own (7 entries each), pointed to so that a row costs no allocation.
 struct TrajectoryRow {
   double t = 0.0;
   int mode = 0, phase = 0;
@@ -25,7 +29,8 @@ struct TrajectoryRow {
   double uplink_age_s = -1.0, downlink_age_s = -1.0;  ///< -1 before the first packet
   core::Pose ref;                                     ///< the reference the remote tracker follows
   core::Pose ee;                                      ///< the remote end-effector
-  Eigen::VectorXd master_q, master_qd, master_tau, remote_q, remote_qd, remote_tau;  // 7 each
+  const Eigen::VectorXd *master_q = nullptr, *master_qd = nullptr, *master_tau = nullptr;
+  const Eigen::VectorXd *remote_q = nullptr, *remote_qd = nullptr, *remote_tau = nullptr;
   double valve_angle = 0.0;
   int contacts = 0;  ///< active contacts (MuJoCo ncon)
   // the assistance engine
@@ -39,8 +44,12 @@ struct TrajectoryRow {
 
 class TrialLog {
  public:
-  /// `states`: the columns p_state_<i> (the engine's largest model); `tasks`: p_task_<m> when > 1.
-  TrialLog(const std::filesystem::path& out_dir, int states, int tasks);
+  /// `states`: the columns p_state_<i> (the engine's largest model); `tasks`: p_task_<m> when > 1;
+  /// `columns`: the log.columns patterns (TrajectoryColumnSelection).
+  TrialLog(const std::filesystem::path& out_dir, int states, int tasks,
+           const std::vector<std::string>& columns = {"*"});
+  /// Formats the row's selected columns (shortest round-trip, as core::FormatNumber) into a
+  /// buffer reserved for the longest row and kept between rows, and writes it: no allocation.
   void Row(const TrajectoryRow& row);
   /// An event: `t,event,value,detail` (value numeric, detail free text without commas).
   void Event(double t, const std::string& event, double value, const std::string& detail = "");
@@ -50,11 +59,23 @@ class TrialLog {
  private:
   core::AtomicFile trajectory_, events_;
   Eigen::VectorXd row_;
+  std::vector<int> selected_;  // indices into row_, in file order
+  fmt::memory_buffer text_;
   int states_ = 0, tasks_ = 0;
 };
 
-/// The column names of trajectory.csv, in order.
+/// The column names of trajectory.csv, in order (before any selection).
 std::vector<std::string> TrajectoryColumns(int states, int tasks);
+/// Whether a log.columns pattern (a name, `*` matching any run of characters) can match a column
+/// of some trial (p_state_<i> and p_task_<m> for any i, m).
+bool IsTrajectoryColumnPattern(const std::string& pattern);
+/// The indices of `columns` that a pattern of `patterns` matches, in order; `t` always.
+std::vector<int> TrajectoryColumnSelection(const std::vector<std::string>& columns,
+                                           const std::vector<std::string>& patterns);
+/// Reads `log: {period_s, columns}` (and the older top-level `log_period_s`) into `o`.
+/// @throws core::ConfigError at the key: a period that is not > 0, a pattern matching no column,
+///         an empty list, both `log_period_s` and `log.period_s`.
+void ParseLogOptions(const core::ConfigNode& root, TrialOptions* o);
 
 /// metrics.json of a result.
 std::string MetricsJson(const TrialOptions& options, const TrialResult& result);

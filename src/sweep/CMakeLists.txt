@@ -1,4 +1,4 @@
 teleassist_add_module(sweep
-  SOURCES sweep.cpp runner.cpp report.cpp regress.cpp
+  SOURCES sweep.cpp runner.cpp worker.cpp report.cpp regress.cpp
   PUBLIC teleassist::experiments teleassist::core
   PRIVATE fmt::fmt nlohmann_json::nlohmann_json yaml-cpp)

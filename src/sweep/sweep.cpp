@@ -52,30 +52,6 @@ struct Axis {
   std::vector<YAML::Node> values;
 };
 
-/// Sets `dotted` (a.b.c) in `root` to a copy of `value`, creating sections as needed.
-/// Returns an empty string or the problem.
-std::string SetKey(YAML::Node root, const std::string& dotted, const YAML::Node& value) {
-  const std::vector<std::string> parts = Split(dotted, '.');
-  for (const std::string& p : parts) {
-    if (p.empty()) return "'" + dotted + "' is not a dotted key path (an empty part)";
-  }
-  YAML::Node cur = root;
-  std::string prefix;
-  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
-    prefix += (i ? "." : "") + parts[i];
-    const YAML::Node next = cur[parts[i]];
-    if (!next.IsDefined() || next.IsNull()) {
-      cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
-    } else if (!next.IsMap()) {
-      return "'" + prefix + "' is a value, not a section, so '" + dotted + "' cannot be set";
-    }
-    YAML::Node child = cur[parts[i]];
-    cur.reset(child);
-  }
-  cur[parts.back()] = YAML::Clone(value);
-  return "";
-}
-
 /// splitmix64: a portable, seeded stream for the random samples (std distributions differ
 /// between standard libraries, this does not).
 std::uint64_t SplitMix64(std::uint64_t x) {
@@ -249,7 +225,7 @@ Sweep LoadSweep(const fs::path& file, const fs::path& source_dir,
     SweepTrial trial;
     trial.index = static_cast<int>(n);
     auto set = [&](const std::string& key, const YAML::Node& value, const std::string& place) {
-      const std::string problem = SetKey(config, key, value);
+      const std::string problem = core::SetConfigKey(config, key, value);
       if (!problem.empty()) throw core::ConfigError(where, place, problem);
     };
     for (const auto& [key, value] : fixed) set(key, value, fixed_place[key]);
@@ -284,7 +260,7 @@ Sweep LoadSweep(const fs::path& file, const fs::path& source_dir,
     for (const KeyValue& kv : extra) {
       const YAML::Node value = YAML::Load(kv.value);
       for (const std::string& k : Split(kv.key, '+')) {
-        const std::string problem = SetKey(config, k, value);
+        const std::string problem = core::SetConfigKey(config, k, value);
         if (!problem.empty()) throw core::UsageError("--set " + kv.key + ": " + problem);
       }
     }

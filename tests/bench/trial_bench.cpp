@@ -1,13 +1,18 @@
 // A teleoperation trial without video against bare mj_step of the same composed model for the same
 // number of steps (issue 8: aim >= 0.8x for DC; issue 9: >= 0.8x for SC, >= 0.6x for AC), per
-// assistance mode, and the cost of video per frame
+// assistance mode; the trial as a sweep worker runs it (cached scene and models) and the cost of
+// its trajectory log (issue 22); and the cost of video per frame
 // against a bare render loop of the same scene (aim >= 0.9x). Counters: steps_per_s (or frames).
 // Compare the figures of one run only (the machine's speed varies several-fold between days).
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "teleassist/experiments/trial.hpp"
+#include "teleassist/experiments/trial_cache.hpp"
 #include "teleassist/render/renderer.hpp"
 #include "teleassist/sim/model.hpp"
 #include "teleassist/sim/simulation.hpp"
@@ -81,6 +86,43 @@ BENCHMARK_CAPTURE(BM_AssistedTrial, sc, "sc")->Unit(benchmark::kMillisecond)->Mi
 BENCHMARK_CAPTURE(BM_AssistedTrial, ac, "ac")->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK_CAPTURE(BM_AssistedTrial, vfc, "vfc")->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK_CAPTURE(BM_AssistedTrial, blend, "blend")->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// the trial as a sweep worker runs it: the scene composed and compiled once, the model files read
+// once (experiments::TrialCache); what is left is the trial itself and its files
+void BM_DirectControlTrialInWorker(benchmark::State& state) {
+  const TrialOptions o = Options();
+  const std::filesystem::path dir = OutDir("dc_worker");
+  TrialCache cache;
+  RunTrial(o, dir, cache);  // the worker's first trial compiles
+  long steps = 0;
+  for (auto _ : state) steps = RunTrial(o, dir, cache).steps;
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_DirectControlTrialInWorker)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// the cost of trajectory.csv: the worker's trial with the default log (every column every 10 ms),
+// with a few columns, and with one row in all (log.period_s = the trial's length); the differences
+// are the log's cost, per row in the counter `rows`
+void BM_TrialLog(benchmark::State& state, double period_s, std::vector<std::string> columns) {
+  TrialOptions o = Options();
+  o.log_period_s = period_s;
+  o.log_columns = std::move(columns);
+  const std::filesystem::path dir = OutDir("log");
+  TrialCache cache;
+  RunTrial(o, dir, cache);
+  for (auto _ : state) RunTrial(o, dir, cache);
+  state.counters["rows"] = static_cast<double>(std::lround(kTrialSeconds / period_s) + 1);
+}
+BENCHMARK_CAPTURE(BM_TrialLog, every_column_10ms, 0.01, {"*"})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
+BENCHMARK_CAPTURE(BM_TrialLog, pose_columns_10ms, 0.01, {"ee_*", "valve_angle"})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
+BENCHMARK_CAPTURE(BM_TrialLog, one_row, kTrialSeconds, {"*"})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
 
 // bare render loop of the composed scene at the trial's video settings (640x480, fast defaults)
 void BM_BareRender(benchmark::State& state) {

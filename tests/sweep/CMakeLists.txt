@@ -8,3 +8,8 @@ teleassist_add_test(sweep_cli_test
   LIBS teleassist::sweep nlohmann_json::nlohmann_json)
 target_compile_definitions(sweep_cli_test PRIVATE TELEASSIST_PROGRAM="$<TARGET_FILE:teleassist>")
 add_dependencies(sweep_cli_test teleassist)
+teleassist_add_test(worker_cli_test
+  SOURCES worker_cli_test.cpp
+  LIBS teleassist::sweep nlohmann_json::nlohmann_json)
+target_compile_definitions(worker_cli_test PRIVATE TELEASSIST_PROGRAM="$<TARGET_FILE:teleassist>")
+add_dependencies(worker_cli_test teleassist)

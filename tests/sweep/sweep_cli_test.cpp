@@ -1,7 +1,9 @@
 // The sweep, report and regress commands run as a user would (the built program, real short
 // trials): interruption and SIGKILL keep every finished trial and leave no half-written one, resume
 // reruns only the unfinished, shards merge, report refuses missing trials, regress catches a
-// perturbed tracker gain, and a trial that cannot write its outputs exits 74.
+// perturbed tracker gain, and trials that cannot write their outputs (a full disk) exit 74.
+#include "sweep_cli.hpp"
+
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/stat.h>
@@ -20,92 +22,9 @@
 
 #include "teleassist/core/atomic_file.hpp"
 #include "teleassist/sweep/sweep.hpp"
-#include "testing.hpp"
 
 namespace teleassist {
 namespace {
-
-namespace fs = std::filesystem;
-using namespace std::chrono_literals;
-
-using RunResult = testing::ShellResult;
-using testing::RunShell;
-using testing::ShellQuote;
-
-std::string Command(const std::vector<std::string>& args) {
-  std::string command = ShellQuote(TELEASSIST_PROGRAM);
-  for (const std::string& a : args) command.append(" ").append(ShellQuote(a));
-  return command;
-}
-
-RunResult RunCli(const std::vector<std::string>& args) { return RunShell(Command(args)); }
-
-bool Contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
-
-fs::path Data() { return teleassist::testing::SourceDir() / "tests/sweep/data"; }
-
-/// Starts the program in the background (stdout/stderr to files in `dir`).
-pid_t Spawn(const std::vector<std::string>& args, const fs::path& dir) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const std::string line = "exec " + Command(args) + " >" +
-                             ShellQuote((dir / "bg.out").string()) + " 2>" +
-                             ShellQuote((dir / "bg.err").string());
-    ::execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  return pid;
-}
-
-int WaitExit(pid_t pid) {
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-/// Folders of `out` named by a trial ID (complete or not) and the `*.tmp-*` ones.
-struct Folders {
-  std::vector<std::string> results, tmp;
-};
-Folders Scan(const fs::path& out) {
-  Folders f;
-  std::error_code ec;
-  for (const fs::directory_entry& e : fs::directory_iterator(out, ec)) {
-    if (!e.is_directory()) continue;
-    const std::string name = e.path().filename().string();
-    if (name == "configs" || name == "failed" || name == "plots") continue;
-    (name.find(".tmp-") != std::string::npos ? f.tmp : f.results).push_back(name);
-  }
-  return f;
-}
-
-int CountComplete(const fs::path& out) {
-  int n = 0;
-  for (const std::string& id : Scan(out).results) {
-    std::error_code ec;
-    n += fs::is_regular_file(out / id / "metrics.json", ec) ? 1 : 0;
-  }
-  return n;
-}
-
-/// Waits until `predicate` holds (at most `limit`).
-template <typename Predicate>
-bool WaitFor(Predicate predicate, std::chrono::seconds limit = 120s) {
-  const auto end = std::chrono::steady_clock::now() + limit;
-  while (std::chrono::steady_clock::now() < end) {
-    if (predicate()) return true;
-    std::this_thread::sleep_for(10ms);
-  }
-  return false;
-}
-
-ino_t Inode(const fs::path& p) {
-  struct stat s {};
-  ::stat(p.c_str(), &s);
-  return s.st_ino;
-}
 
 /// Every folder named by an ID is a complete trial: the trial's files and run.json.
 void ExpectOnlyCompleteResults(const fs::path& out) {
@@ -222,21 +141,8 @@ TEST(SweepCli, SigkillMidTrialKeepsFinishedTrialsAndResumes) {
   for (const std::string& id : left.results)
     inodes.emplace_back(id, Inode(out / id / "metrics.json"));
   // the killed sweep's worker died with it (PR_SET_PDEATHSIG): no process still writes there
-  if (!left.tmp.empty()) {
-    const std::string tmp = (out / left.tmp.front()).string();
-    EXPECT_TRUE(WaitFor(
-        [&] {
-          for (const fs::directory_entry& p : fs::directory_iterator("/proc")) {
-            std::ifstream in(p.path() / "cmdline");
-            std::string cmdline((std::istreambuf_iterator<char>(in)),
-                                std::istreambuf_iterator<char>());
-            if (Contains(cmdline, tmp)) return false;
-          }
-          return true;
-        },
-        10s))
-        << "a worker outlived the killed sweep";
-  }
+  EXPECT_TRUE(WaitFor([&] { return WorkerPids(out).empty(); }, 10s))
+      << "a worker outlived the killed sweep";
   const RunResult report = RunCli({"report", out.string(), "--no-plots"});
   EXPECT_EQ(report.code, kept < 4 ? 66 : 0) << report.err;
 
@@ -273,7 +179,20 @@ TEST(SweepCli, ShardsShareAFolderAndMerge) {
   }
 }
 
-TEST(SweepCli, TrialThatCannotWriteItsOutputsExits74AndLeavesNoPartialFile) {
+/// Entries of `dir` whose name starts with `prefix`.
+std::vector<std::string> Named(const fs::path& dir, const std::string& prefix) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(prefix, 0) == 0) names.push_back(name);
+  }
+  return names;
+}
+
+// issue 21 items 8 and 10: a failed `trial --out X` leaves nothing at X; a sweep whose trials all
+// fail on I/O exits 74 like them, and a resume that succeeds removes their failure logs
+TEST(SweepCli, FullDiskTrialLeavesNothingSweepExits74ResumeClearsFailureLogs) {
   const fs::path dir = teleassist::testing::MakeTempDir("sweep_fsize");
   const fs::path out = dir / "trial";
   // 64 KiB: scene.xml fits, trajectory.csv (1.5 s at 100 rows/s, ~1 MB) does not. SIGXFSZ is
@@ -282,17 +201,14 @@ TEST(SweepCli, TrialThatCannotWriteItsOutputsExits74AndLeavesNoPartialFile) {
   RunResult r = RunShell(limited + Command({"trial", (Data() / "base_target.yaml").string(),
                                             "--out", out.string(), "--quiet"}));
   EXPECT_EQ(r.code, 74) << r.err;
-  EXPECT_TRUE(Contains(r.err, "error: " + (out / "trajectory.csv").string() + ": write failed"))
-      << r.err;
-  EXPECT_FALSE(fs::exists(out / "metrics.json"));
-  for (const fs::directory_entry& e : fs::directory_iterator(out)) {
-    EXPECT_NE(e.path().filename().string().front(), '.') << "temporary file left: " << e.path();
-  }
-  // through a sweep: the trial is a failure with its message, never a result folder
+  EXPECT_TRUE(Contains(r.err, "trajectory.csv: write failed")) << r.err;
+  EXPECT_FALSE(fs::exists(out)) << "a failed trial left its folder";
+  EXPECT_EQ(Named(dir, "trial"), std::vector<std::string>{}) << "a temporary folder was left";
+  // through a sweep: the trials are failures with their message, never result folders
   const fs::path sweep_out = dir / "sweep";
   r = RunShell(limited + Command({"sweep", (Data() / "quick.yaml").string(), "--out",
                                   sweep_out.string(), "--quiet", "-j", "2"}));
-  EXPECT_EQ(r.code, 70) << r.err;
+  EXPECT_EQ(r.code, 74) << r.err;
   EXPECT_TRUE(Contains(r.err, "4 trial(s) failed")) << r.err;
   EXPECT_TRUE(Contains(r.err, "exit 74")) << r.err;
   EXPECT_TRUE(Scan(sweep_out).results.empty());
@@ -305,6 +221,12 @@ TEST(SweepCli, TrialThatCannotWriteItsOutputsExits74AndLeavesNoPartialFile) {
     EXPECT_TRUE(Contains(log, "trajectory.csv: write failed")) << log;
   }
   EXPECT_EQ(logs, 4);
+  // the disk has room again: the resume runs them all and leaves no stale failure log
+  r = RunCli({"sweep", (Data() / "quick.yaml").string(), "--out", sweep_out.string(), "--quiet",
+              "--resume"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(CountComplete(sweep_out), 4);
+  EXPECT_EQ(Named(sweep_out / "failed", ""), std::vector<std::string>{});
 }
 
 fs::path Baseline() { return teleassist::testing::SourceDir() / "tests/baselines/regress"; }

@@ -95,9 +95,9 @@ TEST(SweepExpansion, GoldenIdsStableAcrossRunsAndCheckouts) {
   // Golden IDs: they change when the resolved config changes (a new trial-config key or default,
   // which is a different trial) -- then update this list from `teleassist sweep --dry-run`.
   const std::vector<std::string> golden = {
-      "79b27aac027d879e", "b852df8b5d964391", "90aca992b571a73d", "6c4c05d1c106fd5a",
-      "fa8c4534887e19e7", "b5736efd1678e7e0", "07d3d8d4c8c03606", "61ca4e355b4d6949",
-      "86d3f850d5b729c5", "0e91337c47777b92", "fe919f485ff350af", "8cb1d062e7119478"};
+      "add38f9b8b945f9e", "4b74f52e7bdcb2ad", "cc3f4a7e724c1831", "4fcf006a24150442",
+      "d087c6befab59fe7", "79445c920e16e45c", "de3e85117000c286", "b1cb8917398505e5",
+      "4b7978c70a010d39", "87547c8d102be93a", "7ddff82d5c3ee04f", "5f657fa6f7ad36b4"};
   for (std::size_t i = 0; i < golden.size(); ++i) {
     EXPECT_EQ(a.trials[i].id, golden[i]) << "trial " << i;
   }

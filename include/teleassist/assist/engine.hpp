@@ -28,6 +28,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -155,6 +156,9 @@ struct EngineSetup {
   core::Pose tool_tip_offset, grasp_offset;
   /// Direct control's reference covariance (the trial's tracking_std).
   Matrix7d direct_covariance = Matrix7d::Identity() * 1e-4;
+  /// Reads a model file; empty: hsmm::LoadModel. A sweep worker passes its cache's, so that each
+  /// file is read once per worker (experiments::TrialCache).
+  std::function<std::shared_ptr<const hsmm::TpHsmm>(const std::filesystem::path&)> load_model;
 };
 
 class Engine {

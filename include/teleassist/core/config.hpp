@@ -26,6 +26,9 @@ class ConfigNode {
   static ConfigNode LoadFile(const std::filesystem::path& path);
   /// Same from text; `file` is used in messages.
   static ConfigNode Parse(const std::string& text, const std::string& file);
+  /// A tree already in memory (e.g. a file's with SetConfigKey() applied); `file` is used in
+  /// messages, and nodes that came from no text (SetConfigKey's) have no place (empty Place()).
+  static ConfigNode FromNode(YAML::Node root, const std::string& file);
 
   const std::string& file() const { return *file_; }
   /// Key path from the root, e.g. `workcell.valve.angle`; empty at the root.
@@ -78,5 +81,11 @@ class ConfigNode {
   std::shared_ptr<const std::string> file_;
   std::string path_;
 };
+
+/// Sets the dotted key `a.b.c` in `root` to a copy of `value`, creating sections as needed (the
+/// `set:` of sweeps, `teleassist trial --set`). The copy is made of new nodes, so that errors about
+/// it carry no line:column of the text it was parsed from. Returns "" or the problem (an empty
+/// part, or a part that is a value, not a section).
+std::string SetConfigKey(YAML::Node root, const std::string& dotted, const YAML::Node& value);
 
 }  // namespace teleassist::core

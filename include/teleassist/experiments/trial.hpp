@@ -31,6 +31,7 @@
 #include "teleassist/assist/engine.hpp"
 #include "teleassist/control/impedance_drive.hpp"
 #include "teleassist/control/operational_space_tracker.hpp"
+#include "teleassist/core/error.hpp"
 #include "teleassist/delay/delay_line.hpp"
 #include "teleassist/experiments/hold_trial.hpp"
 #include "teleassist/operators/recorded_operator.hpp"
@@ -83,7 +84,10 @@ struct TrialOptions {
   double time_limit_s = 40.0;  ///< the trial ends here at the latest
   double linger_s = 0.5;       ///< keeps running this long after success (0: stop at success)
   std::uint64_t seed = 1;
-  double log_period_s = 0.01;       ///< one row of trajectory.csv every this much simulated time
+  double log_period_s = 0.01;  ///< log.period_s: a trajectory.csv row every this much sim. time
+  /// log.columns: the trajectory.csv columns written, as names or patterns (`*` matches any run of
+  /// characters), kept in the file's order; `t` is always written. {"*"}: every column.
+  std::vector<std::string> log_columns = {"*"};
   std::optional<TrialVideo> video;  ///< video.mp4 when set
   bool png_frames = false;          ///< also frames/NNNNNN.png (with video)
   /// Optional recording (demonstration format) the remote end-effector path is compared with
@@ -110,6 +114,21 @@ TrialOptions ParseTrialConfig(const core::ConfigNode& root,
                               const std::filesystem::path& source_dir);
 TrialOptions LoadTrialConfig(const std::filesystem::path& file,
                              const std::filesystem::path& source_dir);
+
+/// One `--set key=value` of `teleassist trial`: a dotted key path from the config's root (`a+b`
+/// sets both keys) and the YAML text of its value (a scalar, or flow YAML such as `[1, 2]`).
+struct ConfigSetting {
+  std::string key, value;
+};
+/// LoadTrialConfig with `settings` applied over the file, in order, with the key paths and the
+/// validation of a sweep's `set:` (core::SetConfigKey, then ParseTrialConfig of the result).
+/// Relative paths in values resolve against the file's folder, as the file's own do.
+/// @throws as LoadTrialConfig for the file itself (its line:column); core::UsageError (64)
+///         `--set KEY=VALUE: <problem>` for a setting that is not valid YAML, cannot be set, or is
+///         refused (an unknown key, a bad value).
+TrialOptions LoadTrialConfig(const std::filesystem::path& file,
+                             const std::filesystem::path& source_dir,
+                             const std::vector<ConfigSetting>& settings);
 /// Applies a `task:` section (kind, valve_angle_deg, open_angle_deg, valve, target, success,
 /// grasp_tolerance_m) to `options`, keeping the operator and composer in step with it.
 /// @throws core::ConfigError as ParseTrialConfig.
@@ -194,13 +213,37 @@ struct TrialHooks {
   std::function<bool(const TrialTick&)> on_tick;
 };
 
+/// outputs.json, written last into a trial folder: every file the trial wrote (its path in the
+/// folder, size in bytes and FNV-1a 64 of the content), so that a reader can tell a complete
+/// folder from a damaged one (docs/FORMATS.md). Lists every regular file under `trial_dir` except
+/// outputs.json itself, trial.log and run.json (a sweep's additions) and hidden temporaries.
+/// @throws core::IoError.
+void WriteOutputsManifest(const std::filesystem::path& trial_dir);
+/// What is wrong with a trial folder: outputs.json missing or unreadable, a listed file missing or
+/// of another size, or (check_hashes, which reads every file) of another content. Empty when the
+/// folder is complete.
+std::string OutputsProblem(const std::filesystem::path& trial_dir, bool check_hashes);
+
+/// A simulation that diverged (exit code 70), thrown by RunTrial after it wrote every output of
+/// the trial so far, with metrics.json saying `complete: false`: a result, not a lost trial.
+class TrialDivergedError : public core::InternalError {
+ public:
+  explicit TrialDivergedError(const std::string& message) : core::InternalError(message) {}
+};
+
+class TrialCache;
+
 /// Runs the trial and writes its folder `out_dir` (created if missing).
 /// @throws the composer's errors (bad inputs: 65/66), operator file errors (65/66), a start pose
-///         outside the joint limits (core::ConfigError, 65), IoError (74); core::InternalError (70)
+///         outside the joint limits (core::ConfigError, 65), IoError (74); TrialDivergedError (70)
 ///         naming the divergence after writing what the trial has, marked incomplete.
 TrialResult RunTrial(const TrialOptions& options, const std::filesystem::path& out_dir);
 /// The same with `hooks` (the loop, logs and outputs are those of the overload above).
 TrialResult RunTrial(const TrialOptions& options, const std::filesystem::path& out_dir,
                      const TrialHooks& hooks);
+/// The same with a sweep worker's cache (trial_cache.hpp): the scene, model files and recordings
+/// come from it; the outputs are byte-identical to the overloads above.
+TrialResult RunTrial(const TrialOptions& options, const std::filesystem::path& out_dir,
+                     TrialCache& cache);
 
 }  // namespace teleassist::experiments
