@@ -20,108 +20,19 @@
 #include "teleassist/sim/model.hpp"
 #include "teleassist/sim/simulation.hpp"
 #include "trial_log.hpp"
+#include "trial_setup.hpp"
 
 namespace teleassist::experiments {
 namespace {
 
+using internal::CheckStartPose;
+using internal::EngageWeld;
+using internal::EngineSetupFor;
+using internal::LoadScene;
+using internal::MakeOperator;
+using internal::ObjectIds;
+using internal::TorqueFraction;
 using internal::TrajectoryRow;
-
-// where the task objects are in the composed model
-struct ObjectIds {
-  int valve_qpos = -1, valve_base = -1, handle_site = -1, target_site = -1, weld = -1;
-  int weld_body1 = -1, weld_body2 = -1;
-
-  explicit ObjectIds(const mjModel* m) {
-    valve_qpos = m->jnt_qposadr[sim::ObjectId(m, mjOBJ_JOINT, "valve_hinge")];
-    valve_base = sim::ObjectId(m, mjOBJ_BODY, "valve_base");
-    handle_site = sim::ObjectId(m, mjOBJ_SITE, "valve_handle");
-    target_site = sim::ObjectId(m, mjOBJ_SITE, "target_site");
-    weld = sim::ObjectId(m, mjOBJ_EQUALITY, "grasp_weld");
-    weld_body1 = m->eq_obj1id[weld];
-    weld_body2 = m->eq_obj2id[weld];
-  }
-
-  // the objects as the remote side senses them (true poses)
-  teleop::TaskObjects Sense(const mjData* d) const {
-    teleop::TaskObjects o;
-    o.valve_angle = d->qpos[valve_qpos];
-    o.X_valve = sim::BodyPose(d, valve_base);
-    o.X_handle = sim::SitePose(d, handle_site);
-    o.X_target = sim::SitePose(d, target_site);
-    return o;
-  }
-};
-
-// the grasp weld, engaged at the current relative pose so that nothing jumps (MUJOCO_2_2.md: in
-// 2.2.2 eq_data holds [anchor in body2 (3), pose of body2 in body1: position (3), quaternion (4)])
-void EngageWeld(mjModel* m, const mjData* d, const ObjectIds& ids) {
-  const core::Pose X1 = sim::BodyPose(d, ids.weld_body1);
-  const core::Pose X2 = sim::BodyPose(d, ids.weld_body2);
-  const Eigen::Vector3d p12 = core::QuatToRotation(X1.q).transpose() * (X2.p - X1.p);
-  const core::Quat4 q12 = core::QuatMultiply(core::QuatConjugate(X1.q), X2.q);
-  mjtNum* data = m->eq_data + mjNEQDATA * ids.weld;
-  for (int i = 0; i < 3; ++i) data[i] = 0.0;
-  for (int i = 0; i < 3; ++i) data[3 + i] = p12(i);
-  for (int i = 0; i < 4; ++i) data[6 + i] = q12(i);
-  m->eq_active[ids.weld] = 1;
-}
-
-// a recording, read through the cache when there is one
-std::shared_ptr<const operators::Recording> ReadRecording(const std::filesystem::path& file,
-                                                          TrialCache* cache) {
-  if (cache != nullptr) return cache->Recording(file);
-  return std::make_shared<const operators::Recording>(operators::ReadRecording(file));
-}
-
-std::unique_ptr<operators::Operator> MakeOperator(const TrialOptions& o, const core::Pose& X_start,
-                                                  TrialCache* cache) {
-  if (o.operator_kind == OperatorKind::kRecorded) {
-    auto op = std::make_unique<operators::RecordedOperator>();
-    op->Reset(*ReadRecording(o.recorded.file, cache), o.recorded);
-    return op;
-  }
-  auto op = std::make_unique<operators::ScriptedOperator>();
-  op->Reset(o.scripted, X_start, o.seed);
-  return op;
-}
-
-// direct control's reference covariance: σ_p² on position, σ_q² on the quaternion with
-// σ_q = σ_rot / 2, since the tangent map G = blkdiag(I, H) has H Hᵀ = 4 I (pose_space.hpp)
-Eigen::Matrix<double, 7, 7> DirectCovariance(const TrialOptions& o) {
-  Eigen::Matrix<double, 7, 1> var;
-  const double sq = 0.5 * o.tracking_std_rad;
-  var << Eigen::Vector3d::Constant(o.tracking_std_m * o.tracking_std_m),
-      Eigen::Vector4d::Constant(sq * sq);
-  return var.asDiagonal();
-}
-
-double TorqueFraction(const Eigen::VectorXd& tau, const core::ArmLimits& limits) {
-  return (tau.array().abs() / limits.tau_max.array()).maxCoeff();
-}
-
-// a start pose outside the arm's limits is a config error (the limits come from the model)
-void CheckStartPose(const TrialOptions& o, const char* key, const Eigen::VectorXd& q0,
-                    const sim::Arm& arm) {
-  const std::string problem = internal::StartPoseProblem(q0, arm);
-  if (!problem.empty()) throw core::ConfigError(o.config_file, key, problem);
-}
-
-// The trial's own model: a working copy of its compiled scene (the grasp writes eq_data and
-// toggles eq_active, which live in mjModel in MuJoCo 2.2.2). scene.xml is written first, so that
-// the compiler's errors name it. With a cache (a sweep worker) composition and compilation happen
-// once per scene; without, every time.
-sim::Model LoadScene(const robot::ComposeOptions& compose, const std::filesystem::path& out_dir,
-                     TrialCache* cache) {
-  const std::filesystem::path scene = out_dir / "scene.xml";
-  if (cache == nullptr) {
-    const std::string mjcf = robot::ComposeWorkcell(compose);
-    core::WriteFileAtomically(scene, mjcf);
-    return sim::Model::FromString(mjcf, scene.string());
-  }
-  const std::shared_ptr<CachedScene> cached = cache->Compose(compose);
-  core::WriteFileAtomically(scene, cached->mjcf);
-  return cache->Compile(cached.get(), scene.string()).Copy();
-}
 
 // Everything one trial holds: model, data, stages, their inputs and outputs (preallocated).
 class Runner {
@@ -140,11 +51,15 @@ class Runner {
         remote_(m_, "remote_", options.remote_site()),
         tool_site_(sim::ObjectId(m_, mjOBJ_SITE, "remote_tool_tip")),
         ids_(m_),
-        clutch_(options.clutch) {
+        clutch_(options.clutch),
+        master_q0_(options.master_q0),
+        remote_q0_(options.remote_q0) {
     CheckStartPose(o_, "control.master_q0", o_.master_q0, master_);
     CheckStartPose(o_, "control.remote_q0", o_.remote_q0, remote_);
-    master_.SetPositions(m_, d_, o_.master_q0);
-    remote_.SetPositions(m_, d_, o_.remote_q0);
+    if (o_.operator_kind == OperatorKind::kRecorded && o_.recorded.posture_from_path)
+      PostureFromRecording();
+    master_.SetPositions(m_, d_, master_q0_);
+    remote_.SetPositions(m_, d_, remote_q0_);
     sim::Forward(m_, d_);
     master_state_.Resize(master_.dof());
     remote_state_.Resize(remote_.dof());
@@ -158,16 +73,16 @@ class Runner {
 
  private:
   void ResetStages();
+  void PostureFromRecording();
+  void LogStartEvents();
   void ControlTick(double t);
   void OperatorSide(double t);
   void RemoteSide(double t);
   void LogEngineEvents(double t);
-  assist::EngineSetup EngineSetupOf(double control_dt) const;
   void Grasp(double t);
   void SendDownlink(double t);
   void LogRow(double t);
   void Finish(TrialResult* result);
-  void WriteDemonstration() const;
   TrialTick TickView(double t) const {
     TrialTick v;
     v.t = t;
@@ -194,6 +109,10 @@ class Runner {
   int tool_site_;
   ObjectIds ids_;
   teleop::ClutchMap clutch_;
+  Eigen::VectorXd master_q0_, remote_q0_;  // the config's, or the recorded path's posture
+  std::optional<internal::RecordedPostures> postures_;  // operator.recorded.posture: path
+  Eigen::VectorXd q_posture_;
+  operators::DerivedGrip grip_;  // operator.recorded.gripper: derive
   core::Pose X_start_;
 
   // stages
@@ -233,57 +152,24 @@ class Runner {
   double reference_start_s_ = 0.0, squared_error_sum_ = 0.0;
   long squared_error_count_ = 0;
   // demonstration samples (demonstration_period_s > 0), preallocated in ResetStages
-  struct DemoSample {
-    double t;
-    core::Pose X;
-    bool gripper;
-  };
-  std::vector<DemoSample> demo_;
+  std::vector<internal::DemoSample> demo_;
   double next_demo_t_ = 0.0;
   TrialResult result_;
   std::unique_ptr<internal::TrialLog> log_;
 };
 
-// what the engine needs from the scene: the task, the rates, and where the two task sites sit on
-// the remote hand relative to the tracked one
-assist::EngineSetup Runner::EngineSetupOf(double control_dt) const {
-  assist::EngineSetup s;
-  s.control_dt = control_dt;
-  s.task = o_.task;
-  s.open_angle_rad = o_.success.open_angle_rad;
-  s.angle_tolerance_rad = o_.success.angle_tolerance_rad;
-  s.direct_covariance = DirectCovariance(o_);
-  const core::Pose X_tracked = remote_state_.X_WE;
-  const auto relative = [&](const char* site) {
-    const core::Pose X = sim::SitePose(d_, sim::ObjectId(m_, mjOBJ_SITE, site));
-    core::Pose r;
-    r.p = core::QuatToRotation(X_tracked.q).transpose() * (X.p - X_tracked.p);
-    r.q = core::QuatMultiply(core::QuatConjugate(X_tracked.q), X.q);
-    return r;
-  };
-  s.tool_tip_offset =
-      o_.task == teleop::TaskKind::kTarget ? core::Pose{} : relative("remote_tool_tip");
-  s.grasp_offset = o_.task == teleop::TaskKind::kValve ? core::Pose{} : relative("remote_grasp");
-  return s;
-}
-
 void Runner::ResetStages() {
-  operator_ =
-      hooks_.make_operator ? hooks_.make_operator(X_start_) : MakeOperator(o_, X_start_, cache_);
+  operator_ = hooks_.make_operator ? hooks_.make_operator(X_start_)
+                                   : MakeOperator(o_, X_start_, &grip_, cache_);
   drive_.Reset(master_.limits(), o_.master_drive, &drive_out_);
   uplink_.Reset(o_.uplink, o_.seed * 2 + 1);
   downlink_.Reset(o_.downlink, o_.seed * 2 + 2);
   const double control_dt = 1.0 / o_.control_rate_hz;
-  engine_setup_ = EngineSetupOf(control_dt);
-  if (cache_ != nullptr) {
-    engine_setup_.load_model = [cache = cache_](const std::filesystem::path& file) {
-      return cache->Model(file);
-    };
-  }
+  engine_setup_ = EngineSetupFor(o_, m_, d_, remote_state_.X_WE, control_dt, cache_);
   engine_ = std::make_unique<assist::Engine>(o_.assistance, engine_setup_, o_.config_file);
   engine_out_ = engine_->MakeOutput();
   controller_.Reset(assist::ControllerOptionsFor(o_.assistance, *engine_, control_dt, o_.lqr_r));
-  tracker_.Reset(remote_.limits(), o_.remote_posture.size() == 7 ? o_.remote_posture : o_.remote_q0,
+  tracker_.Reset(remote_.limits(), o_.remote_posture.size() == 7 ? o_.remote_posture : remote_q0_,
                  o_.remote_tracker, &tracker_out_);
   previous_tau_ = tracker_out_.tau;
   X_ref_ = X_start_;
@@ -298,8 +184,30 @@ void Runner::ResetStages() {
     timing.schedule.clear();
     reference_start_s_ = timing.start_s;
     reference_.emplace();
-    reference_->Reset(*ReadRecording(o_.reference_path, cache_), timing);
+    reference_->Reset(cache_ != nullptr ? *cache_->Recording(o_.reference_path)
+                                        : operators::ReadRecording(o_.reference_path),
+                      timing);
   }
+}
+
+// operator.recorded.posture: path — both arms start in the posture the recording implies, and the
+// remote tracker's null-space posture follows it (start_pose.hpp)
+void Runner::PostureFromRecording() {
+  postures_ = internal::SolveRecordedPostures(model_, master_, remote_, clutch_, o_.recorded.file,
+                                              o_.master_q0, o_.remote_q0);
+  remote_q0_ = postures_->remote.q.front();
+  master_q0_ = postures_->master.q.front();
+  q_posture_ = remote_q0_;
+}
+
+void Runner::LogStartEvents() {
+  if (grip_.close_index >= 0)
+    log_->Event(0.0, "gripper_derived", grip_.close_t, internal::GripDetail(grip_));
+  if (!postures_) return;
+  log_->Event(0.0, "remote_posture", postures_->remote.min_margin_rad,
+              internal::PostureDetail(postures_->remote));
+  log_->Event(0.0, "master_posture", postures_->master.min_margin_rad,
+              internal::PostureDetail(postures_->master));
 }
 
 // operator → clutch⁻¹ → master drive; master hand → clutch → uplink
@@ -350,6 +258,15 @@ void Runner::RemoteSide(double t) {
   if (engine_out_.fallback) ++result_.fallback_ticks;
   control::TrackerInput tracker_in;
   tracker_in.arm = &remote_state_;
+  if (postures_) {
+    // the posture of the recorded sample the remote side is executing: the packet's send time on
+    // the recording's clock
+    const double t_sent = up_rx_.has_packet ? up_rx_.packet.send_time : 0.0;
+    const internal::JointPath& path = postures_->remote;
+    JointPathAt(path, path.t.front() + o_.recorded.time_scale * (t_sent - o_.recorded.start_s),
+                &q_posture_);
+    tracker_in.q_posture = &q_posture_;
+  }
   if (core::IsUsable(controller_.Step(engine_out_, remote_state_, &controller_out_))) {
     tracker_in.a_d = controller_out_.a_d;
   }
@@ -531,6 +448,7 @@ TrialResult Runner::Run() {
   const long max_steps = std::lround(o_.time_limit_s / dt);
   const long linger_steps = std::lround(o_.linger_s / dt);
   log_->Event(0.0, "mode", mode_, o_.assistance.mode);
+  LogStartEvents();
 
   std::optional<render::Renderer> renderer;
   std::optional<render::VideoWriter> video;
@@ -618,36 +536,16 @@ void Runner::Finish(TrialResult* r) {
                             s.delivered, s.lost, s.reordered, s.mean_age_s()));
   }
   log_->Commit();
-  if (o_.demonstration_period_s > 0) WriteDemonstration();
+  if (o_.demonstration_period_s > 0) {
+    internal::WriteDemonstration(
+        out_dir_, demo_, o_.demonstration_period_s,
+        teleop::TaskFrames(o_.task, objects_, o_.valve_angle_rad, o_.success.open_angle_rad));
+  }
   const std::string resolved = ResolvedConfigYaml(o_);
   core::WriteFileAtomically(out_dir_ / "config.yaml", resolved);
   core::WriteFileAtomically(out_dir_ / "manifest.json", internal::ManifestJson(o_, resolved));
   core::WriteFileAtomically(out_dir_ / "metrics.json", internal::MetricsJson(o_, *r));
   WriteOutputsManifest(out_dir_);  // last: its presence says the folder is complete
-}
-
-// demonstration.csv (t, pose, gripper; times from the first sample) and frames.csv of this trial
-void Runner::WriteDemonstration() const {
-  core::AtomicFile demo(out_dir_ / "demonstration.csv");
-  core::WriteCsvHeader(demo.stream(), {"t", "x", "y", "z", "qw", "qx", "qy", "qz", "gripper"});
-  Eigen::VectorXd row(9);
-  core::Quat4 previous = demo_.empty() ? core::Quat4(1, 0, 0, 0) : demo_.front().X.q;
-  for (const DemoSample& s : demo_) {
-    previous = core::QuatSameHemisphere(s.X.q, previous);
-    row << s.t - demo_.front().t + o_.demonstration_period_s, s.X.p, previous, s.gripper ? 1 : 0;
-    core::WriteCsvRow(demo.stream(), row);
-  }
-  demo.Commit();
-  core::AtomicFile frames(out_dir_ / "frames.csv");
-  core::WriteCsvHeader(frames.stream(), {"demo", "frame", "x", "y", "z", "qw", "qx", "qy", "qz"});
-  const std::vector<core::Pose> poses =
-      teleop::TaskFrames(o_.task, objects_, o_.valve_angle_rad, o_.success.open_angle_rad);
-  for (std::size_t j = 0; j < poses.size(); ++j) {
-    Eigen::VectorXd f(9);
-    f << 1, static_cast<double>(j + 1), poses[j].p, poses[j].q;
-    core::WriteCsvRow(frames.stream(), f);
-  }
-  frames.Commit();
 }
 
 TrialResult Run(const TrialOptions& options, const std::filesystem::path& out_dir,

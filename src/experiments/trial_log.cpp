@@ -243,6 +243,28 @@ void TrialLog::Commit() {
   events_.Commit();
 }
 
+void WriteDemonstration(const std::filesystem::path& out_dir, const std::vector<DemoSample>& demo,
+                        double period_s, const std::vector<core::Pose>& frames) {
+  core::AtomicFile file(out_dir / "demonstration.csv");
+  core::WriteCsvHeader(file.stream(), {"t", "x", "y", "z", "qw", "qx", "qy", "qz", "gripper"});
+  Eigen::VectorXd row(9);
+  core::Quat4 previous = demo.empty() ? core::Quat4(1, 0, 0, 0) : demo.front().X.q;
+  for (const DemoSample& s : demo) {
+    previous = core::QuatSameHemisphere(s.X.q, previous);
+    row << s.t - demo.front().t + period_s, s.X.p, previous, s.gripper ? 1 : 0;
+    core::WriteCsvRow(file.stream(), row);
+  }
+  file.Commit();
+  core::AtomicFile out(out_dir / "frames.csv");
+  core::WriteCsvHeader(out.stream(), {"demo", "frame", "x", "y", "z", "qw", "qx", "qy", "qz"});
+  for (std::size_t j = 0; j < frames.size(); ++j) {
+    Eigen::VectorXd f(9);
+    f << 1, static_cast<double>(j + 1), frames[j].p, frames[j].q;
+    core::WriteCsvRow(out.stream(), f);
+  }
+  out.Commit();
+}
+
 std::string MetricsJson(const TrialOptions& options, const TrialResult& r) {
   nlohmann::ordered_json m;
   m["trial"] = options.name;

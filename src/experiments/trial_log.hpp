@@ -77,6 +77,17 @@ std::vector<int> TrajectoryColumnSelection(const std::vector<std::string>& colum
 ///         an empty list, both `log_period_s` and `log.period_s`.
 void ParseLogOptions(const core::ConfigNode& root, TrialOptions* o);
 
+/// One sample of demonstration.csv (demonstration_period_s > 0).
+struct DemoSample {
+  double t;
+  core::Pose X;  ///< the remote end-effector
+  bool gripper;
+};
+/// demonstration.csv (t, pose, gripper; times from the first sample, `period_s` apart) and
+/// frames.csv (the trial's task frames, as demonstration 1).
+void WriteDemonstration(const std::filesystem::path& out_dir, const std::vector<DemoSample>& demo,
+                        double period_s, const std::vector<core::Pose>& frames);
+
 /// metrics.json of a result.
 std::string MetricsJson(const TrialOptions& options, const TrialResult& result);
 /// manifest.json: program version, git commit, MuJoCo version, seed, config hash.

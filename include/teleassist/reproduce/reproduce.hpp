@@ -11,17 +11,21 @@
 ///     against the demonstration recorded for c (errors.hpp: what exactly is computed).
 ///  4. Table II: the closed-loop scripted operator performs each task `repeats` times per mode from
 ///     different initial conditions under a stated delay: completion time and success rate.
-///  5. Tables (Markdown and CSV) beside the paper's figures and ratios to DC, plots (gnuplot),
-///     one video per task and mode, and a README that says what ran and what came out.
+///  5. Tables (Markdown and CSV) beside the paper's figures and ratios to DC, with 95 % intervals
+///     (module stats: bootstrap means and medians, Wilson success rates, each mode's paired ratio
+///     to DC and its Wilcoxon p-value), plots (gnuplot), one video per task and mode, and a README
+///     that says what ran and what came out.
 ///
 /// The trials run through sweep::RunSweep (parallel child processes, each finished trial renamed
 /// into place), so an interrupted reproduce resumes where it stopped. The options file is
 /// configs/reproduce.yaml (docs/FORMATS.md).
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "teleassist/stats/resample.hpp"
 #include "teleassist/teleop/task.hpp"
 
 namespace teleassist::reproduce {
@@ -58,6 +62,11 @@ struct ReproduceOptions {
   /// when the plan's folder is absent), with the valve task's split and K.
   std::filesystem::path real_valve_data;
   int real_valve_states = 7;
+  /// Table I in simulation on the same recordings (`real_valve_data.trial_config`; empty: none):
+  /// the trial config every replay starts from (configs/replay_real_demo.yaml: the real
+  /// placement, the derived gripper, the path's posture), each recording replayed in each test
+  /// configuration (its frame 1's valve angle) and mode, with the model learned on the split.
+  std::filesystem::path real_valve_trial_config;
   int video_width = 480, video_height = 360;
   bool videos = true;
   // what the quick default runs (full: everything)
@@ -78,6 +87,8 @@ struct RunOptions {
   int jobs = 0;                      ///< parallel trials; <= 0: every core
   bool quick = true;
   bool progress = true;
+  /// Seed of the tables' bootstrap resampling (`--resampling-seed`); one stream per table cell.
+  std::uint64_t resampling_seed = stats::kDefaultSeed;
 };
 
 struct Summary {
