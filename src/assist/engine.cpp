@@ -72,11 +72,15 @@ std::vector<teleop::TaskFrameId> ResolveFrames(const hsmm::TpHsmm& model, teleop
   return ids;
 }
 
-/// `place` is the key's line:column in the config (empty for options built in code).
-std::shared_ptr<const hsmm::TpHsmm> LoadChecked(const std::filesystem::path& file, int input_dim,
+/// `place` is the key's line:column in the config (empty for options built in code); the
+/// setup's loader (a sweep worker's cache) when it has one.
+std::shared_ptr<const hsmm::TpHsmm> LoadChecked(const EngineSetup& setup,
+                                                const std::filesystem::path& file, int input_dim,
                                                 const std::string& config_file,
                                                 const std::string& key, const std::string& place) {
-  auto model = std::make_shared<const hsmm::TpHsmm>(hsmm::LoadModel(file));
+  std::shared_ptr<const hsmm::TpHsmm> model =
+      setup.load_model ? setup.load_model(file)
+                       : std::make_shared<const hsmm::TpHsmm>(hsmm::LoadModel(file));
   const std::string where = place.empty() ? key : place;
   const std::string what = place.empty() ? "" : key + ": ";
   if (model->input_dim != input_dim || model->output_dim() != 7) {
@@ -110,7 +114,7 @@ Engine::Engine(const AssistOptions& options, const EngineSetup& setup,
     task->site_offset =
         files.task == teleop::TaskKind::kTarget ? setup.tool_tip_offset : setup.grasp_offset;
     if (!files.model.empty()) {
-      task->model = LoadChecked(files.model, 7, config_file, key + ".model", files.model_place);
+      task->model = LoadChecked(setup, files.model, 7, config_file, key + ".model", files.model_place);
       task->frames = ResolveFrames(*task->model, files.task, files.model, config_file,
                                    key + ".model", files.model_place);
       task->adapted = std::make_unique<hsmm::AdaptedModel>(*task->model);
@@ -123,7 +127,7 @@ Engine::Engine(const AssistOptions& options, const EngineSetup& setup,
       dim = std::max(dim, task->model->dim);
     }
     if (!files.phase_model.empty()) {
-      task->phase_model = LoadChecked(files.phase_model, 1, config_file, key + ".phase_model",
+      task->phase_model = LoadChecked(setup, files.phase_model, 1, config_file, key + ".phase_model",
                                       files.phase_model_place);
       task->phase_frames = ResolveFrames(*task->phase_model, files.task, files.phase_model,
                                          config_file, key + ".phase_model", files.phase_model_place);

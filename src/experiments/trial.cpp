@@ -13,100 +13,37 @@
 #include "teleassist/core/csv.hpp"
 #include "teleassist/core/error.hpp"
 #include "teleassist/core/log.hpp"
+#include "teleassist/experiments/trial_cache.hpp"
 #include "teleassist/render/image.hpp"
 #include "teleassist/sim/arm.hpp"
 #include "teleassist/sim/handlers.hpp"
 #include "teleassist/sim/model.hpp"
 #include "teleassist/sim/simulation.hpp"
 #include "trial_log.hpp"
+#include "trial_setup.hpp"
 
 namespace teleassist::experiments {
 namespace {
 
+using internal::CheckStartPose;
+using internal::EngageWeld;
+using internal::EngineSetupFor;
+using internal::LoadScene;
+using internal::MakeOperator;
+using internal::ObjectIds;
+using internal::TorqueFraction;
 using internal::TrajectoryRow;
-
-// where the task objects are in the composed model
-struct ObjectIds {
-  int valve_qpos = -1, valve_base = -1, handle_site = -1, target_site = -1, weld = -1;
-  int weld_body1 = -1, weld_body2 = -1;
-
-  explicit ObjectIds(const mjModel* m) {
-    valve_qpos = m->jnt_qposadr[sim::ObjectId(m, mjOBJ_JOINT, "valve_hinge")];
-    valve_base = sim::ObjectId(m, mjOBJ_BODY, "valve_base");
-    handle_site = sim::ObjectId(m, mjOBJ_SITE, "valve_handle");
-    target_site = sim::ObjectId(m, mjOBJ_SITE, "target_site");
-    weld = sim::ObjectId(m, mjOBJ_EQUALITY, "grasp_weld");
-    weld_body1 = m->eq_obj1id[weld];
-    weld_body2 = m->eq_obj2id[weld];
-  }
-
-  // the objects as the remote side senses them (true poses)
-  teleop::TaskObjects Sense(const mjData* d) const {
-    teleop::TaskObjects o;
-    o.valve_angle = d->qpos[valve_qpos];
-    o.X_valve = sim::BodyPose(d, valve_base);
-    o.X_handle = sim::SitePose(d, handle_site);
-    o.X_target = sim::SitePose(d, target_site);
-    return o;
-  }
-};
-
-// the grasp weld, engaged at the current relative pose so that nothing jumps (MUJOCO_2_2.md: in
-// 2.2.2 eq_data holds [anchor in body2 (3), pose of body2 in body1: position (3), quaternion (4)])
-void EngageWeld(mjModel* m, const mjData* d, const ObjectIds& ids) {
-  const core::Pose X1 = sim::BodyPose(d, ids.weld_body1);
-  const core::Pose X2 = sim::BodyPose(d, ids.weld_body2);
-  const Eigen::Vector3d p12 = core::QuatToRotation(X1.q).transpose() * (X2.p - X1.p);
-  const core::Quat4 q12 = core::QuatMultiply(core::QuatConjugate(X1.q), X2.q);
-  mjtNum* data = m->eq_data + mjNEQDATA * ids.weld;
-  for (int i = 0; i < 3; ++i) data[i] = 0.0;
-  for (int i = 0; i < 3; ++i) data[3 + i] = p12(i);
-  for (int i = 0; i < 4; ++i) data[6 + i] = q12(i);
-  m->eq_active[ids.weld] = 1;
-}
-
-std::unique_ptr<operators::Operator> MakeOperator(const TrialOptions& o, const core::Pose& X_start,
-                                                  operators::DerivedGrip* grip) {
-  if (o.operator_kind == OperatorKind::kRecorded) {
-    auto op = std::make_unique<operators::RecordedOperator>();
-    op->Reset(operators::LoadRecording(o.recorded, grip), o.recorded);
-    return op;
-  }
-  auto op = std::make_unique<operators::ScriptedOperator>();
-  op->Reset(o.scripted, X_start, o.seed);
-  return op;
-}
-
-// direct control's reference covariance: σ_p² on position, σ_q² on the quaternion with
-// σ_q = σ_rot / 2, since the tangent map G = blkdiag(I, H) has H Hᵀ = 4 I (pose_space.hpp)
-Eigen::Matrix<double, 7, 7> DirectCovariance(const TrialOptions& o) {
-  Eigen::Matrix<double, 7, 1> var;
-  const double sq = 0.5 * o.tracking_std_rad;
-  var << Eigen::Vector3d::Constant(o.tracking_std_m * o.tracking_std_m),
-      Eigen::Vector4d::Constant(sq * sq);
-  return var.asDiagonal();
-}
-
-double TorqueFraction(const Eigen::VectorXd& tau, const core::ArmLimits& limits) {
-  return (tau.array().abs() / limits.tau_max.array()).maxCoeff();
-}
-
-// a start pose outside the arm's limits is a config error (the limits come from the model)
-void CheckStartPose(const TrialOptions& o, const char* key, const Eigen::VectorXd& q0,
-                    const sim::Arm& arm) {
-  const std::string problem = internal::StartPoseProblem(q0, arm);
-  if (!problem.empty()) throw core::ConfigError(o.config_file, key, problem);
-}
 
 // Everything one trial holds: model, data, stages, their inputs and outputs (preallocated).
 class Runner {
  public:
-  Runner(const TrialOptions& options, const std::filesystem::path& out_dir, const TrialHooks& hooks)
+  Runner(const TrialOptions& options, const std::filesystem::path& out_dir, const TrialHooks& hooks,
+         TrialCache* cache)
       : o_(options),
         hooks_(hooks),
+        cache_(cache),
         out_dir_(out_dir),
-        mjcf_(robot::ComposeWorkcell(options.compose)),
-        model_(Load(mjcf_, out_dir)),
+        model_(LoadScene(options.compose, out_dir, cache)),
         data_(model_),
         m_(model_.get_mutable()),
         d_(data_.get()),
@@ -135,12 +72,6 @@ class Runner {
   TrialResult Run();
 
  private:
-  static sim::Model Load(const std::string& mjcf, const std::filesystem::path& out_dir) {
-    const std::filesystem::path scene = out_dir / "scene.xml";
-    core::WriteFileAtomically(scene, mjcf);
-    return sim::Model::FromString(mjcf, scene.string());
-  }
-
   void ResetStages();
   void PostureFromRecording();
   void LogStartEvents();
@@ -148,13 +79,10 @@ class Runner {
   void OperatorSide(double t);
   void RemoteSide(double t);
   void LogEngineEvents(double t);
-  assist::EngineSetup EngineSetupOf(double control_dt) const;
   void Grasp(double t);
   void SendDownlink(double t);
   void LogRow(double t);
   void Finish(TrialResult* result);
-  void WriteDemonstration() const;
-  void WriteDemonstrationFrames() const;
   TrialTick TickView(double t) const {
     TrialTick v;
     v.t = t;
@@ -171,8 +99,8 @@ class Runner {
 
   const TrialOptions& o_;
   const TrialHooks& hooks_;  // live runs: their operator and tick observer (empty for batch runs)
+  TrialCache* cache_;        // a sweep worker's scenes, model files and recordings; or nullptr
   std::filesystem::path out_dir_;
-  std::string mjcf_;
   sim::Model model_;
   sim::Data data_;
   mjModel* m_;
@@ -224,49 +152,20 @@ class Runner {
   double reference_start_s_ = 0.0, squared_error_sum_ = 0.0;
   long squared_error_count_ = 0;
   // demonstration samples (demonstration_period_s > 0), preallocated in ResetStages
-  struct DemoSample {
-    double t;
-    core::Pose X;
-    bool gripper;
-    teleop::TaskObjects objects;  // as sensed at the sample (the moving frames)
-  };
-  std::vector<DemoSample> demo_;
+  std::vector<internal::DemoSample> demo_;
   double next_demo_t_ = 0.0;
   TrialResult result_;
   std::unique_ptr<internal::TrialLog> log_;
 };
 
-// what the engine needs from the scene: the task, the rates, and where the two task sites sit on
-// the remote hand relative to the tracked one
-assist::EngineSetup Runner::EngineSetupOf(double control_dt) const {
-  assist::EngineSetup s;
-  s.control_dt = control_dt;
-  s.task = o_.task;
-  s.open_angle_rad = o_.success.open_angle_rad;
-  s.angle_tolerance_rad = o_.success.angle_tolerance_rad;
-  s.direct_covariance = DirectCovariance(o_);
-  const core::Pose X_tracked = remote_state_.X_WE;
-  const auto relative = [&](const char* site) {
-    const core::Pose X = sim::SitePose(d_, sim::ObjectId(m_, mjOBJ_SITE, site));
-    core::Pose r;
-    r.p = core::QuatToRotation(X_tracked.q).transpose() * (X.p - X_tracked.p);
-    r.q = core::QuatMultiply(core::QuatConjugate(X_tracked.q), X.q);
-    return r;
-  };
-  s.tool_tip_offset =
-      o_.task == teleop::TaskKind::kTarget ? core::Pose{} : relative("remote_tool_tip");
-  s.grasp_offset = o_.task == teleop::TaskKind::kValve ? core::Pose{} : relative("remote_grasp");
-  return s;
-}
-
 void Runner::ResetStages() {
-  operator_ =
-      hooks_.make_operator ? hooks_.make_operator(X_start_) : MakeOperator(o_, X_start_, &grip_);
+  operator_ = hooks_.make_operator ? hooks_.make_operator(X_start_)
+                                   : MakeOperator(o_, X_start_, &grip_, cache_);
   drive_.Reset(master_.limits(), o_.master_drive, &drive_out_);
   uplink_.Reset(o_.uplink, o_.seed * 2 + 1);
   downlink_.Reset(o_.downlink, o_.seed * 2 + 2);
   const double control_dt = 1.0 / o_.control_rate_hz;
-  engine_setup_ = EngineSetupOf(control_dt);
+  engine_setup_ = EngineSetupFor(o_, m_, d_, remote_state_.X_WE, control_dt, cache_);
   engine_ = std::make_unique<assist::Engine>(o_.assistance, engine_setup_, o_.config_file);
   engine_out_ = engine_->MakeOutput();
   controller_.Reset(assist::ControllerOptionsFor(o_.assistance, *engine_, control_dt, o_.lqr_r));
@@ -285,7 +184,9 @@ void Runner::ResetStages() {
     timing.schedule.clear();
     reference_start_s_ = timing.start_s;
     reference_.emplace();
-    reference_->Reset(operators::ReadRecording(o_.reference_path), timing);
+    reference_->Reset(cache_ != nullptr ? *cache_->Recording(o_.reference_path)
+                                        : operators::ReadRecording(o_.reference_path),
+                      timing);
   }
 }
 
@@ -512,12 +413,12 @@ void Runner::LogRow(double t) {
   row.downlink_age_s = down_rx_.has_packet ? down_rx_.age_s : -1.0;
   row.ref = X_ref_;
   row.ee = remote_state_.X_WE;
-  row.master_q = master_state_.q;
-  row.master_qd = master_state_.qd;
-  row.master_tau = drive_out_.tau;
-  row.remote_q = remote_state_.q;
-  row.remote_qd = remote_state_.qd;
-  row.remote_tau = tracker_out_.tau;
+  row.master_q = &master_state_.q;
+  row.master_qd = &master_state_.qd;
+  row.master_tau = &drive_out_.tau;
+  row.remote_q = &remote_state_.q;
+  row.remote_qd = &remote_state_.qd;
+  row.remote_tau = &tracker_out_.tau;
   row.valve_angle = objects_.valve_angle;
   row.contacts = d_->ncon;
   row.task = engine_out_.task;
@@ -540,7 +441,8 @@ void Runner::LogRow(double t) {
 
 TrialResult Runner::Run() {
   int states = static_cast<int>(engine_out_.occupancy.size());
-  log_ = std::make_unique<internal::TrialLog>(out_dir_, states, engine_->num_tasks());
+  log_ =
+      std::make_unique<internal::TrialLog>(out_dir_, states, engine_->num_tasks(), o_.log_columns);
   const double dt = m_->opt.timestep;
   const long control_every = std::max(1L, std::lround(1.0 / (o_.control_rate_hz * dt)));
   const long log_every = std::max(1L, std::lround(o_.log_period_s / dt));
@@ -635,89 +537,42 @@ void Runner::Finish(TrialResult* r) {
                             s.delivered, s.lost, s.reordered, s.mean_age_s()));
   }
   log_->Commit();
-  if (o_.demonstration_period_s > 0) WriteDemonstration();
+  if (o_.demonstration_period_s > 0) {
+    internal::WriteDemonstration(out_dir_, demo_, o_, objects_);
+  }
   const std::string resolved = ResolvedConfigYaml(o_);
   core::WriteFileAtomically(out_dir_ / "config.yaml", resolved);
   core::WriteFileAtomically(out_dir_ / "manifest.json", internal::ManifestJson(o_, resolved));
   core::WriteFileAtomically(out_dir_ / "metrics.json", internal::MetricsJson(o_, *r));
+  WriteOutputsManifest(out_dir_);  // last: its presence says the folder is complete
 }
 
-// demonstration.csv (t, pose, gripper; times from the first sample) and frames.csv of this trial
-void Runner::WriteDemonstration() const {
-  core::AtomicFile demo(out_dir_ / "demonstration.csv");
-  core::WriteCsvHeader(demo.stream(), {"t", "x", "y", "z", "qw", "qx", "qy", "qz", "gripper"});
-  Eigen::VectorXd row(9);
-  core::Quat4 previous = demo_.empty() ? core::Quat4(1, 0, 0, 0) : demo_.front().X.q;
-  for (const DemoSample& s : demo_) {
-    previous = core::QuatSameHemisphere(s.X.q, previous);
-    row << s.t - demo_.front().t + o_.demonstration_period_s, s.X.p, previous, s.gripper ? 1 : 0;
-    core::WriteCsvRow(demo.stream(), row);
-  }
-  demo.Commit();
-  WriteDemonstrationFrames();
-}
-
-// frames.csv (the static frames, posed at the end of the trial) and, for moving frames,
-// frames_moving.csv (their pose at every demonstration sample), frame ids in the order of
-// demonstration_frames (the paper's frames when it is empty)
-void Runner::WriteDemonstrationFrames() const {
-  std::vector<teleop::TaskFrameId> ids;
-  for (const std::string& name : o_.demonstration_frames) {
-    ids.push_back(*teleop::FindTaskFrame(o_.task, name));
-  }
-  if (ids.empty()) {
-    ids = teleop::DefaultTaskFrames(o_.task, o_.task == teleop::TaskKind::kValve ? 2 : 1);
-  }
-  const double theta0 = o_.valve_angle_rad, open = o_.success.open_angle_rad;
-  core::AtomicFile frames(out_dir_ / "frames.csv");
-  core::WriteCsvHeader(frames.stream(), {"demo", "frame", "x", "y", "z", "qw", "qx", "qy", "qz"});
-  bool any_moving = false;
-  for (std::size_t j = 0; j < ids.size(); ++j) {
-    if (teleop::TaskFrameMoves(ids[j])) {
-      any_moving = true;
-      continue;
-    }
-    const core::Pose X = teleop::TaskFramePose(ids[j], objects_, theta0, open);
-    Eigen::VectorXd f(9);
-    f << 1, static_cast<double>(j + 1), X.p, X.q;
-    core::WriteCsvRow(frames.stream(), f);
-  }
-  frames.Commit();
-  if (!any_moving) return;
-  core::AtomicFile moving(out_dir_ / "frames_moving.csv");
-  core::WriteCsvHeader(moving.stream(),
-                       {"demo", "frame", "t", "x", "y", "z", "qw", "qx", "qy", "qz"});
-  for (std::size_t j = 0; j < ids.size(); ++j) {
-    if (!teleop::TaskFrameMoves(ids[j])) continue;
-    core::Quat4 previous = core::Quat4::Zero();
-    for (const DemoSample& s : demo_) {
-      const core::Pose X = teleop::TaskFramePose(ids[j], s.objects, theta0, open);
-      previous = previous.isZero() ? X.q : core::QuatSameHemisphere(X.q, previous);
-      Eigen::VectorXd f(10);
-      f << 1, static_cast<double>(j + 1), s.t - demo_.front().t + o_.demonstration_period_s, X.p,
-          previous;
-      core::WriteCsvRow(moving.stream(), f);
-    }
-  }
-  moving.Commit();
+TrialResult Run(const TrialOptions& options, const std::filesystem::path& out_dir,
+                const TrialHooks& hooks, TrialCache* cache) {
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw core::IoError(out_dir.string(), "cannot create folder: " + ec.message());
+  Runner runner(options, out_dir, hooks, cache);
+  const TrialResult result = runner.Run();
+  if (!result.complete)
+    throw TrialDivergedError(result.divergence + " (outputs marked incomplete)");
+  return result;
 }
 
 }  // namespace
 
 TrialResult RunTrial(const TrialOptions& options, const std::filesystem::path& out_dir) {
-  return RunTrial(options, out_dir, TrialHooks{});
+  return Run(options, out_dir, TrialHooks{}, nullptr);
 }
 
 TrialResult RunTrial(const TrialOptions& options, const std::filesystem::path& out_dir,
                      const TrialHooks& hooks) {
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec) throw core::IoError(out_dir.string(), "cannot create folder: " + ec.message());
-  Runner runner(options, out_dir, hooks);
-  const TrialResult result = runner.Run();
-  if (!result.complete)
-    throw core::InternalError(result.divergence + " (outputs marked incomplete)");
-  return result;
+  return Run(options, out_dir, hooks, nullptr);
+}
+
+TrialResult RunTrial(const TrialOptions& options, const std::filesystem::path& out_dir,
+                     TrialCache& cache) {
+  return Run(options, out_dir, TrialHooks{}, &cache);
 }
 
 }  // namespace teleassist::experiments

@@ -41,53 +41,6 @@ std::string ValueText(const YAML::Node& value) {
   return out.c_str();
 }
 
-/// A copy of `node` without marks: set into a base config, it has no place in the base file, so
-/// an error at it is placed at the sweep key that set it (YAML::Clone would give it 1:1).
-YAML::Node Unmarked(const YAML::Node& node) {
-  switch (node.Type()) {
-    case YAML::NodeType::Scalar:
-      return YAML::Node(node.Scalar());
-    case YAML::NodeType::Sequence: {
-      YAML::Node out(YAML::NodeType::Sequence);
-      for (std::size_t i = 0; i < node.size(); ++i) out.push_back(Unmarked(node[i]));
-      return out;
-    }
-    case YAML::NodeType::Map: {
-      YAML::Node out(YAML::NodeType::Map);
-      for (YAML::const_iterator it = node.begin(); it != node.end(); ++it) {
-        out[it->first.Scalar()] = Unmarked(it->second);
-      }
-      return out;
-    }
-    default:
-      return YAML::Node(YAML::NodeType::Null);
-  }
-}
-
-/// Sets `dotted` (a.b.c) in `root` to `value`, creating sections as needed.
-/// Returns an empty string or the problem.
-std::string SetKey(YAML::Node root, const std::string& dotted, const YAML::Node& value) {
-  const std::vector<std::string> parts = Split(dotted, '.');
-  for (const std::string& p : parts) {
-    if (p.empty()) return "'" + dotted + "' is not a dotted key path (an empty part)";
-  }
-  YAML::Node cur = root;
-  std::string prefix;
-  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
-    prefix += (i ? "." : "") + parts[i];
-    const YAML::Node next = cur[parts[i]];
-    if (!next.IsDefined() || next.IsNull()) {
-      cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
-    } else if (!next.IsMap()) {
-      return "'" + prefix + "' is a value, not a section, so '" + dotted + "' cannot be set";
-    }
-    YAML::Node child = cur[parts[i]];
-    cur.reset(child);
-  }
-  cur[parts.back()] = Unmarked(value);
-  return "";
-}
-
 /// splitmix64: a portable, seeded stream for the random samples (std distributions differ
 /// between standard libraries, this does not).
 std::uint64_t SplitMix64(std::uint64_t x) {
@@ -323,7 +276,7 @@ SweepTrial SweepPlan::Impl::Expand(std::uint64_t index, bool marked) const {
   trial.index = static_cast<int>(index);
   std::vector<std::pair<std::string, std::string>> set;  // every key set: key, place
   auto apply = [&](const std::string& key, const YAML::Node& value, const std::string& place) {
-    const std::string problem = SetKey(config, key, value);
+    const std::string problem = core::SetConfigKey(config, key, value);
     if (!problem.empty()) {
       if (place.empty()) throw core::UsageError("--set " + key + ": " + problem);
       throw core::ConfigError(p.where, place, problem);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "teleassist/core/atomic_file.hpp"
+#include "teleassist/experiments/trial.hpp"
 #include "testing.hpp"
 
 namespace teleassist {
@@ -36,6 +37,7 @@ TEST(ReportCli, AWrongJsonTypeInATrialsMetricsNamesTheKey) {
   fs::create_directories(dir / "0123456789abcdef");
   core::WriteFileAtomically(dir / "0123456789abcdef" / "metrics.json",
                             R"({"complete": true, "success": false, "end_error_m": "0.2"})");
+  experiments::WriteOutputsManifest(dir / "0123456789abcdef");  // complete, but bad data
   const ShellResult r = RunCli({"report", dir.string()});
   EXPECT_EQ(r.code, 65) << r.err;
   EXPECT_TRUE(Contains(r.err,

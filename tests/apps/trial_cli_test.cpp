@@ -86,7 +86,8 @@ TEST(TrialCli, AModelOfTheWrongTaskIsAnErrorAtItsKeysLineAndColumn) {
   const ShellResult r = RunCli({"trial", config.string(), "--out", (dir / "out").string()});
   EXPECT_EQ(r.code, 65) << r.err;
   EXPECT_TRUE(Contains(r.err, "t.yaml:6:28: assistance.models[0].model: " + models +
-                                  "/target.json: the model has 1 task frames, the task has 2"))
+                                  "/target.json: task frame 0 is 'target', which the valve task does not "
+                                  "have (its frames: handle_initial, handle, open)"))
       << r.err;
 }
 

@@ -7,7 +7,7 @@
 #      waits for both, and checks that the merged summary.csv equals the one of the same sweep run
 #      locally without Slurm (`teleassist sweep` + `report`);
 #   2. submits a 4-trial sweep whose trial 2 (shard 3) fails (its recording is missing): the task
-#      fails with the sweep's exit 70, the merge job is cancelled (dependency never satisfied), the
+#      fails with the sweep's exit 66 (its only failure a missing input), the merge job is cancelled (dependency never satisfied), the
 #      report refuses naming that trial; with the recording back, the same submit command submits
 #      only shard 3, which runs only that trial (the others are not written again), and the merge
 #      job completes the report.
@@ -194,7 +194,8 @@ for i in 1 2 4; do
   [ "$(job_field "${array_id}_$i" JobState)" = COMPLETED ] || fail "array task $i: $(job_field "${array_id}_$i" JobState)"
 done
 [ "$(job_field "${array_id}_3" JobState)" = FAILED ] || fail "array task 3: $(job_field "${array_id}_3" JobState), expected FAILED"
-[ "$(job_field "${array_id}_3" ExitCode)" = 70:0 ] || fail "array task 3 exit $(job_field "${array_id}_3" ExitCode), expected 70:0"
+# the shard's only failure was a missing input: the sweep exits as its trial did (66)
+[ "$(job_field "${array_id}_3" ExitCode)" = 66:0 ] || fail "array task 3 exit $(job_field "${array_id}_3" ExitCode), expected 66:0"
 merge_state="$(job_field "$merge_id" JobState)"
 [ "$merge_state" = CANCELLED ] || fail "merge job after a failed shard: '$merge_state', expected CANCELLED"
 [ ! -e "$tmp/fail_out/summary.csv" ] || fail "a summary.csv was written despite the failed shard"
@@ -206,7 +207,7 @@ report_rc=$?
 set -e
 [ $report_rc -eq 66 ] || fail "report over the incomplete sweep exited $report_rc, expected 66"
 grep -q "$failing_id" <<<"$report_err" || fail "report does not name the missing trial $failing_id: $report_err"
-echo "slurm_test: shard 3 failed (exit 70, trial $failing_id), merge job cancelled, report exits 66 naming it"
+echo "slurm_test: shard 3 failed (exit 66, trial $failing_id), merge job cancelled, report exits 66 naming it"
 
 mv "$tmp/rec3.away" "$tmp/rec3.csv"
 before="$(cd "$tmp/fail_out" && find . -path ./slurm -prune -o -path ./failed -prune -o -type f -path './*/run.json' -print | sort | xargs md5sum)"

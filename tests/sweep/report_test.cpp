@@ -16,6 +16,7 @@
 
 #include "teleassist/core/atomic_file.hpp"
 #include "teleassist/core/error.hpp"
+#include "teleassist/experiments/trial.hpp"
 #include "teleassist/stats/proportion.hpp"
 #include "teleassist/stats/wilcoxon.hpp"
 #include "testing.hpp"
@@ -72,6 +73,7 @@ fs::path MakeSweep(const std::string& label, bool operators) {
               {"trajectory_rmse_m", -1.0}};
           fs::create_directories(dir / id);
           core::WriteFileAtomically(dir / id / "metrics.json", metrics.dump());
+          experiments::WriteOutputsManifest(dir / id);  // a complete trial folder
         }
       }
     }
@@ -214,6 +216,7 @@ TEST(Report, ReplicateKeysLeaveTheCellsAndJoinThePairs) {
 TEST(Report, ASuccessWithoutATimeIsBadData) {
   const fs::path dir = MakeSweep("report_bad", false);
   core::WriteFileAtomically(dir / "t3" / "metrics.json", R"({"complete": true, "success": true})");
+  experiments::WriteOutputsManifest(dir / "t3");
   try {
     WriteReport(dir, NoPlots());
     FAIL() << "no error";

@@ -96,9 +96,9 @@ TEST(SweepExpansion, GoldenIdsStableAcrossRunsAndCheckouts) {
   // Golden IDs: they change when the resolved config changes (a new trial-config key or default,
   // which is a different trial) -- then update this list from `teleassist sweep --dry-run`.
   const std::vector<std::string> golden = {
-      "49c3812b267c0b36", "2485e4cafb529835", "f1a11f83d391b529", "0695d2eb74b28d7a",
-      "35ad32d4222aaeb7", "91a56996182942fc", "25195c915df466de", "25021eae3e8e5f4d",
-      "8a8dd5b24b1dce71", "a4f2f03da2ca0ed2", "33087b88c9869dbf", "a4d44aaa573912d4"};
+      "2a60b6b06c2a7596", "1595fb340d9cb209", "d66c880d49173005", "56c9085104b392a2",
+      "9133a4163de1c697", "8285a5a99a607e70", "afeb765539f973de", "67d2f8e391629c61",
+      "fdf6c10eda83194d", "9a1dc770237c0a7a", "4375e10560e974bf", "0fb8e4e03aecb108"};
   for (std::size_t i = 0; i < golden.size(); ++i) {
     EXPECT_EQ(a.trials[i].id, golden[i]) << "trial " << i;
   }

@@ -92,5 +92,10 @@ class ConfigNode {
 /// `text` as an error message may echo it: at most `max_bytes` bytes (cut on a character
 /// boundary, then "… (N bytes)"), control characters and bytes that are not UTF-8 as `\xNN`.
 std::string EchoValue(std::string_view text, std::size_t max_bytes = 200);
+/// Sets the dotted key `a.b.c` in `root` to a copy of `value`, creating sections as needed (the
+/// `set:` of sweeps, `teleassist trial --set`). The copy is made of new nodes, so that errors about
+/// it carry no line:column of the text it was parsed from. Returns "" or the problem (an empty
+/// part, or a part that is a value, not a section).
+std::string SetConfigKey(YAML::Node root, const std::string& dotted, const YAML::Node& value);
 
 }  // namespace teleassist::core
