@@ -65,6 +65,14 @@ void EngageWeld(mjModel* m, const mjData* d, const ObjectIds& ids) {
   m->eq_active[ids.weld] = 1;
 }
 
+// the scripted operator's own random stream (scatter, tremor phases): the trial's seed, and for a
+// population's member also the member, so that members run with the same trial seed do not share
+// their draws
+std::uint64_t OperatorSeed(const TrialOptions& o) {
+  if (!o.population.enabled) return o.seed;
+  return o.seed + 0x9E3779B97F4A7C15ULL * (static_cast<std::uint64_t>(o.population.member) + 1);
+}
+
 std::unique_ptr<operators::Operator> MakeOperator(const TrialOptions& o,
                                                   const core::Pose& X_start) {
   if (o.operator_kind == OperatorKind::kRecorded) {
@@ -73,7 +81,7 @@ std::unique_ptr<operators::Operator> MakeOperator(const TrialOptions& o,
     return op;
   }
   auto op = std::make_unique<operators::ScriptedOperator>();
-  op->Reset(o.scripted, X_start, o.seed);
+  op->Reset(o.scripted, X_start, OperatorSeed(o));
   return op;
 }
 
@@ -207,6 +215,7 @@ class Runner {
   bool grasped_ = false, gripper_cmd_ = false, missed_this_close_ = false;
   double close_time_s_ = -1.0;  ///< when the gripper was last commanded closed (−1: open)
   bool success_ = false, saturated_ = false, operator_done_ = false;
+  bool operator_adapted_ = false, operator_gave_up_ = false;
   int last_phase_ = -1;
   // comparison with a reference path (time-aligned): Σ |p_ee − p_ref|² over logged rows
   std::optional<operators::RecordedOperator> reference_;
@@ -445,6 +454,19 @@ void Runner::ControlTick(double t) {
     operator_done_ = true;
     log_->Event(t, "operator_done", 1);
   }
+  if (op_out_.adapted && !operator_adapted_) {
+    operator_adapted_ = true;
+    result_.operator_adapted_time_s = t;
+    log_->Event(t, "operator_adapted", 1,
+                "the remote did not follow its strokes: it stopped correcting");
+  }
+  if (op_out_.gave_up && !operator_gave_up_) {
+    operator_gave_up_ = true;
+    result_.operator_gave_up = true;
+    result_.operator_gave_up_time_s = t;
+    log_->Event(t, "operator_gave_up", 1,
+                "the feedback shows the task not done and no retries are left: the trial ends");
+  }
   SendDownlink(t);
   // the demonstration is sampled on its own grid (1 µs slack for the accumulated clock)
   if (o_.demonstration_period_s > 0 && t >= next_demo_t_ - 1e-6 &&
@@ -504,6 +526,10 @@ TrialResult Runner::Run() {
   const long max_steps = std::lround(o_.time_limit_s / dt);
   const long linger_steps = std::lround(o_.linger_s / dt);
   log_->Event(0.0, "mode", mode_, o_.assistance.mode);
+  if (o_.operator_kind == OperatorKind::kScripted && o_.population.enabled && !hooks_.make_operator) {
+    log_->Event(0.0, "operator_member", o_.population.member,
+                operators::DescribeMember(o_.population));
+  }
 
   std::optional<render::Renderer> renderer;
   std::optional<render::VideoWriter> video;
@@ -519,7 +545,7 @@ TrialResult Runner::Run() {
   const long warnings_before = sim::WarningCount();
   core::Progress progress("trial " + o_.name, max_steps, o_.quiet);
   const auto start = std::chrono::steady_clock::now();
-  long k = 0, success_step = -1;
+  long k = 0, success_step = -1, gave_up_step = -1;
   bool stop = false;  // the observer's request (TrialHooks::on_tick)
   try {
     for (; k <= max_steps; ++k) {
@@ -537,7 +563,12 @@ TrialResult Runner::Run() {
         }
       }
       if (success_ && success_step < 0) success_step = k;
-      if (k == max_steps || (success_step >= 0 && k - success_step >= linger_steps) || stop) break;
+      // an operator that gave up has stopped acting: the trial ends (linger_s later), not idles
+      if (operator_gave_up_ && gave_up_step < 0) gave_up_step = k;
+      if (k == max_steps || (success_step >= 0 && k - success_step >= linger_steps) ||
+          (gave_up_step >= 0 && k - gave_up_step >= linger_steps) || stop) {
+        break;
+      }
       const double fraction = std::max(TorqueFraction(drive_out_.tau, master_.limits()),
                                        TorqueFraction(tracker_out_.tau, remote_.limits()));
       result_.max_torque_fraction = std::max(result_.max_torque_fraction, fraction);

@@ -90,7 +90,7 @@ void ParseTask(const core::ConfigNode& node, TrialOptions* o) {
 }
 
 void ParseOperator(const core::ConfigNode& node, TrialOptions* o) {
-  node.ExpectKeys({"kind", "scripted", "recorded"});
+  node.ExpectKeys({"kind", "scripted", "recorded", "population"});
   const std::string kind = node.GetString("kind", "scripted");
   if (kind == "scripted") {
     o->operator_kind = OperatorKind::kScripted;
@@ -103,6 +103,14 @@ void ParseOperator(const core::ConfigNode& node, TrialOptions* o) {
   if (node.Has("scripted"))
     o->scripted = operators::ParseScriptedOptions(node.Child("scripted"), o->task);
   o->scripted.task = o->task;
+  if (node.Has("population")) {
+    o->population = operators::ParsePopulationOptions(node.Child("population"));
+    if (o->population.enabled && node.Has("scripted")) {
+      operators::CheckScriptedWithPopulation(node.Child("scripted"));
+    }
+  }
+  // the population's member: its skill and its family's behaviour over the scripted section
+  o->scripted = operators::ApplyMember(o->population, o->scripted);
   if (node.Has("recorded")) {
     o->recorded = operators::ParseRecordedOptions(node.Child("recorded"));
     // ParseRecordedOptions resolves against the config's folder already; made absolute here so

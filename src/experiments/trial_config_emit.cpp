@@ -39,7 +39,38 @@ void EmitSchedule(YamlWriter& w, const std::vector<operators::ModeSwitch>& sched
         "mode switches: [{time_s: 2.0, mode: sc}, {after: approach, mode: ac}]");
 }
 
-void EmitScripted(YamlWriter& w, const operators::ScriptedOptions& s) {
+void EmitBehaviour(YamlWriter& w, const operators::ScriptedOptions& s, bool population) {
+  const operators::FittsOptions& f = s.fitts;
+  w.Begin("fitts", "timing fitts: MT = a + b log2(D / W + 1) per stroke, W the via-point's width");
+  if (!population) {
+    w.Number("a_s", f.a_s, "intercept a (s)");
+    w.Number("b_s_per_bit", f.b_s_per_bit, "slope b (s/bit): 1 / information rate");
+  }
+  w.Number("approach_width_m", f.approach_width_m, "W of the approach point");
+  w.Number("grasp_width_m", f.grasp_width_m, "W of the handle (valve reach)");
+  w.Number("insert_width_m", f.insert_width_m, "W of the target (insert)");
+  w.Number("orientation_width_deg", f.orientation_width_rad / kDeg,
+           "W in orientation of the tool (target task)");
+  w.Number("grip_width_deg", f.grip_width_rad / kDeg, "W in orientation of the grip (valve task)");
+  w.Number("turn_width_deg", f.turn_width_rad / kDeg, "W of the valve's open angle");
+  w.End();
+  const operators::AdaptationOptions& a = s.adaptation;
+  w.Begin("adaptation", "stops correcting when the remote does not follow its strokes");
+  if (!population) {
+    w.Int("unfollowed_strokes", a.unfollowed_strokes,
+          "adapts after this many strokes the remote did not follow (0: never)");
+  }
+  w.Number("follow_ratio", a.follow_ratio,
+           "a stroke counts as followed when the remote went this fraction of it");
+  w.End();
+  w.Begin("failed_state", "sees the task not done: retries, or gives up (the trial ends)");
+  if (!population) w.Bool("enabled", s.failed_state.enabled, "off: today's operator");
+  w.Int("retries", s.failed_state.retries, "new attempts after the first");
+  w.End();
+}
+
+// with an enabled population, the keys it sets for each member are left out (population.hpp)
+void EmitScripted(YamlWriter& w, const operators::ScriptedOptions& s, bool population) {
   w.Begin("scripted", "a model of a person doing the task from what they perceive");
   w.Begin("perception", "what the operator believes wrongly about the remote scene");
   w.Number("valve_angle_deg", s.perception.valve_angle_rad / kDeg,
@@ -48,30 +79,75 @@ void EmitScripted(YamlWriter& w, const operators::ScriptedOptions& s) {
   w.Vector("target_rotation_deg", s.perception.target_rotation,
            "rotation vector applied to the target (deg)", 1.0 / kDeg);
   w.End();
-  w.Number("speed_m_s", s.speed_m_s, "mean hand speed of a stroke");
-  w.Number("angular_speed_rad_s", s.angular_speed_rad_s, "mean hand rotation speed of a stroke");
-  w.Number("min_move_s", s.min_move_s, "shortest stroke (s)");
-  w.Number("turn_speed_rad_s", s.turn_speed_rad_s, "valve turning speed");
+  if (!population) {
+    w.String("acceptance", std::string(operators::AcceptanceName(s.acceptance)),
+             "insist: its command reaching its belief; view: what the feedback shows");
+    w.String("timing", std::string(operators::TimingName(s.timing)),
+             "speed: the speeds below; fitts: Fitts' law from each via-point's width");
+  }
+  w.Number("speed_m_s", s.speed_m_s, "timing speed: mean hand speed of a stroke");
+  w.Number("angular_speed_rad_s", s.angular_speed_rad_s,
+           "timing speed: mean hand rotation speed of a stroke");
+  w.Number("min_move_s", s.min_move_s, "timing speed: shortest stroke (s)");
+  w.Number("turn_speed_rad_s", s.turn_speed_rad_s, "timing speed: valve turning speed");
   w.Number("approach_distance_m", s.approach_distance_m,
            "approach pose offset along the grasp / tool axis");
-  w.Number("tolerance_m", s.tolerance_m, "perceived error that triggers a corrective stroke");
+  w.Number("tolerance_m", s.tolerance_m,
+           "timing speed: perceived error that triggers a corrective stroke (fitts: W / 2)");
   w.Number("tolerance_rad", s.tolerance_rad,
            "same in orientation, and in valve angle after a turn");
-  w.Number("reaction_s", s.reaction_s, "from the first view of the scene to the first stroke");
+  if (!population) {
+    w.Number("reaction_s", s.reaction_s,
+             "from a view to the stroke it prompts (timing speed: the first only)");
+  }
   w.Number("settle_s", s.settle_s, "feedback must be this recent past a stroke's end");
+  w.Number("rest_speed_m_s", s.rest_speed_m_s,
+           "timing fitts, or adapted: judges once the remote looks slower than this");
+  w.Number("rest_rate_rad_s", s.rest_rate_rad_s, "and turns slower than this");
+  w.Number("patience_s", s.patience_s, "or this long after it could first judge (s)");
   w.Int("max_corrections", s.max_corrections, "corrective strokes per via-point");
   w.Number("grasp_timeout_s", s.grasp_timeout_s, "wait for the grasp to show, past the round trip");
-  w.Number("relearn_factor", s.relearn_factor, "perception error × this after a failed attempt");
-  w.Begin("imprecision", "human imprecision, seeded");
-  w.Number("endpoint_scatter_m", s.imprecision.endpoint_scatter_m,
-           "std of a stroke's end position per axis");
-  w.Number("endpoint_scatter_rad", s.imprecision.endpoint_scatter_rad,
-           "std of a stroke's end orientation per axis");
-  w.Number("tremor_rms_m", s.imprecision.tremor_rms_m, "RMS tremor displacement");
-  w.Number("tremor_frequency_hz", s.imprecision.tremor_frequency_hz, "centre of the tremor band");
-  w.Number("speed_variation", s.imprecision.speed_variation, "std of log(stroke duration factor)");
-  w.End();
+  w.Number("relearn_factor", s.relearn_factor,
+           "perception error × this after a failed attempt (and, acceptance view, a correction)");
+  EmitBehaviour(w, s, population);
+  if (!population) {
+    w.Begin("imprecision", "human imprecision, seeded");
+    w.Number("endpoint_scatter_m", s.imprecision.endpoint_scatter_m,
+             "std of a stroke's end position per axis (timing fitts: 0, W / 5.79 instead)");
+    w.Number("endpoint_scatter_rad", s.imprecision.endpoint_scatter_rad,
+             "std of a stroke's end orientation per axis");
+    w.Number("tremor_rms_m", s.imprecision.tremor_rms_m, "RMS tremor displacement");
+    w.Number("tremor_frequency_hz", s.imprecision.tremor_frequency_hz,
+             "centre of the tremor band");
+    w.Number("speed_variation", s.imprecision.speed_variation,
+             "std of log(stroke duration factor)");
+    w.End();
+  }
   EmitSchedule(w, s.schedule);
+  w.End();
+}
+
+void EmitRange(YamlWriter& w, const char* key, const operators::Range& r, const char* comment) {
+  Eigen::Vector2d v(r.lo, r.hi);
+  w.Vector(key, v, comment);
+}
+
+void EmitPopulation(YamlWriter& w, const operators::PopulationOptions& p) {
+  w.Begin("population",
+          "N seeded operators of one behaviour family (docs/OPERATOR.md); the trial runs one");
+  w.Bool("enabled", p.enabled, "on: operator.scripted is the member's (keys it sets left out)");
+  w.Int("seed", static_cast<long>(p.seed), "seed of the members' draws");
+  w.Int("size", p.size, "members 0 … size − 1");
+  w.Int("member", p.member, "the member this trial runs");
+  w.String("family", std::string(operators::FamilyName(p.family)),
+           "accepting (what it sees, adapts) or insisting (its belief, never adapts)");
+  EmitRange(w, "fitts_a_s", p.fitts_a_s, "uniform range of Fitts' intercept a (s)");
+  EmitRange(w, "fitts_b_s_per_bit", p.fitts_b_s_per_bit, "of Fitts' slope b (s/bit)");
+  EmitRange(w, "reaction_s", p.reaction_s, "of the simple reaction time (s)");
+  EmitRange(w, "tremor_rms_m", p.tremor_rms_m, "of the physiological tremor's RMS (m)");
+  EmitRange(w, "tremor_frequency_hz", p.tremor_frequency_hz, "of its frequency (Hz)");
+  EmitRange(w, "unfollowed_strokes", p.unfollowed_strokes,
+            "accepting: adapts after this many unfollowed strokes (integers)");
   w.End();
 }
 
@@ -164,7 +240,8 @@ std::string Emit(const TrialOptions& o, bool comments) {
   w.Begin("operator", "who drives the master arm");
   w.String("kind", o.operator_kind == OperatorKind::kScripted ? "scripted" : "recorded",
            "scripted or recorded");
-  EmitScripted(w, o.scripted);
+  EmitScripted(w, o.scripted, o.population.enabled);
+  EmitPopulation(w, o.population);
   if (o.operator_kind == OperatorKind::kRecorded) EmitRecorded(w, o.recorded);
   w.End();
   w.Begin("clutch", "master hand → remote end-effector");

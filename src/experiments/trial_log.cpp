@@ -173,6 +173,9 @@ std::string MetricsJson(const TrialOptions& options, const TrialResult& r) {
   m["max_torque_step_fraction"] = r.max_torque_step_fraction;
   m["operator_corrections"] = r.operator_corrections;
   m["operator_failed_attempts"] = r.operator_failed_attempts;
+  m["operator_gave_up"] = r.operator_gave_up;
+  m["operator_gave_up_time_s"] = r.operator_gave_up_time_s;
+  m["operator_adapted_time_s"] = r.operator_adapted_time_s;
   m["uplink"] = ChannelJson(r.uplink);
   m["downlink"] = ChannelJson(r.downlink);
   m["video_frames"] = r.video_frames;

@@ -8,11 +8,11 @@
 
 #include "teleassist/core/config.hpp"
 #include "teleassist/core/csv.hpp"
+#include "teleassist/operators/fitts.hpp"
 
 namespace teleassist::operators {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 
 // phase indices; target: approach, insert, done
 constexpr int kApproach = 0;
@@ -30,6 +30,10 @@ constexpr const char* kTargetPhases[] = {"approach", "insert", "done"};
 constexpr const char* kValvePhases[] = {"approach", "reach",   "grasp", "turn",
                                         "release",  "retreat", "done"};
 
+// adaptation: strokes shorter than these are not judged for whether the remote followed them
+constexpr double kShortestJudgedStroke_m = 0.005;
+constexpr double kSmallestJudgedRotation_rad = 2.0 * M_PI / 180.0;
+
 // relative spread of the tremor's sinusoids about the centre frequency (a band of ±15 %)
 constexpr double kTremorSpread[] = {0.85, 1.0, 1.15};
 
@@ -41,161 +45,7 @@ core::Quat4 AlignZ(const core::Quat4& q, const Eigen::Vector3d& to) {
   return core::QuatMultiply(core::FromEigen(align), q);
 }
 
-struct Problem {
-  const char* key = nullptr;
-  std::string what;
-};
-
-Problem Check(const ScriptedOptions& o) {
-  const auto got = [](double v) { return ", got " + core::FormatNumber(v); };
-  const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
-  const auto non_negative = [](double v) { return v >= 0.0 && std::isfinite(v); };
-  if (!positive(o.speed_m_s)) return {"speed_m_s", "must be a speed > 0 m/s" + got(o.speed_m_s)};
-  if (!positive(o.angular_speed_rad_s)) {
-    return {"angular_speed_rad_s", "must be a rate > 0 rad/s" + got(o.angular_speed_rad_s)};
-  }
-  if (!non_negative(o.min_move_s)) {
-    return {"min_move_s", "must be a time >= 0 s" + got(o.min_move_s)};
-  }
-  if (!positive(o.turn_speed_rad_s)) {
-    return {"turn_speed_rad_s", "must be a rate > 0 rad/s" + got(o.turn_speed_rad_s)};
-  }
-  if (!non_negative(o.approach_distance_m)) {
-    return {"approach_distance_m", "must be a distance >= 0 m" + got(o.approach_distance_m)};
-  }
-  if (!positive(o.tolerance_m)) {
-    return {"tolerance_m", "must be a distance > 0 m" + got(o.tolerance_m)};
-  }
-  if (!positive(o.tolerance_rad)) {
-    return {"tolerance_rad", "must be an angle > 0 rad" + got(o.tolerance_rad)};
-  }
-  if (!non_negative(o.reaction_s)) {
-    return {"reaction_s", "must be a time >= 0 s" + got(o.reaction_s)};
-  }
-  if (!non_negative(o.settle_s)) return {"settle_s", "must be a time >= 0 s" + got(o.settle_s)};
-  if (o.max_corrections < 0) {
-    return {"max_corrections", "must be >= 0, got " + std::to_string(o.max_corrections)};
-  }
-  if (!non_negative(o.grasp_timeout_s)) {
-    return {"grasp_timeout_s", "must be a time >= 0 s" + got(o.grasp_timeout_s)};
-  }
-  if (!(o.relearn_factor >= 0.0 && o.relearn_factor <= 1.0)) {
-    return {"relearn_factor", "must be in [0, 1]" + got(o.relearn_factor)};
-  }
-  if (!std::isfinite(o.open_angle_rad)) return {"open_angle_rad", "must be finite"};
-  const ImprecisionOptions& i = o.imprecision;
-  if (!non_negative(i.endpoint_scatter_m)) {
-    return {"endpoint_scatter_m", "must be a std >= 0 m" + got(i.endpoint_scatter_m)};
-  }
-  if (!non_negative(i.endpoint_scatter_rad)) {
-    return {"endpoint_scatter_rad", "must be a std >= 0 rad" + got(i.endpoint_scatter_rad)};
-  }
-  if (!non_negative(i.tremor_rms_m)) {
-    return {"tremor_rms_m", "must be an RMS >= 0 m" + got(i.tremor_rms_m)};
-  }
-  if (!positive(i.tremor_frequency_hz)) {
-    return {"tremor_frequency_hz", "must be a frequency > 0 Hz" + got(i.tremor_frequency_hz)};
-  }
-  if (!non_negative(i.speed_variation)) {
-    return {"speed_variation", "must be a std >= 0" + got(i.speed_variation)};
-  }
-  if (!o.perception.target_position.allFinite() || !o.perception.target_rotation.allFinite() ||
-      !std::isfinite(o.perception.valve_angle_rad)) {
-    return {"perception", "must be finite"};
-  }
-  return {};
-}
-
-bool IsImprecisionKey(const char* key) {
-  const std::string k = key;
-  return k == "endpoint_scatter_m" || k == "endpoint_scatter_rad" || k == "tremor_rms_m" ||
-         k == "tremor_frequency_hz" || k == "speed_variation";
-}
-
 }  // namespace
-
-void ValidateScriptedOptions(const ScriptedOptions& options) {
-  const Problem p = Check(options);
-  if (p.key != nullptr) {
-    throw std::invalid_argument(std::string("ScriptedOperator: ") + p.key + " " + p.what);
-  }
-  const std::vector<std::string> phases = ScriptedPhaseNames(options.task);
-  for (const ModeSwitch& s : options.schedule) {
-    if (s.after_phase.empty()) {
-      if (!(s.time_s >= 0.0)) {
-        throw std::invalid_argument("ScriptedOperator: a mode switch needs time_s >= 0 or after");
-      }
-    } else if (std::find(phases.begin(), phases.end(), s.after_phase) == phases.end()) {
-      throw std::invalid_argument("ScriptedOperator: a mode switch after unknown phase '" +
-                                  s.after_phase + "'");
-    }
-  }
-}
-
-std::vector<std::string> ScriptedPhaseNames(teleop::TaskKind task) {
-  if (task == teleop::TaskKind::kTarget) {
-    return {std::begin(kTargetPhases), std::end(kTargetPhases)};
-  }
-  return {std::begin(kValvePhases), std::end(kValvePhases)};
-}
-
-ScriptedOptions ParseScriptedOptions(const core::ConfigNode& node, teleop::TaskKind task) {
-  ScriptedOptions o;
-  o.task = task;
-  if (node.IsNull()) return o;
-  node.ExpectKeys({"perception", "speed_m_s", "angular_speed_rad_s", "min_move_s",
-                   "turn_speed_rad_s", "approach_distance_m", "tolerance_m", "tolerance_rad",
-                   "reaction_s", "settle_s", "max_corrections", "grasp_timeout_s", "relearn_factor",
-                   "imprecision", "schedule"});
-  if (node.Has("perception") && !node.Child("perception").IsNull()) {
-    const core::ConfigNode p = node.Child("perception");
-    p.ExpectKeys({"valve_angle_deg", "target_position", "target_rotation_deg"});
-    o.perception.valve_angle_rad = p.GetDouble("valve_angle_deg", 0.0) * kDeg;
-    o.perception.target_position =
-        p.GetVector("target_position", Eigen::VectorXd(Eigen::Vector3d::Zero()));
-    if (p.Has("target_position")) o.perception.target_position = p.GetVector("target_position", 3);
-    if (p.Has("target_rotation_deg")) {
-      o.perception.target_rotation = p.GetVector("target_rotation_deg", 3) * kDeg;
-    }
-  }
-  o.speed_m_s = node.GetDouble("speed_m_s", o.speed_m_s);
-  o.angular_speed_rad_s = node.GetDouble("angular_speed_rad_s", o.angular_speed_rad_s);
-  o.min_move_s = node.GetDouble("min_move_s", o.min_move_s);
-  o.turn_speed_rad_s = node.GetDouble("turn_speed_rad_s", o.turn_speed_rad_s);
-  o.approach_distance_m = node.GetDouble("approach_distance_m", o.approach_distance_m);
-  o.tolerance_m = node.GetDouble("tolerance_m", o.tolerance_m);
-  o.tolerance_rad = node.GetDouble("tolerance_rad", o.tolerance_rad);
-  o.reaction_s = node.GetDouble("reaction_s", o.reaction_s);
-  o.settle_s = node.GetDouble("settle_s", o.settle_s);
-  o.max_corrections = node.GetInt("max_corrections", o.max_corrections);
-  o.grasp_timeout_s = node.GetDouble("grasp_timeout_s", o.grasp_timeout_s);
-  o.relearn_factor = node.GetDouble("relearn_factor", o.relearn_factor);
-  const bool has_imprecision = node.Has("imprecision") && !node.Child("imprecision").IsNull();
-  if (has_imprecision) {
-    const core::ConfigNode i = node.Child("imprecision");
-    i.ExpectKeys({"endpoint_scatter_m", "endpoint_scatter_rad", "tremor_rms_m",
-                  "tremor_frequency_hz", "speed_variation"});
-    ImprecisionOptions& m = o.imprecision;
-    m.endpoint_scatter_m = i.GetDouble("endpoint_scatter_m", m.endpoint_scatter_m);
-    m.endpoint_scatter_rad = i.GetDouble("endpoint_scatter_rad", m.endpoint_scatter_rad);
-    m.tremor_rms_m = i.GetDouble("tremor_rms_m", m.tremor_rms_m);
-    m.tremor_frequency_hz = i.GetDouble("tremor_frequency_hz", m.tremor_frequency_hz);
-    m.speed_variation = i.GetDouble("speed_variation", m.speed_variation);
-  }
-  const Problem problem = Check(o);
-  if (problem.key != nullptr) {
-    // at the offending key when the file gives it, else at the section
-    const bool nested = IsImprecisionKey(problem.key);
-    if (nested && has_imprecision && node.Child("imprecision").Has(problem.key)) {
-      node.Child("imprecision").Child(problem.key).Fail(problem.what);
-    }
-    if (!nested && node.Has(problem.key)) node.Child(problem.key).Fail(problem.what);
-    node.Fail(std::string(problem.key) + " " + problem.what);
-  }
-  if (node.Has("schedule"))
-    o.schedule = ParseModeSchedule(node.Child("schedule"), ScriptedPhaseNames(task));
-  return o;
-}
 
 void ScriptedOperator::Reset(const ScriptedOptions& options, const core::Pose& X_start,
                              std::uint64_t seed) {
@@ -219,6 +69,13 @@ void ScriptedOperator::Reset(const ScriptedOptions& options, const core::Pose& X
   goal_ = start;
   sensed_ = teleop::TaskObjects{};
   objects_ = sensed_;
+  seen_ee_ = seen_at_stroke_ = start;
+  stroke_delta_.setZero();
+  stroke_rotation_.setZero();
+  success_seen_ = false;
+  unfollowed_ = 0;
+  adapted_ = distrust_ = false;
+  adapted_time_ = gave_up_time_ = -1.0;
   // tremor: kTremorComponents sinusoids per axis around the centre frequency, seeded phases;
   // the displacement's mean square is 3 · K · A² / 2 = rms²
   tremor_amplitude_ = options.imprecision.tremor_rms_m * std::sqrt(2.0 / (3.0 * kTremorComponents));
@@ -245,32 +102,27 @@ void ScriptedOperator::Reset(const ScriptedOptions& options, const core::Pose& X
 }
 
 const char* ScriptedOperator::PhaseName(int index) const {
-  if (options_.task == teleop::TaskKind::kTarget) {
-    return index >= 0 && index < 3 ? kTargetPhases[index] : "unknown";
-  }
+  if (target()) return index >= 0 && index < 3 ? kTargetPhases[index] : "unknown";
   return index >= 0 && index < 7 ? kValvePhases[index] : "unknown";
 }
 
-int ScriptedOperator::NumPhases() const {
-  return options_.task == teleop::TaskKind::kTarget ? 3 : 7;
-}
+int ScriptedOperator::NumPhases() const { return target() ? 3 : 7; }
 
 core::Pose ScriptedOperator::Plan(double t) const {
   return on_arc_ ? arc_.PoseAt(t) : stroke_.PoseAt(t);
 }
 
-core::Pose ScriptedOperator::Goal(double t) const {
-  const core::Pose now = Plan(t);
+core::Pose ScriptedOperator::Goal(const core::Pose& now, const teleop::TaskObjects& objects) const {
   core::Pose goal = now;
   const double d = options_.approach_distance_m;
-  if (options_.task == teleop::TaskKind::kTarget) {
+  if (target()) {
     // the tip onto the target (insert) or d before it along the target's z (approach)
-    const Eigen::Vector3d z = AxisZ(objects_.X_target.q);
+    const Eigen::Vector3d z = AxisZ(objects.X_target.q);
     goal.q = AlignZ(now.q, z);
-    goal.p = objects_.X_target.p - (phase_ == kApproach ? d : 0.0) * z;
+    goal.p = objects.X_target.p - (phase_ == kApproach ? d : 0.0) * z;
     return goal;
   }
-  const Eigen::Vector3d z = AxisZ(objects_.X_valve.q);
+  const Eigen::Vector3d z = AxisZ(objects.X_valve.q);
   switch (phase_) {
     case kApproach:
     case kReach: {
@@ -278,11 +130,11 @@ core::Pose ScriptedOperator::Goal(double t) const {
       // halfway through the turn, so that the reach rolls the hand about the axis into the grip
       // (wind-up, against the turn) and the turn brings it back through the approach orientation
       core::Pose grip;
-      grip.q = Grip(flip_grip_);
+      grip.q = Grip(flip_grip_, objects);
       goal.q = phase_ == kApproach
-                   ? teleop::RotateAboutValveAxis(objects_.X_valve, grip, 0.5 * TurnAngle()).q
+                   ? teleop::RotateAboutValveAxis(objects.X_valve, grip, 0.5 * TurnAngle(objects)).q
                    : grip.q;
-      goal.p = objects_.X_handle.p - (phase_ == kApproach ? d : 0.0) * z;
+      goal.p = objects.X_handle.p - (phase_ == kApproach ? d : 0.0) * z;
       break;
     }
     case kRetreat:
@@ -294,7 +146,20 @@ core::Pose ScriptedOperator::Goal(double t) const {
   return goal;
 }
 
-void ScriptedOperator::StartStroke(const core::Pose& goal, double t) {
+Eigen::Vector2d ScriptedOperator::Widths() const {
+  const FittsOptions& f = options_.fitts;
+  double w = f.approach_width_m;
+  if (target() && phase_ == kInsert) w = f.insert_width_m;
+  if (!target() && phase_ == kReach) w = f.grasp_width_m;
+  return {w, target() ? f.orientation_width_rad : f.grip_width_rad};
+}
+
+Eigen::Vector2d ScriptedOperator::Tolerances() const {
+  if (fitts()) return 0.5 * Widths();
+  return {options_.tolerance_m, options_.tolerance_rad};
+}
+
+void ScriptedOperator::StartStroke(const core::Pose& goal, double t, bool react) {
   const core::Pose from = Plan(t);
   goal_ = goal;
   // end-point scatter and speed factor: 3 + 3 + 1 draws in this order, always
@@ -304,27 +169,60 @@ void ScriptedOperator::StartStroke(const core::Pose& goal, double t) {
   for (int i = 0; i < 3; ++i) dp(i) = Normal();
   for (int i = 0; i < 3; ++i) dr(i) = Normal();
   const double speed_factor = std::exp(im.speed_variation * Normal());
-  end.p += im.endpoint_scatter_m * dp;
-  end.q = core::QuatMultiply(core::QuatExp(im.endpoint_scatter_rad * dr), goal.q);
+  // Fitts timing: σ = W / 5.79 per axis (fitts.hpp, Eq. F3: the effective width's 96 % hits in
+  // space); speed timing: the configured scatter
+  const Eigen::Vector2d w = Widths();
+  const double sigma_p = fitts() ? w(0) / kEffectiveWidthPerStd3d : im.endpoint_scatter_m;
+  const double sigma_r = fitts() ? w(1) / kEffectiveWidthPerStd3d : im.endpoint_scatter_rad;
+  end.p += sigma_p * dp;
+  end.q = core::QuatMultiply(core::QuatExp(sigma_r * dr), goal.q);
   MinJerkStroke probe;
   probe.Set(from, end, t, 0.0);
+  const FittsOptions& f = options_.fitts;
   const double duration =
-      speed_factor * std::max({options_.min_move_s, probe.distance() / options_.speed_m_s,
-                               probe.angle() / options_.angular_speed_rad_s});
-  stroke_.Set(from, end, t, duration);
+      fitts() ? speed_factor * std::max(FittsMovementTime(f.a_s, f.b_s_per_bit, probe.distance(), w(0)),
+                                        FittsMovementTime(f.a_s, f.b_s_per_bit, probe.angle(), w(1)))
+              : speed_factor * std::max({options_.min_move_s, probe.distance() / options_.speed_m_s,
+                                         probe.angle() / options_.angular_speed_rad_s});
+  const double t0 = t + (fitts() && react ? options_.reaction_s : 0.0);
+  stroke_.Set(from, end, t0, duration);
+  seen_at_stroke_ = seen_ee_;
+  stroke_delta_ = end.p - from.p;
+  stroke_rotation_ = core::QuatLog(core::QuatMultiply(end.q, core::QuatConjugate(from.q)));
   on_arc_ = false;
   stage_ = Stage::kMove;
 }
 
-core::Quat4 ScriptedOperator::Grip(bool flipped) const {
-  // hand z along the valve axis frame's z; about it, the perceived handle frame's rotation
-  const core::Quat4 grip = AlignZ(objects_.X_handle.q, AxisZ(objects_.X_valve.q));
+void ScriptedOperator::StartTurn(double angle, const teleop::TaskObjects& objects, double t,
+                                 bool react) {
+  // along the handle's arc about the axis (the hinge turns about −z of the axis frame); Fitts:
+  // D = |Δθ| against W = turn_width (the same ratio as the arc length against its width)
+  const core::Pose from = Plan(t);
+  const double factor = std::exp(options_.imprecision.speed_variation * Normal());
+  const FittsOptions& f = options_.fitts;
+  const double duration =
+      fitts() ? factor * FittsMovementTime(f.a_s, f.b_s_per_bit, std::abs(angle), f.turn_width_rad)
+              : factor * std::max(options_.min_move_s, std::abs(angle) / options_.turn_speed_rad_s);
+  const double t0 = t + (fitts() && react ? options_.reaction_s : 0.0);
+  arc_.Set(from, objects.X_valve.p, -AxisZ(objects.X_valve.q), angle, t0, duration);
+  seen_at_stroke_ = seen_ee_;
+  const core::Pose to = arc_.PoseAt(t0 + duration);
+  stroke_delta_ = to.p - from.p;
+  stroke_rotation_ = core::QuatLog(core::QuatMultiply(to.q, core::QuatConjugate(from.q)));
+  on_arc_ = true;
+  stage_ = Stage::kMove;
+}
+
+core::Quat4 ScriptedOperator::Grip(bool flipped, const teleop::TaskObjects& objects) const {
+  // hand z along the valve axis frame's z; about it, the handle frame's rotation
+  const core::Quat4 grip = AlignZ(objects.X_handle.q, AxisZ(objects.X_valve.q));
   return flipped ? core::QuatMultiply(grip, core::Quat4(0, 0, 0, 1)) : grip;
 }
 
-double ScriptedOperator::TurnAngle() const {
-  return options_.open_angle_rad - objects_.valve_angle;
+double ScriptedOperator::TurnAngle(const teleop::TaskObjects& objects) const {
+  return options_.open_angle_rad - objects.valve_angle;
 }
+
 
 // End-state comfort (Rosenbaum et al. 1990: people take an awkward grasp so that the movement
 // ends in a comfortable posture): of the two grips of the knob, the handle frame's rotation about
@@ -341,10 +239,10 @@ double ScriptedOperator::TurnAngle() const {
 // starts the turn with remote w2 at +1.6 to +2.3 rad and winds it, with w0, into the limits.
 // Chosen once where the approach begins, kept for the reach.
 bool ScriptedOperator::ChooseFlippedGrip() const {
-  const double turn = TurnAngle();
+  const double turn = TurnAngle(objects_);
   const auto end_similarity = [&](bool flipped) {
     core::Pose X;
-    X.q = Grip(flipped);
+    X.q = Grip(flipped, objects_);
     const core::Quat4 end = teleop::RotateAboutValveAxis(objects_.X_valve, X, turn).q;
     return std::abs(end.dot(q_rest_));  // |cos| of half the angle between them
   };
@@ -353,14 +251,18 @@ bool ScriptedOperator::ChooseFlippedGrip() const {
 
 void ScriptedOperator::BeginPhase(double t) {
   via_corrections_ = 0;
-  const bool target = options_.task == teleop::TaskKind::kTarget;
-  if ((target && phase_ == kTargetDone) || (!target && phase_ == kValveDone)) {
+  if ((target() && phase_ == kTargetDone) || (!target() && phase_ == kValveDone)) {
+    // a failed state: the script is over but the feedback has not shown the task done
+    if (options_.failed_state.enabled && !success_seen_) {
+      FailAttempt(t);
+      return;
+    }
     stage_ = Stage::kDone;
     return;
   }
-  if (target || phase_ == kApproach || phase_ == kReach || phase_ == kRetreat) {
-    if (!target && phase_ == kApproach) flip_grip_ = ChooseFlippedGrip();
-    StartStroke(Goal(t), t);
+  if (target() || phase_ == kApproach || phase_ == kReach || phase_ == kRetreat) {
+    if (!target() && phase_ == kApproach) flip_grip_ = ChooseFlippedGrip();
+    StartStroke(Goal(Plan(t), objects_), t, false);
     return;
   }
   if (phase_ == kGrasp) {
@@ -370,16 +272,7 @@ void ScriptedOperator::BeginPhase(double t) {
     return;
   }
   if (phase_ == kTurn) {
-    // along the handle's arc about the perceived axis (the hinge turns about −z of the axis frame)
-    const core::Pose from = Plan(t);
-    const Eigen::Vector3d axis = -AxisZ(objects_.X_valve.q);
-    const double angle = TurnAngle();
-    const double duration =
-        std::exp(options_.imprecision.speed_variation * Normal()) *
-        std::max(options_.min_move_s, std::abs(angle) / options_.turn_speed_rad_s);
-    arc_.Set(from, objects_.X_valve.p, axis, angle, t, duration);
-    on_arc_ = true;
-    stage_ = Stage::kMove;
+    StartTurn(TurnAngle(objects_), objects_, t, false);
     return;
   }
   if (phase_ == kRelease) {
@@ -393,10 +286,19 @@ void ScriptedOperator::BeginPhase(double t) {
   }
 }
 
+void ScriptedOperator::Proceed(double t) {
+  if (fitts()) {
+    stage_ = Stage::kReact;  // a person reacts to what it saw before it acts on it
+    stage_time_ = t;
+  } else {
+    BeginPhase(t);
+  }
+}
+
 void ScriptedOperator::Advance(double t) {
   scheduler_.PhaseCompleted(phase_);
   ++phase_;
-  BeginPhase(t);
+  Proceed(t);
 }
 
 void ScriptedOperator::Relearn() {
@@ -408,11 +310,28 @@ void ScriptedOperator::Relearn() {
 
 void ScriptedOperator::FailAttempt(double t) {
   ++failed_attempts_;
+  if (options_.failed_state.enabled && failed_attempts_ > options_.failed_state.retries) {
+    GiveUp(t);
+    return;
+  }
+  // the assistance it let act did not get the task done: it corrects again from now on
+  if (adapted_) distrust_ = true;
+  adapted_ = false;
   Relearn();
   gripper_closed_ = false;
   phase_ = kApproach;
   // the objects as the operator now sees them (the newest view, its corrected belief)
-  BeginPhase(t);
+  Proceed(t);
+}
+
+void ScriptedOperator::GiveUp(double t) {
+  // it lets go and stops where it is
+  const core::Pose here = Plan(t);
+  stroke_.Set(here, here, t, 0.0);
+  on_arc_ = false;
+  gripper_closed_ = false;
+  stage_ = Stage::kGaveUp;
+  gave_up_time_ = t;
 }
 
 bool ScriptedOperator::FeedbackShows(const delay::Received<teleop::DownlinkPacket>& fb,
@@ -421,61 +340,104 @@ bool ScriptedOperator::FeedbackShows(const delay::Received<teleop::DownlinkPacke
   return fb.has_packet && fb.send_time >= since + fb.age_s + options_.settle_s;
 }
 
-void ScriptedOperator::Evaluate(double t, const teleop::DownlinkPacket& seen) {
-  const bool target = options_.task == teleop::TaskKind::kTarget;
-  if (target && phase_ == kInsert && seen.success) {
+bool ScriptedOperator::WaitForRest(const delay::Received<teleop::DownlinkPacket>& fb, double t,
+                                   double since, bool adapted_only) const {
+  if (!(adapted_ || (fitts() && !adapted_only)) || !fb.has_packet) return false;
+  const bool moving = fb.packet.V_ee.head<3>().norm() > options_.rest_speed_m_s ||
+                      fb.packet.V_ee.tail<3>().norm() > options_.rest_rate_rad_s;
+  return moving && t < since + options_.patience_s;
+}
+
+void ScriptedOperator::CheckFollowed(double t, const teleop::DownlinkPacket& seen) {
+  const AdaptationOptions& a = options_.adaptation;
+  if (a.unfollowed_strokes <= 0 || adapted_ || distrust_) return;
+  // how far the remote went along the commanded move and rotation, as fractions of them
+  const Eigen::Vector3d moved = seen.X_ee.p - seen_at_stroke_.p;
+  const Eigen::Vector3d turned =
+      core::QuatLog(core::QuatMultiply(seen.X_ee.q, core::QuatConjugate(seen_at_stroke_.q)));
+  const double move2 = stroke_delta_.squaredNorm(), turn2 = stroke_rotation_.squaredNorm();
+  const bool judge_move = move2 >= kShortestJudgedStroke_m * kShortestJudgedStroke_m;
+  const bool judge_turn = turn2 >= kSmallestJudgedRotation_rad * kSmallestJudgedRotation_rad;
+  const bool unfollowed = (judge_move && stroke_delta_.dot(moved) / move2 < a.follow_ratio) ||
+                          (judge_turn && stroke_rotation_.dot(turned) / turn2 < a.follow_ratio);
+  if (!unfollowed) return;
+  if (++unfollowed_ >= a.unfollowed_strokes) {
+    adapted_ = true;
+    adapted_time_ = t;
+  }
+}
+
+void ScriptedOperator::Correct(double t, const Eigen::Vector3d& e_p, const Eigen::Vector3d& e_r) {
+  ++via_corrections_;
+  ++corrections_;
+  const int kept = via_corrections_;
+  const core::Pose here = Plan(t);
+  core::Pose shifted = here;
+  shifted.p = here.p + e_p;
+  shifted.q = core::QuatMultiply(core::QuatExp(e_r), here.q);
+  const core::Pose keep_goal = goal_;
+  StartStroke(shifted, t, true);
+  goal_ = keep_goal;  // the via-point stays; the stroke aims at the shifted command
+  via_corrections_ = kept;
+}
+
+void ScriptedOperator::EvaluateTurn(double t, const teleop::DownlinkPacket& seen) {
+  if (seen.success) {
     Advance(t);
     return;
   }
-  if (!target && phase_ == kTurn) {
-    if (seen.success) {
-      Advance(t);
-      return;
-    }
-    // the valve looks open but is not: look again; turn on while corrections remain
-    if (std::abs(objects_.valve_angle - options_.open_angle_rad) <= options_.tolerance_rad) {
-      Relearn();
-    }
-    if (via_corrections_ >= options_.max_corrections) {
-      Advance(t);  // give up turning: release
-      return;
-    }
-    ++via_corrections_;
-    ++corrections_;
-    const double angle = TurnAngle();
-    const core::Pose from = Plan(t);
-    const double duration =
-        std::exp(options_.imprecision.speed_variation * Normal()) *
-        std::max(options_.min_move_s, std::abs(angle) / options_.turn_speed_rad_s);
-    arc_.Set(from, objects_.X_valve.p, -AxisZ(objects_.X_valve.q), angle, t, duration);
-    on_arc_ = true;
-    stage_ = Stage::kMove;
+  CheckFollowed(t, seen);
+  // the valve is not open: turn on by what the view shows (view), or by the belief, looking again
+  // when the belief says open (insist)
+  if (view()) {
+    Relearn();
+  } else if (std::abs(objects_.valve_angle - options_.open_angle_rad) <= Tolerances()(1)) {
+    Relearn();
+  }
+  if (adapted_ || via_corrections_ >= options_.max_corrections) {
+    Advance(t);  // give up turning: release
     return;
   }
-  if (!target && phase_ == kRetreat) {
+  ++via_corrections_;
+  ++corrections_;
+  const teleop::TaskObjects& objects = view() ? sensed_ : objects_;
+  StartTurn(TurnAngle(objects), objects, t, true);
+}
+
+void ScriptedOperator::Evaluate(double t, const teleop::DownlinkPacket& seen) {
+  const bool insert = target() && phase_ == kInsert;
+  if (insert && seen.success) {
+    Advance(t);
+    return;
+  }
+  if (!target() && phase_ == kTurn) {
+    EvaluateTurn(t, seen);
+    return;
+  }
+  if (!target() && phase_ == kRetreat) {
     Advance(t);  // a retreat needs no precision
     return;
   }
-  // where the remote end-effector is against where it should be, in the perceived frames
-  const Eigen::Vector3d e_p = goal_.p - seen.X_ee.p;
+  CheckFollowed(t, seen);
+  // where the remote end-effector is against the via-point: in the operator's belief (insist) or
+  // in the view of the remote scene (view)
+  const core::Pose goal = view() ? Goal(Plan(t), sensed_) : goal_;
+  const Eigen::Vector3d e_p = goal.p - seen.X_ee.p;
   const Eigen::Vector3d e_r =
-      core::QuatLog(core::QuatMultiply(goal_.q, core::QuatConjugate(seen.X_ee.q)));
-  const bool off = e_p.norm() > options_.tolerance_m || e_r.norm() > options_.tolerance_rad;
-  if (off && via_corrections_ < options_.max_corrections) {
-    ++via_corrections_;
-    ++corrections_;
-    const int kept = via_corrections_;
-    const core::Pose here = Plan(t);
-    core::Pose shifted = here;
-    shifted.p = here.p + e_p;
-    shifted.q = core::QuatMultiply(core::QuatExp(e_r), here.q);
-    const core::Pose keep_goal = goal_;
-    StartStroke(shifted, t);
-    goal_ = keep_goal;  // the via-point stays; the stroke aims at the shifted command
-    via_corrections_ = kept;
+      core::QuatLog(core::QuatMultiply(goal.q, core::QuatConjugate(seen.X_ee.q)));
+  const Eigen::Vector2d tolerance = Tolerances();
+  // in the view, the approach point is judged by its position only: its orientation (the grip as
+  // it will be mid-turn, or the tool's) is the operator's plan, not a relation it can see
+  const bool judge_orientation = !(view() && phase_ == kApproach);
+  const bool off = e_p.norm() > tolerance(0) || (judge_orientation && e_r.norm() > tolerance(1));
+  const bool can_correct = !adapted_ && via_corrections_ < options_.max_corrections;
+  // on the target as it sees it, yet no success: it corrects by what it sees while it can
+  if (((view() && insert) || off) && can_correct) {
+    if (view()) Relearn();  // it looks again at the scene
+    Correct(t, e_p, e_r);
     return;
   }
-  if (target && phase_ == kInsert) {
+  if (insert) {
     FailAttempt(t);  // on the target as it believes, yet no success: look again
     return;
   }
@@ -492,6 +454,8 @@ core::Status ScriptedOperator::Step(const OperatorInput& input, OperatorOutput* 
   if (fb.has_packet) {
     sensed_ = fb.packet.objects;
     objects_ = teleop::Perceive(sensed_, perception_);
+    seen_ee_ = fb.packet.X_ee;
+    success_seen_ = success_seen_ || fb.packet.success;
   }
   switch (stage_) {
     case Stage::kWaitView:
@@ -512,12 +476,15 @@ core::Status ScriptedOperator::Step(const OperatorInput& input, OperatorOutput* 
       break;
     }
     case Stage::kSettle:
-      if (FeedbackShows(fb, stage_time_)) Evaluate(t, fb.packet);
+      if (FeedbackShows(fb, stage_time_) && !WaitForRest(fb, t, stage_time_, false)) {
+        Evaluate(t, fb.packet);
+      }
       break;
     case Stage::kGrip:
       if (fb.has_packet && fb.send_time >= stage_time_ && fb.packet.grasped) {
         Advance(t);
-      } else if (FeedbackShows(fb, stage_time_ + options_.grasp_timeout_s)) {
+      } else if (FeedbackShows(fb, stage_time_ + options_.grasp_timeout_s) &&
+                 !WaitForRest(fb, t, stage_time_ + options_.grasp_timeout_s, true)) {
         FailAttempt(t);  // the hand missed the handle
       }
       break;
@@ -525,8 +492,10 @@ core::Status ScriptedOperator::Step(const OperatorInput& input, OperatorOutput* 
       if (FeedbackShows(fb, stage_time_) && !fb.packet.gripper_closed) Advance(t);
       break;
     case Stage::kDone:
+    case Stage::kGaveUp:
       break;
   }
+
   // the plan plus tremor
   if (on_arc_) {
     arc_.Evaluate(t, &output->X_cmd, &output->V_cmd);
@@ -548,6 +517,8 @@ core::Status ScriptedOperator::Step(const OperatorInput& input, OperatorOutput* 
   output->gripper_closed = gripper_closed_;
   output->mode_request = scheduler_.Poll(t);
   output->done = stage_ == Stage::kDone;
+  output->gave_up = stage_ == Stage::kGaveUp;
+  output->adapted = adapted_;
   output->phase = phase_;
   return core::Status::kOk;
 }

@@ -1,5 +1,6 @@
 teleassist_add_test(operators_test
-  SOURCES min_jerk_test.cpp recorded_operator_test.cpp scripted_operator_test.cpp
+  SOURCES behaviour_test.cpp min_jerk_test.cpp population_test.cpp recorded_operator_test.cpp
+          scripted_operator_test.cpp
   LIBS teleassist::operators)
 
 # Allocation check of every Step(): replaces malloc in this executable by a counting forwarder to

@@ -63,6 +63,37 @@ TEST(OperatorsNoAllocTest, ScriptedStepThroughWholeTrials) {
   }
 }
 
+// the behaviours of issue 20: Fitts timing, acceptance on the view, adaptation (a remote that
+// ignores the operator) and the failed state's retries and give-up
+TEST(OperatorsNoAllocTest, ScriptedBehavioursStepWithoutAllocating) {
+  for (const bool frozen : {false, true}) {
+    for (const teleop::TaskKind task : {teleop::TaskKind::kTarget, teleop::TaskKind::kValve}) {
+      ScriptedOptions o;
+      o.task = task;
+      o.timing = Timing::kFitts;
+      o.acceptance = Acceptance::kView;
+      o.perception.valve_angle_rad = -0.5;
+      o.perception.target_position = Eigen::Vector3d(0.0, 0.05, 0);
+      o.adaptation.unfollowed_strokes = 2;
+      o.failed_state.enabled = true;
+      o.imprecision.tremor_rms_m = 1e-4;
+      ScriptedOperator op;
+      op.Reset(o, testloop::StartPose(), 4);
+      CountingOperator counting(&op);
+      testloop::LoopOptions loop;
+      loop.task = task;
+      loop.delay_s = 0.3;
+      loop.frozen_remote = frozen;
+      ::teleassist::testing::ResetAllocationCount();
+      const testloop::LoopResult r = testloop::RunLoop(&counting, loop);
+      EXPECT_EQ(::teleassist::testing::CountedAllocations(), 0)
+          << "over " << counting.steps() << " steps";
+      EXPECT_EQ(r.success, !frozen);
+      EXPECT_EQ(r.gave_up, frozen);
+    }
+  }
+}
+
 TEST(OperatorsNoAllocTest, RecordedStep) {
   Recording rec;
   for (int i = 0; i < 50; ++i) {

@@ -63,7 +63,14 @@ struct LoopOptions {
   double initial_angle = M_PI / 2;   ///< valve θ0 (handle below the axis)
   teleop::SuccessCriteria criteria;  ///< open angle 0, 5°; 1 cm, 15°
   bool record_stream = false;
-  bool stop_when_done = true;  ///< end the loop once the operator reports done
+  bool stop_when_done = true;  ///< end the loop once the operator reports done (or gave up)
+  /// An ideal assistance: the remote places the hand at the command rotated by this about the
+  /// valve axis (valve: −the operator's angle error puts its believed handle on the true one) and
+  /// then shifted by assist_shift (target: true − believed target).
+  double assist_valve_rotation = 0.0;
+  Eigen::Vector3d assist_shift = Eigen::Vector3d::Zero();
+  bool frozen_remote = false;  ///< the remote ignores every command (stays at the start)
+  bool valve_locked = false;   ///< the valve does not turn (a grasp holds, the hand stays)
 };
 
 struct Tick {
@@ -76,6 +83,8 @@ struct LoopResult {
   double completion_time = -1.0;  ///< first success at the remote (s)
   bool done = false;
   double done_time = -1.0;  ///< the operator reported done
+  bool gave_up = false;
+  double gave_up_time = -1.0;  ///< the operator gave up
   int final_phase = 0;
   double valve_angle = 0.0;
   double tip_error = 0.0;                      ///< |X_ee − target| at the end (target task)
@@ -182,13 +191,18 @@ inline LoopResult RunLoop(Operator* op, const LoopOptions& o) {
     // the remote: follow the newest command, grasp, turn the valve with the hand
     if (up_rx.has_packet) {
       const teleop::UplinkPacket& cmd = up_rx.packet;
-      if (o.lag_tau_s <= 0.0) {
-        X_ee = cmd.X_cmd;
+      core::Pose X_target = teleop::RotateAboutValveAxis(ValveFrame(), cmd.X_cmd,
+                                                         o.assist_valve_rotation);
+      X_target.p += o.assist_shift;
+      if (o.frozen_remote || (grasped && o.valve_locked)) {
+        // the hand stays where it is
+      } else if (o.lag_tau_s <= 0.0) {
+        X_ee = X_target;
       } else {
         const double a = std::min(1.0, o.dt / o.lag_tau_s);
-        X_ee.p += a * (cmd.X_cmd.p - X_ee.p);
+        X_ee.p += a * (X_target.p - X_ee.p);
         X_ee.q = core::FromEigen(core::ToEigen(X_ee.q).slerp(
-            a, core::ToEigen(core::QuatSameHemisphere(cmd.X_cmd.q, X_ee.q))));
+            a, core::ToEigen(core::QuatSameHemisphere(X_target.q, X_ee.q))));
       }
       if (cmd.gripper_closed && !gripper) {
         const double distance = (X_ee.p - HandleAt(theta).p).norm();
@@ -218,6 +232,10 @@ inline LoopResult RunLoop(Operator* op, const LoopOptions& o) {
       r.done = true;
       r.done_time = t;
     }
+    if (out.gave_up && !r.gave_up) {
+      r.gave_up = true;
+      r.gave_up_time = t;
+    }
     if (downlink.SendDue(t)) {
       teleop::DownlinkPacket p;
       p.send_time = t;
@@ -228,7 +246,7 @@ inline LoopResult RunLoop(Operator* op, const LoopOptions& o) {
       p.objects = objects;
       downlink.Send(t, p);
     }
-    if (o.stop_when_done && r.done) break;
+    if (o.stop_when_done && (r.done || r.gave_up)) break;
   }
   r.valve_angle = theta;
   r.tip_error = (X_ee.p - TargetPose().p).norm();

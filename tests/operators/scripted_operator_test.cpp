@@ -394,9 +394,10 @@ TEST(ScriptedOptionsTest, ParsesEverySetting) {
 TEST(ScriptedOptionsTest, BadKeysAndValuesAreLocated) {
   EXPECT_EQ(
       ConfigErrorOf("speed_m_s: 0.1\nsetle_s: 0.2\n"),
-      "trial.yaml:2:1: unknown key 'setle_s' (expected one of: perception, speed_m_s, "
-      "angular_speed_rad_s, min_move_s, turn_speed_rad_s, approach_distance_m, tolerance_m, "
-      "tolerance_rad, reaction_s, settle_s, max_corrections, grasp_timeout_s, relearn_factor, "
+      "trial.yaml:2:1: unknown key 'setle_s' (expected one of: perception, acceptance, timing, "
+      "speed_m_s, angular_speed_rad_s, min_move_s, turn_speed_rad_s, fitts, approach_distance_m, "
+      "tolerance_m, tolerance_rad, reaction_s, settle_s, rest_speed_m_s, rest_rate_rad_s, "
+      "patience_s, max_corrections, grasp_timeout_s, relearn_factor, adaptation, failed_state, "
       "imprecision, schedule)");
   EXPECT_EQ(ConfigErrorOf("perception:\n  valve_angle: 30\n"),
             "trial.yaml:2:3: unknown key 'perception.valve_angle' (expected one of: "

@@ -34,6 +34,7 @@
 #include "teleassist/delay/delay_line.hpp"
 #include "teleassist/experiments/hold_trial.hpp"
 #include "teleassist/operators/recorded_operator.hpp"
+#include "teleassist/operators/population.hpp"
 #include "teleassist/operators/scripted_operator.hpp"
 #include "teleassist/robot/workcell.hpp"
 #include "teleassist/teleop/clutch_map.hpp"
@@ -63,7 +64,11 @@ struct TrialOptions {
   double grasp_window_s = 0.3;
 
   OperatorKind operator_kind = OperatorKind::kScripted;
-  operators::ScriptedOptions scripted;  ///< scripted.perception: the operator's belief errors
+  /// The scripted operator the trial runs (scripted.perception: its belief errors); with a
+  /// population, member population.member's (operators::ApplyMember, applied by the parser).
+  operators::ScriptedOptions scripted;
+  /// A population of operators (docs/OPERATOR.md); enabled: `scripted` is its member's.
+  operators::PopulationOptions population;
   operators::RecordedOptions recorded;
   teleop::ClutchOptions clutch;
   delay::ChannelOptions uplink, downlink;
@@ -140,6 +145,9 @@ struct TrialResult {
   /// Largest change of a remote joint torque between two control ticks, relative to its limit.
   double max_torque_step_fraction = 0.0;
   int operator_corrections = 0, operator_failed_attempts = 0;
+  bool operator_gave_up = false;         ///< the operator gave up (a failed state); the trial ended
+  double operator_gave_up_time_s = -1.0;  ///< when, −1 when it did not
+  double operator_adapted_time_s = -1.0;  ///< when it stopped correcting (adaptation), −1: never
   delay::ChannelStats uplink, downlink;
   int video_frames = 0;
   std::string divergence;  ///< the divergence message when !complete
