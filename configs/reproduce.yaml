@@ -23,11 +23,16 @@ tasks:
 # there), split as the valve task above
 real_valve_data: {folder: ../data/baxter_valve, states: 7}
 table2:
-  repeats: 5       # per task and mode, from different initial conditions
+  repeats: 5       # initial conditions per operator, task and mode (the paper's 5)
   delay_s: 1.0     # one-way, both links
   time_limit_s: 60
+  # the operators (docs/OPERATOR.md): 20 people drawn from the published ranges, each family of them
+  # in every mode from every initial condition; without `population`, the mode configs' operator
+  population: {size: 20, seed: 1}
+  families: [accepting, insisting]
 video: {enabled: true, width: 480, height: 360}
 quick:
   models: [testbed]
   table1_demonstrations: 2   # per test configuration: the first train and the first test demo
   table2_repeats: 2
+  table2_population: 4       # operators of the population

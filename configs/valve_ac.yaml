@@ -5,8 +5,10 @@ seed: 1
 task: {kind: valve, valve_angle_deg: 90, open_angle_deg: 0}
 operator:
   kind: scripted
-  scripted:
-    imprecision: {endpoint_scatter_m: 0.002, tremor_rms_m: 0.0005, speed_variation: 0.1}
+  # a person of the accepting population (docs/OPERATOR.md): member 0 of 20; the insisting family
+  # (family: insisting) corrects toward its own belief instead; without population: the scripted
+  # operator of `teleassist trial --print-defaults`
+  population: {seed: 1, size: 20, member: 0, family: accepting}
 uplink: {delay_s: 0.5, send_rate_hz: 100}
 downlink: {delay_s: 0.5, send_rate_hz: 100}
 time_limit_s: 60

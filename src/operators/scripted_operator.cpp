@@ -426,10 +426,15 @@ void ScriptedOperator::Evaluate(double t, const teleop::DownlinkPacket& seen) {
   const Eigen::Vector3d e_r =
       core::QuatLog(core::QuatMultiply(goal.q, core::QuatConjugate(seen.X_ee.q)));
   const Eigen::Vector2d tolerance = Tolerances();
-  // in the view, the approach point is judged by its position only: its orientation (the grip as
-  // it will be mid-turn, or the tool's) is the operator's plan, not a relation it can see
-  const bool judge_orientation = !(view() && phase_ == kApproach);
-  const bool off = e_p.norm() > tolerance(0) || (judge_orientation && e_r.norm() > tolerance(1));
+  const bool off = e_p.norm() > tolerance(0) || e_r.norm() > tolerance(1);
+  if (view() && phase_ == kApproach) {
+    // what it accepts is the hand at the handle or the tool on the target: the approach point is
+    // a waypoint of its own plan, not a relation it sees, so it goes on; seeing the hand off it
+    // tells it that its belief may be wrong, and it looks again
+    if (e_p.norm() > tolerance(0)) Relearn();
+    Advance(t);
+    return;
+  }
   const bool can_correct = !adapted_ && via_corrections_ < options_.max_corrections;
   // on the target as it sees it, yet no success: it corrects by what it sees while it can
   if (((view() && insert) || off) && can_correct) {

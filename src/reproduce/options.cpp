@@ -74,7 +74,7 @@ void ParseModes(const core::ConfigNode& node, ReproduceOptions* o) {
 }
 
 void ParseQuick(const core::ConfigNode& node, ReproduceOptions* o) {
-  node.ExpectKeys({"models", "table1_demonstrations", "table2_repeats"});
+  node.ExpectKeys({"models", "table1_demonstrations", "table2_repeats", "table2_population"});
   if (node.Has("models")) {
     for (const core::ConfigNode& e : node.Child("models").Elements())
       o->quick_models.push_back(e.AsString());
@@ -83,6 +83,34 @@ void ParseQuick(const core::ConfigNode& node, ReproduceOptions* o) {
   if (o->quick_table1_demos < 1) node.Child("table1_demonstrations").Fail("must be >= 1");
   o->quick_table2_repeats = node.GetInt("table2_repeats", o->quick_table2_repeats);
   if (o->quick_table2_repeats < 1) node.Child("table2_repeats").Fail("must be >= 1");
+  o->quick_table2_population = node.GetInt("table2_population", o->quick_table2_population);
+  if (o->quick_table2_population < 1) node.Child("table2_population").Fail("must be >= 1");
+}
+
+// table2.population (an operator.population section without member and family) and families
+void ParseTable2Operators(const core::ConfigNode& t2, Table2Options* o) {
+  if (t2.Has("population")) {
+    const core::ConfigNode p = t2.Child("population");
+    if (p.Has("member")) p.Child("member").Fail("Table II runs every member: leave member out");
+    if (p.Has("family")) p.Child("family").Fail("Table II's families are table2.families");
+    o->population = operators::ParsePopulationOptions(p);
+  }
+  if (!t2.Has("families")) return;
+  o->families.clear();
+  for (const core::ConfigNode& e : t2.Child("families").Elements()) {
+    const std::string name = e.AsString();
+    if (name == "accepting") {
+      o->families.push_back(operators::Family::kAccepting);
+    } else if (name == "insisting") {
+      o->families.push_back(operators::Family::kInsisting);
+    } else {
+      e.Fail("unknown family '" + name + "' (expected one of: accepting, insisting)");
+    }
+    for (std::size_t i = 0; i + 1 < o->families.size(); ++i) {
+      if (o->families[i] == o->families.back()) e.Fail("listed twice");
+    }
+  }
+  if (o->families.empty()) t2.Child("families").Fail("no family given");
 }
 
 // the quick plan: the listed variants only, each must exist in every task
@@ -102,6 +130,7 @@ void Narrow(const core::ConfigNode& root, ReproduceOptions* o) {
     t.models = kept;
   }
   o->table2.repeats = std::min(o->table2.repeats, o->quick_table2_repeats);
+  o->table2.population.size = std::min(o->table2.population.size, o->quick_table2_population);
 }
 
 }  // namespace
@@ -122,13 +151,14 @@ ReproduceOptions LoadReproduceOptions(const fs::path& file, bool quick) {
   if (o.tasks.empty()) root.Child("tasks").Fail("no task given");
   if (root.Has("table2")) {
     const core::ConfigNode t2 = root.Child("table2");
-    t2.ExpectKeys({"repeats", "delay_s", "time_limit_s"});
+    t2.ExpectKeys({"repeats", "delay_s", "time_limit_s", "population", "families"});
     o.table2.repeats = t2.GetInt("repeats", o.table2.repeats);
     if (o.table2.repeats < 1) t2.Child("repeats").Fail("must be >= 1");
     o.table2.delay_s = t2.GetDouble("delay_s", o.table2.delay_s);
     if (!(o.table2.delay_s >= 0)) t2.Child("delay_s").Fail("must be >= 0");
     o.table2.time_limit_s = t2.GetDouble("time_limit_s", o.table2.time_limit_s);
     if (!(o.table2.time_limit_s > 0)) t2.Child("time_limit_s").Fail("must be > 0");
+    ParseTable2Operators(t2, &o.table2);
   }
   if (root.Has("video")) {
     const core::ConfigNode v = root.Child("video");

@@ -5,6 +5,8 @@
 #include <fmt/format.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <tuple>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -180,25 +182,40 @@ std::optional<Outcome> ReadOutcome(const fs::path& dir) {
   return o;
 }
 
+// the families of a task's Table II jobs, in the order they ran (`-`: the mode configs' operator)
+std::vector<std::string> Families(const TaskData& data) {
+  std::vector<std::string> out;
+  for (const Job& j : data.table2) {
+    if (std::find(out.begin(), out.end(), j.family) == out.end()) out.push_back(j.family);
+  }
+  return out;
+}
+
 void Table2(const ReproduceOptions& plan, const TaskData& data, std::ostream& md, std::ostream& csv,
             int* missing) {
-  std::map<std::pair<std::string, std::string>, std::vector<Outcome>> outcomes;
+  std::map<std::tuple<std::string, std::string, std::string>, std::vector<Outcome>> outcomes;
   for (const Job& j : data.table2) {
     const std::optional<Outcome> o = ReadOutcome(j.dir);
     if (!o) {
       ++*missing;
       continue;
     }
-    outcomes[{j.model, j.mode}].push_back(*o);
+    outcomes[{j.family, j.model, j.mode}].push_back(*o);
   }
+  const bool population = plan.table2.population.enabled;
   md << "### " << data.plan->name << "\n\nCompletion time (s): mean ± std over the successful "
-     << "trials; success: successful / run.\n\n"
-     << "| model | mode | success | time (s) | ratio to DC | paper (s) | paper's ratio |\n"
-        "|---|---|---|---|---|---|---|\n";
-  const auto times = [&](const std::string& model, const std::string& mode, int* ok, int* n) {
+     << "trials; success: successful / run"
+     << (population ? fmt::format("; per family, {} operators × {} initial conditions",
+                                  plan.table2.population.size, plan.table2.repeats)
+                    : std::string())
+     << ".\n\n"
+     << "| operators | model | mode | success | time (s) | ratio to DC | paper (s) | paper's ratio |\n"
+        "|---|---|---|---|---|---|---|---|\n";
+  const auto times = [&](const std::string& family, const std::string& model,
+                         const std::string& mode, int* ok, int* n) {
     std::vector<double> t;
     *ok = *n = 0;
-    const auto it = outcomes.find({mode == "dc" ? "-" : model, mode});
+    const auto it = outcomes.find({family, mode == "dc" ? "-" : model, mode});
     if (it == outcomes.end()) return Stat{};
     for (const Outcome& o : it->second) {
       ++*n;
@@ -209,22 +226,26 @@ void Table2(const ReproduceOptions& plan, const TaskData& data, std::ostream& md
     }
     return Summarise(t);
   };
-  for (const LearnedModel& m : data.models) {
-    int dc_ok = 0, dc_n = 0;
-    const Stat dc = times(m.variant.name, "dc", &dc_ok, &dc_n);
-    for (const std::string& mode : plan.modes) {
-      int ok = 0, n = 0;
-      const Stat s = times(m.variant.name, mode, &ok, &n);
-      const std::string ratio =
-          s.n && dc.n ? fmt::format("{:.2f}", s.mean / dc.mean) : std::string("–");
-      md << fmt::format("| {} | {} | {}/{} | {} | {} | {} | {} |\n", m.variant.name, mode, ok, n,
-                        MeanStd(s, 1), ratio, PaperTime(data.plan->name, mode, false),
-                        PaperTime(data.plan->name, mode, true));
-      csv << fmt::format(
-          "{},{},{},{},{},{},{},{},{},{}\n", data.plan->name, m.variant.name, mode, n, ok,
-          s.n ? core::FormatNumber(s.mean) : "", s.n ? core::FormatNumber(s.std) : "",
-          s.n && dc.n ? core::FormatNumber(s.mean / dc.mean) : "",
-          PaperTime(data.plan->name, mode, false), PaperTime(data.plan->name, mode, true));
+  for (const std::string& family : Families(data)) {
+    const std::string label = family == "-" ? "mode config" : family;
+    for (const LearnedModel& m : data.models) {
+      int dc_ok = 0, dc_n = 0;
+      const Stat dc = times(family, m.variant.name, "dc", &dc_ok, &dc_n);
+      for (const std::string& mode : plan.modes) {
+        int ok = 0, n = 0;
+        const Stat s = times(family, m.variant.name, mode, &ok, &n);
+        const std::string ratio =
+            s.n && dc.n ? fmt::format("{:.2f}", s.mean / dc.mean) : std::string("–");
+        md << fmt::format("| {} | {} | {} | {}/{} | {} | {} | {} | {} |\n", label,
+                          m.variant.name, mode, ok, n, MeanStd(s, 1), ratio,
+                          PaperTime(data.plan->name, mode, false),
+                          PaperTime(data.plan->name, mode, true));
+        csv << fmt::format(
+            "{},{},{},{},{},{},{},{},{},{},{}\n", data.plan->name, family, m.variant.name, mode, n,
+            ok, s.n ? core::FormatNumber(s.mean) : "", s.n ? core::FormatNumber(s.std) : "",
+            s.n && dc.n ? core::FormatNumber(s.mean / dc.mean) : "",
+            PaperTime(data.plan->name, mode, false), PaperTime(data.plan->name, mode, true));
+      }
     }
   }
   md << "\n";
@@ -402,6 +423,32 @@ std::string ModelPlot(const TaskData& data, const fs::path& dir) {
   return stem;
 }
 
+std::string Table2Protocol(const ReproduceOptions& plan) {
+  const Table2Options& t2 = plan.table2;
+  if (!t2.population.enabled) {
+    return fmt::format(
+        "- **Table II** (execution time): the closed-loop scripted operator of "
+        "`<task>_<mode>.yaml`, from {} initial conditions per mode (the task's configurations, "
+        "test set first; seeds 1, 2, …) under a {} s one-way delay; time to task completion "
+        "(limit {} s).\n\n",
+        t2.repeats, t2.delay_s, t2.time_limit_s);
+  }
+  std::string families;
+  for (const operators::Family f : t2.families) {
+    families += (families.empty() ? "" : ", ") + std::string(operators::FamilyName(f));
+  }
+  return fmt::format(
+      "- **Table II** (execution time): a population of {} simulated operators (seed {}; "
+      "docs/OPERATOR.md: Fitts timing, reaction time and tremor drawn per person from published "
+      "ranges), each family ({}) of them performing each task in every mode from {} initial "
+      "conditions (the task's configurations, test set first; seeds 1, 2, …), the mode's "
+      "options of `<task>_<mode>.yaml`, under a {} s one-way delay; time to task completion "
+      "(limit {} s). Accepting operators judge what the delayed view shows; insisting ones "
+      "correct until the remote reaches their own belief. Every mode meets the same people from "
+      "the same initial conditions.\n\n",
+      t2.population.size, t2.population.seed, families, t2.repeats, t2.delay_s, t2.time_limit_s);
+}
+
 std::vector<std::string> Plots(const ReproduceOptions& plan, const std::vector<TaskData>& tasks,
                                const fs::path& dir) {
   fs::create_directories(dir);
@@ -410,11 +457,12 @@ std::vector<std::string> Plots(const ReproduceOptions& plan, const std::vector<T
     int ignored = 0;
     const auto errors = Table1Errors(data, &ignored);
     std::vector<std::tuple<std::string, Stat, Stat>> t1, t2;
-    std::map<std::pair<std::string, std::string>, std::vector<double>> times;
+    std::map<std::tuple<std::string, std::string, std::string>, std::vector<double>> times;
     for (const Job& j : data.table2) {
       const std::optional<Outcome> o = ReadOutcome(j.dir);
-      if (o && o->success) times[{j.model, j.mode}].push_back(o->time_s);
+      if (o && o->success) times[{j.family, j.model, j.mode}].push_back(o->time_s);
     }
+    const std::vector<std::string> families = Families(data);
     for (const std::string& mode : plan.modes) {
       for (const LearnedModel& m : data.models) {
         const std::string model = mode == "dc" ? "-" : m.variant.name;
@@ -424,8 +472,11 @@ std::vector<std::string> Plots(const ReproduceOptions& plan, const std::vector<T
           return it == errors.end() ? Stat{} : Summarise(it->second);
         };
         t1.emplace_back(label, get(false), get(true));
-        const auto it = times.find({model, mode});
-        t2.emplace_back(label, it == times.end() ? Stat{} : Summarise(it->second), Stat{});
+        for (const std::string& family : families) {
+          const auto it = times.find({family, model, mode});
+          t2.emplace_back(family == "-" ? label : label + " " + family,
+                          it == times.end() ? Stat{} : Summarise(it->second), Stat{});
+        }
         if (mode == "dc") break;
       }
     }
@@ -497,7 +548,7 @@ void WriteReport(const ReproduceOptions& plan, const std::vector<TaskData>& task
   t1pairs << "task,model,mode,set,configuration,demonstration,error_cm2\n";
   t1csv << "protocol,task,model,states,parameters,mode,set,pairs,mse_mean_cm2,mse_std_cm2,"
            "ratio_to_dc,paper_ratio_to_dc\n";
-  t2csv << "task,model,mode,trials,successes,time_mean_s,time_std_s,ratio_to_dc,paper_time_s,"
+  t2csv << "task,family,model,mode,trials,successes,time_mean_s,time_std_s,ratio_to_dc,paper_time_s,"
            "paper_ratio_to_dc\n";
   models << "| task | model | K | frames | N_p | N_p (phase model) | log-likelihood | EM "
             "iterations | unused states |\n|---|---|---|---|---|---|---|---|---|\n";
@@ -562,12 +613,7 @@ void WriteReport(const ReproduceOptions& plan, const std::vector<TaskData>& task
             "simulation (delay line, assistance engine, tracker, physics); the remote "
             "end-effector path is compared with the demonstration recorded for c. Direct "
             "control's error is the spread between the demonstrations.\n"
-         << fmt::format(
-                "- **Table II** (execution time): the closed-loop scripted operator of "
-                "`<task>_<mode>.yaml`, from {} initial conditions per mode (the task's "
-                "configurations, test set first; seeds 1, 2, …) under a {} s one-way "
-                "delay; time to task completion (limit {} s).\n\n",
-                plan.table2.repeats, plan.table2.delay_s, plan.table2.time_limit_s)
+         << Table2Protocol(plan)
          << "The paper's numbers are from a person on a real Baxter; compare through the ratios to "
             "DC on the same protocol. Its \"cm\" are mean squared errors: ours are in cm², "
             "stated per table. Where an ordering of the paper does not appear here, "

@@ -31,7 +31,11 @@ struct Job {
   std::string task, model, mode;  ///< model: a variant's name, `-` for direct control
   int c = 0;                      ///< the scene's configuration (1-based)
   int d = 0;                      ///< Table I: the replayed demonstration; 0 otherwise
-  int repeat = -1;                ///< Table II: the repeat (0-based); −1 otherwise
+  int repeat = -1;                ///< Table II: the initial condition (0-based); −1 otherwise
+  /// Table II: the operators' behaviour family (`accepting`, `insisting`; `-`: the mode config's
+  /// operator) and the population member (−1: none)
+  std::string family = "-";
+  int member = -1;
   experiments::TrialOptions options;
   std::filesystem::path dir;  ///< the trial's folder (sweep runner: out/ID)
 };

@@ -174,22 +174,37 @@ Job Table1Job(const TaskData& data, const LearnedModel* m, const std::string& mo
 }
 
 // Table II: the closed-loop scripted operator of <task>_<mode>.yaml from initial condition `k`
-// (the task's configurations, test set first), seed 1 + repeat, under the stated delay.
+// (the task's configurations, test set first), seed 1 + k, under the stated delay; with a
+// population, its member `member` of `family` (the same seed: the operator's own draws mix in the
+// member, trial.cpp), so every mode meets the same people from the same initial conditions
 Job Table2Job(const ReproduceOptions& plan, const TaskData& data, const LearnedModel* m,
-              const std::string& mode, int repeat, const RunOptions& r) {
+              const std::string& mode, int k, const operators::Family* family, int member,
+              const RunOptions& r) {
   experiments::TrialOptions o = ModeConfig(data, mode, r);
   std::vector<int> order = data.plan->test;
   order.insert(order.end(), data.plan->train.begin(), data.plan->train.end());
-  const int c = order[static_cast<std::size_t>(repeat) % order.size()];
+  const int c = order[static_cast<std::size_t>(k) % order.size()];
   experiments::ApplyTaskConfig(data.configurations[static_cast<std::size_t>(c - 1)], &o);
   if (m) UseModel(*m, data.plan->task, &o);
-  o.seed = 1 + static_cast<std::uint64_t>(repeat);
+  o.seed = 1 + static_cast<std::uint64_t>(k);
   o.uplink.delay_s = o.downlink.delay_s = plan.table2.delay_s;
   o.time_limit_s = plan.table2.time_limit_s;
   o.video.reset();
   Job job = MakeJob(data, m, mode, c);
-  job.repeat = repeat;
-  o.name = fmt::format("table2_{}_{}_{}_r{}", job.task, job.model, mode, repeat + 1);
+  job.repeat = k;
+  if (family != nullptr && o.operator_kind == experiments::OperatorKind::kScripted) {
+    o.population = plan.table2.population;
+    o.population.enabled = true;
+    o.population.family = *family;
+    o.population.member = member;
+    o.scripted = operators::ApplyMember(o.population, o.scripted);
+    job.family = std::string(operators::FamilyName(*family));
+    job.member = member;
+    o.name = fmt::format("table2_{}_{}_{}_{}_m{}_r{}", job.task, job.model, mode, job.family,
+                         member + 1, k + 1);
+  } else {
+    o.name = fmt::format("table2_{}_{}_{}_r{}", job.task, job.model, mode, k + 1);
+  }
   job.options = o;
   return job;
 }
@@ -201,7 +216,7 @@ void RunJobs(const std::string& name, std::vector<Job>* jobs, const fs::path& tr
              const RunOptions& r, Summary* summary) {
   sweep::Sweep s;
   s.name = name;
-  s.keys = {"task", "model", "mode", "configuration", "demonstration", "repeat"};
+  s.keys = {"task", "model", "mode", "family", "member", "configuration", "demonstration", "repeat"};
   std::string ids;
   for (std::size_t i = 0; i < jobs->size(); ++i) {
     const Job& j = (*jobs)[i];
@@ -212,6 +227,8 @@ void RunJobs(const std::string& name, std::vector<Job>* jobs, const fs::path& tr
     t.varied = {{"task", j.task},
                 {"model", j.model},
                 {"mode", j.mode},
+                {"family", j.family},
+                {"member", std::to_string(j.member + 1)},
                 {"configuration", std::to_string(j.c)},
                 {"demonstration", std::to_string(j.d)},
                 {"repeat", std::to_string(j.repeat + 1)}};
@@ -272,10 +289,20 @@ std::vector<Job> Table1Jobs(const ReproduceOptions& plan, const TaskData& data,
 std::vector<Job> Table2Jobs(const ReproduceOptions& plan, const TaskData& data,
                             const RunOptions& r) {
   std::vector<Job> jobs;
+  const Table2Options& t2 = plan.table2;
   for (const std::string& mode : plan.modes) {
     for (const LearnedModel* m : ModelsFor(data, mode)) {
-      for (int k = 0; k < plan.table2.repeats; ++k)
-        jobs.push_back(Table2Job(plan, data, m, mode, k, r));
+      if (!t2.population.enabled) {
+        for (int k = 0; k < t2.repeats; ++k)
+          jobs.push_back(Table2Job(plan, data, m, mode, k, nullptr, -1, r));
+        continue;
+      }
+      for (const operators::Family& family : t2.families) {
+        for (int member = 0; member < t2.population.size; ++member) {
+          for (int k = 0; k < t2.repeats; ++k)
+            jobs.push_back(Table2Job(plan, data, m, mode, k, &family, member, r));
+        }
+      }
     }
   }
   return jobs;
@@ -287,7 +314,9 @@ std::vector<Job> VideoJobs(const ReproduceOptions& plan, const TaskData& data,
   std::vector<Job> jobs;
   for (const std::string& mode : plan.modes) {
     const LearnedModel* m = mode == "dc" ? nullptr : &data.models.front();
-    Job j = Table2Job(plan, data, m, mode, 0, r);
+    const operators::Family* family =
+        plan.table2.population.enabled ? &plan.table2.families.front() : nullptr;
+    Job j = Table2Job(plan, data, m, mode, 0, family, family ? 0 : -1, r);
     experiments::TrialVideo video;
     video.render.camera = "overview";
     video.render.width = plan.video_width;

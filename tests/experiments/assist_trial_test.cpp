@@ -31,6 +31,23 @@ TrialOptions Example(const std::string& config) {
   return o;
 }
 
+// The example with the scripted operator the tests below were written against: today's default
+// (insisting, speed timing) with the imprecision the examples had before they took a person of
+// the population (issue 20): end-point scatter 2 mm, tremor 0.5 mm RMS, speed variation 0.1.
+TrialOptions WithScriptedOperator(TrialOptions o) {
+  const operators::ScriptedOptions config = o.scripted;
+  o.population.enabled = false;
+  o.scripted = operators::ScriptedOptions{};
+  o.scripted.task = config.task;
+  o.scripted.open_angle_rad = config.open_angle_rad;
+  o.scripted.perception = config.perception;
+  o.scripted.schedule = config.schedule;
+  o.scripted.imprecision.endpoint_scatter_m = 0.002;
+  o.scripted.imprecision.tremor_rms_m = 0.0005;
+  o.scripted.imprecision.speed_variation = 0.1;
+  return o;
+}
+
 std::string Text(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   std::stringstream s;
@@ -73,7 +90,7 @@ INSTANTIATE_TEST_SUITE_P(Modes, ExampleConfig,
 // than it is, under a 1 s one-way delay, and does the task from that belief without correcting
 // from the video (max_corrections 0, as an operator replaying their own scene would).
 TrialOptions Misperceived(const std::string& mode) {
-  TrialOptions o = Example("valve_misperceived.yaml");
+  TrialOptions o = WithScriptedOperator(Example("valve_misperceived.yaml"));
   o.scripted.max_corrections = 0;
   o.assistance = Example("valve_" + mode + ".yaml").assistance;
   o.name = "misperceived_" + mode;
@@ -178,7 +195,7 @@ TEST(AssistTrial, ReferenceAtTheEdgeOfTheReachDoesNotWhipTheArm) {
 // every seed.
 TEST(AssistTrial, TargetOffsetFiveCentimetresIsCorrectedBySharedAndAutonomousControl) {
   const auto run = [](const std::string& mode, std::uint64_t seed) {
-    TrialOptions o = Example("target_" + mode + ".yaml");
+    TrialOptions o = WithScriptedOperator(Example("target_" + mode + ".yaml"));
     o.scripted.perception.target_position = Eigen::Vector3d(0.0, 0.05, 0.0);
     o.scripted.max_corrections = 0;
     o.uplink.delay_s = o.downlink.delay_s = 1.0;
@@ -199,7 +216,7 @@ TEST(AssistTrial, TargetOffsetFiveCentimetresIsCorrectedBySharedAndAutonomousCon
 }
 
 TrialOptions Switching(const std::vector<assist::ScheduledSwitch>& schedule, double blend_s) {
-  TrialOptions o = Example("valve_ac.yaml");
+  TrialOptions o = WithScriptedOperator(Example("valve_ac.yaml"));
   o.assistance.mode = "dc";
   o.assistance.schedule = schedule;
   o.assistance.blend_s = blend_s;

@@ -260,13 +260,14 @@ TEST(AdaptationTest, StopsCorrectingWhenTheRemoteDoesNotFollow) {
     EXPECT_TRUE(r.adapted || r.failed_attempts > 0) << n;
     EXPECT_GE(r.adapted_time, 0.0) << n;
     EXPECT_EQ(r.unfollowed, n) << n;
-    // the approach stroke is the first unfollowed one, each correction the next; adapted, it
-    // makes none: n − 1 corrections at the approach, none at the insert, which then fails
-    EXPECT_EQ(r.corrections, n - 1) << n;
+    // the approach stroke is the first unfollowed one (a waypoint: no correction there), the
+    // insert the second, each correction at the insert the next; adapted, it makes none, and the
+    // insert fails: max(0, n − 2) corrections
+    EXPECT_EQ(r.corrections, std::max(0, n - 2)) << n;
     EXPECT_TRUE(r.gave_up) << n;
     EXPECT_FALSE(r.loop.success);
   }
-  // never adapting (0): it corrects max_corrections times at each via-point
+  // never adapting (0): it corrects max_corrections times at the insert
   ScriptedOptions o = Fitts(TaskKind::kTarget, Acceptance::kView);
   o.failed_state.enabled = true;
   o.failed_state.retries = 0;
@@ -274,7 +275,7 @@ TEST(AdaptationTest, StopsCorrectingWhenTheRemoteDoesNotFollow) {
   loop.frozen_remote = true;
   const Outcome never = RunOperator(o, loop);
   EXPECT_FALSE(never.adapted);
-  EXPECT_EQ(never.corrections, 2 * o.max_corrections);
+  EXPECT_EQ(never.corrections, o.max_corrections);
 }
 
 TEST(FailedStateTest, RetriesThenGivesUpAndStopsActing) {

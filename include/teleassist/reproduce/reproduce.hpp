@@ -9,8 +9,10 @@
 ///  3. Table I: every demonstration d replayed by the recorded operator while the remote scene is
 ///     in configuration c, in every mode, through the full simulation; the remote end-effector path
 ///     against the demonstration recorded for c (errors.hpp: what exactly is computed).
-///  4. Table II: the closed-loop scripted operator performs each task `repeats` times per mode from
-///     different initial conditions under a stated delay: completion time and success rate.
+///  4. Table II: closed-loop scripted operators perform each task per mode from `repeats`
+///     different initial conditions under a stated delay: every member of a population of
+///     operators (docs/OPERATOR.md), once per behaviour family (accepting, insisting), or the mode
+///     configs' single operator; completion time and success rate.
 ///  5. Tables (Markdown and CSV) beside the paper's figures and ratios to DC, plots (gnuplot),
 ///     one video per task and mode, and a README that says what ran and what came out.
 ///
@@ -22,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "teleassist/operators/population.hpp"
 #include "teleassist/teleop/task.hpp"
 
 namespace teleassist::reproduce {
@@ -44,9 +47,15 @@ struct TaskPlan {
 };
 
 struct Table2Options {
-  int repeats = 5;       ///< trials per task and mode, from different initial conditions
+  int repeats = 5;       ///< initial conditions per operator, task and mode
   double delay_s = 1.0;  ///< one-way delay of both links
   double time_limit_s = 60;
+  /// The operators: a population (operators::PopulationOptions; size, seed and any range), each
+  /// member from every initial condition, once per behaviour family. Disabled: the operator of
+  /// each `<task>_<mode>.yaml`, `repeats` times.
+  operators::PopulationOptions population;
+  std::vector<operators::Family> families = {operators::Family::kAccepting,
+                                             operators::Family::kInsisting};
 };
 
 struct ReproduceOptions {
@@ -64,6 +73,7 @@ struct ReproduceOptions {
   std::vector<std::string> quick_models;  ///< model variants
   int quick_table1_demos = 2;             ///< demonstrations d per configuration c (test c only)
   int quick_table2_repeats = 2;
+  int quick_table2_population = 4;  ///< operators of the population in the quick plan
 };
 
 /// Reads configs/reproduce.yaml. `quick` narrows the plan as its `quick:` section says.
