@@ -29,11 +29,17 @@ TEST(ReproduceOptions, CommittedPlanIsThePapersProtocol) {
   EXPECT_EQ(full.tasks[0].models[0].states, 2);
   EXPECT_EQ(full.table2.repeats, 5);
   EXPECT_DOUBLE_EQ(full.table2.delay_s, 1.0);
+  // Table II over a population: 20 operators of each family (issue 20's >= 20 x 5)
+  EXPECT_TRUE(full.table2.population.enabled);
+  EXPECT_EQ(full.table2.population.size, 20);
+  EXPECT_EQ(full.table2.families, (std::vector<operators::Family>{operators::Family::kAccepting,
+                                                                   operators::Family::kInsisting}));
   // the quick plan keeps the listed variants and fewer repeats
   const ReproduceOptions quick = LoadReproduceOptions(file, true);
   ASSERT_EQ(quick.tasks[1].models.size(), 1u);
   EXPECT_EQ(quick.tasks[1].models[0].name, "testbed");
   EXPECT_EQ(quick.table2.repeats, 2);
+  EXPECT_EQ(quick.table2.population.size, 4);
 }
 
 std::string ErrorOf(const std::string& text) {
@@ -73,6 +79,14 @@ TEST(ReproduceOptions, EveryBadKeyAndValueNamesItsPlace) {
        "tasks[0].models[0].states: must be >= 1"},
       {"modes: [dc]\n" + task + "table2: {repeats: 0}\n", "table2.repeats: must be >= 1"},
       {"modes: [dc]\n" + task + "video: {width: 321}\n", "video: width and height must be even"},
+      {"modes: [dc]\n" + task + "table2: {population: {size: 3, member: 1}}\n",
+       "table2.population.member: Table II runs every member"},
+      {"modes: [dc]\n" + task + "table2: {population: {size: 0}}\n",
+       "table2.population.size: must be >= 1"},
+      {"modes: [dc]\n" + task + "table2: {families: [accepting, stubborn]}\n",
+       "table2.families[1]: unknown family 'stubborn'"},
+      {"modes: [dc]\n" + task + "table2: {families: [insisting, insisting]}\n",
+       "table2.families[1]: listed twice"},
   };
   for (const auto& [text, expected] : cases) {
     const std::string message = ErrorOf(text);

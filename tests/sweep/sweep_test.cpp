@@ -95,9 +95,9 @@ TEST(SweepExpansion, GoldenIdsStableAcrossRunsAndCheckouts) {
   // Golden IDs: they change when the resolved config changes (a new trial-config key or default,
   // which is a different trial) -- then update this list from `teleassist sweep --dry-run`.
   const std::vector<std::string> golden = {
-      "79b27aac027d879e", "b852df8b5d964391", "90aca992b571a73d", "6c4c05d1c106fd5a",
-      "fa8c4534887e19e7", "b5736efd1678e7e0", "07d3d8d4c8c03606", "61ca4e355b4d6949",
-      "86d3f850d5b729c5", "0e91337c47777b92", "fe919f485ff350af", "8cb1d062e7119478"};
+      "28e9fe92c636ff9b", "83408a567c4a4ba4", "5d116a3c78b8c0a0", "54beaf56d5453097",
+      "843ce4f546cb031a", "27c920f4100d858d", "4a8ffcc73ec15273", "221b185603a08924",
+      "a89c560964c626f8", "f3993d565c9b6e17", "2a7bb922c52c0e12", "c6a3aef39763c30d"};
   for (std::size_t i = 0; i < golden.size(); ++i) {
     EXPECT_EQ(a.trials[i].id, golden[i]) << "trial " << i;
   }
