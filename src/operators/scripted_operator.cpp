@@ -394,7 +394,10 @@ void ScriptedOperator::EvaluateTurn(double t, const teleop::DownlinkPacket& seen
   } else if (std::abs(objects_.valve_angle - options_.open_angle_rad) <= Tolerances()(1)) {
     Relearn();
   }
-  if (adapted_ || via_corrections_ >= options_.max_corrections) {
+  // (an adapted operator turns on too: it stopped correcting strokes the remote did not follow,
+  // but the valve it sees not open is a turn still to make, not a correction against the
+  // assistance)
+  if (via_corrections_ >= options_.max_corrections) {
     Advance(t);  // give up turning: release
     return;
   }

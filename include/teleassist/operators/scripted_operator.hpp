@@ -111,7 +111,8 @@ struct FittsOptions {
 /// How soon an operator stops correcting when the remote arm does not follow its strokes (the
 /// assistance at work): after `unfollowed_strokes` strokes whose commanded displacement the remote
 /// followed by less than `follow_ratio` (seen in the feedback, along the commanded direction), it
-/// makes no more corrective strokes and accepts each via-point as it is, and it waits for the
+/// makes no more corrective strokes and accepts each via-point as it is (it still turns the valve
+/// on while it sees it not open: that is a turn to make, not a correction), and it waits for the
 /// remote arm to come to rest (ScriptedOptions::rest_speed_m_s) before it judges a grasp failed.
 /// When an attempt then fails (the assistance it let act did not get the task done), it corrects
 /// again and does not adapt again in that trial.
