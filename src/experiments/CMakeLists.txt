@@ -1,5 +1,6 @@
 teleassist_add_module(experiments
   SOURCES demos.cpp hold_trial.cpp live_demos.cpp trial.cpp trial_config.cpp trial_config_emit.cpp trial_log.cpp
+          trial_operator.cpp
   PUBLIC teleassist::assist teleassist::sim teleassist::robot teleassist::render teleassist::control
          teleassist::operators teleassist::delay teleassist::teleop teleassist::core
   PRIVATE fmt::fmt nlohmann_json::nlohmann_json yaml-cpp)

@@ -19,6 +19,7 @@
 #include "teleassist/sim/model.hpp"
 #include "teleassist/sim/simulation.hpp"
 #include "trial_log.hpp"
+#include "trial_operator.hpp"
 
 namespace teleassist::experiments {
 namespace {
@@ -63,26 +64,6 @@ void EngageWeld(mjModel* m, const mjData* d, const ObjectIds& ids) {
   for (int i = 0; i < 3; ++i) data[3 + i] = p12(i);
   for (int i = 0; i < 4; ++i) data[6 + i] = q12(i);
   m->eq_active[ids.weld] = 1;
-}
-
-// the scripted operator's own random stream (scatter, tremor phases): the trial's seed, and for a
-// population's member also the member, so that members run with the same trial seed do not share
-// their draws
-std::uint64_t OperatorSeed(const TrialOptions& o) {
-  if (!o.population.enabled) return o.seed;
-  return o.seed + 0x9E3779B97F4A7C15ULL * (static_cast<std::uint64_t>(o.population.member) + 1);
-}
-
-std::unique_ptr<operators::Operator> MakeOperator(const TrialOptions& o,
-                                                  const core::Pose& X_start) {
-  if (o.operator_kind == OperatorKind::kRecorded) {
-    auto op = std::make_unique<operators::RecordedOperator>();
-    op->Reset(operators::ReadRecording(o.recorded.file), o.recorded);
-    return op;
-  }
-  auto op = std::make_unique<operators::ScriptedOperator>();
-  op->Reset(o.scripted, X_start, OperatorSeed(o));
-  return op;
 }
 
 // direct control's reference covariance: σ_p² on position, σ_q² on the quaternion with
@@ -214,9 +195,8 @@ class Runner {
   int mode_ = 0;
   bool grasped_ = false, gripper_cmd_ = false, missed_this_close_ = false;
   double close_time_s_ = -1.0;  ///< when the gripper was last commanded closed (−1: open)
-  bool success_ = false, saturated_ = false, operator_done_ = false;
-  bool operator_adapted_ = false, operator_gave_up_ = false;
-  int last_phase_ = -1;
+  bool success_ = false, saturated_ = false;
+  internal::OperatorEvents operator_events_;
   // comparison with a reference path (time-aligned): Σ |p_ee − p_ref|² over logged rows
   std::optional<operators::RecordedOperator> reference_;
   double reference_start_s_ = 0.0, squared_error_sum_ = 0.0;
@@ -257,7 +237,7 @@ assist::EngineSetup Runner::EngineSetupOf(double control_dt) const {
 }
 
 void Runner::ResetStages() {
-  operator_ = hooks_.make_operator ? hooks_.make_operator(X_start_) : MakeOperator(o_, X_start_);
+  operator_ = hooks_.make_operator ? hooks_.make_operator(X_start_) : internal::MakeOperator(o_, X_start_);
   drive_.Reset(master_.limits(), o_.master_drive, &drive_out_);
   uplink_.Reset(o_.uplink, o_.seed * 2 + 1);
   downlink_.Reset(o_.downlink, o_.seed * 2 + 2);
@@ -446,27 +426,7 @@ void Runner::ControlTick(double t) {
     result_.completion_time_s = t;
     log_->Event(t, "success", t);
   }
-  if (op_out_.phase != last_phase_) {
-    last_phase_ = op_out_.phase;
-    log_->Event(t, "phase", op_out_.phase, operator_->PhaseName(op_out_.phase));
-  }
-  if (op_out_.done && !operator_done_) {
-    operator_done_ = true;
-    log_->Event(t, "operator_done", 1);
-  }
-  if (op_out_.adapted && !operator_adapted_) {
-    operator_adapted_ = true;
-    result_.operator_adapted_time_s = t;
-    log_->Event(t, "operator_adapted", 1,
-                "the remote did not follow its strokes: it stopped correcting");
-  }
-  if (op_out_.gave_up && !operator_gave_up_) {
-    operator_gave_up_ = true;
-    result_.operator_gave_up = true;
-    result_.operator_gave_up_time_s = t;
-    log_->Event(t, "operator_gave_up", 1,
-                "the feedback shows the task not done and no retries are left: the trial ends");
-  }
+  operator_events_.Update(t, op_out_, *operator_, log_.get(), &result_);
   SendDownlink(t);
   // the demonstration is sampled on its own grid (1 µs slack for the accumulated clock)
   if (o_.demonstration_period_s > 0 && t >= next_demo_t_ - 1e-6 &&
@@ -564,7 +524,7 @@ TrialResult Runner::Run() {
       }
       if (success_ && success_step < 0) success_step = k;
       // an operator that gave up has stopped acting: the trial ends (linger_s later), not idles
-      if (operator_gave_up_ && gave_up_step < 0) gave_up_step = k;
+      if (operator_events_.gave_up() && gave_up_step < 0) gave_up_step = k;
       if (k == max_steps || (success_step >= 0 && k - success_step >= linger_steps) ||
           (gave_up_step >= 0 && k - gave_up_step >= linger_steps) || stop) {
         break;
