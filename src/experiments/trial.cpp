@@ -21,6 +21,7 @@
 #include "teleassist/sim/simulation.hpp"
 #include "trial_log.hpp"
 #include "trial_setup.hpp"
+#include "trial_operator.hpp"
 
 namespace teleassist::experiments {
 namespace {
@@ -145,8 +146,8 @@ class Runner {
   int mode_ = 0;
   bool grasped_ = false, gripper_cmd_ = false, missed_this_close_ = false;
   double close_time_s_ = -1.0;  ///< when the gripper was last commanded closed (−1: open)
-  bool success_ = false, saturated_ = false, operator_done_ = false;
-  int last_phase_ = -1;
+  bool success_ = false, saturated_ = false;
+  internal::OperatorEvents operator_events_;
   // comparison with a reference path (time-aligned): Σ |p_ee − p_ref|² over logged rows
   std::optional<operators::RecordedOperator> reference_;
   double reference_start_s_ = 0.0, squared_error_sum_ = 0.0;
@@ -201,6 +202,11 @@ void Runner::PostureFromRecording() {
 }
 
 void Runner::LogStartEvents() {
+  if (o_.operator_kind == OperatorKind::kScripted && o_.population.enabled &&
+      !hooks_.make_operator) {
+    log_->Event(0.0, "operator_member", o_.population.member,
+                operators::DescribeMember(o_.population));
+  }
   if (grip_.close_index >= 0)
     log_->Event(0.0, "gripper_derived", grip_.close_t, internal::GripDetail(grip_));
   if (!postures_) return;
@@ -381,14 +387,7 @@ void Runner::ControlTick(double t) {
     result_.completion_time_s = t;
     log_->Event(t, "success", t);
   }
-  if (op_out_.phase != last_phase_) {
-    last_phase_ = op_out_.phase;
-    log_->Event(t, "phase", op_out_.phase, operator_->PhaseName(op_out_.phase));
-  }
-  if (op_out_.done && !operator_done_) {
-    operator_done_ = true;
-    log_->Event(t, "operator_done", 1);
-  }
+  operator_events_.Update(t, op_out_, *operator_, log_.get(), &result_);
   SendDownlink(t);
   // the demonstration is sampled on its own grid (1 µs slack for the accumulated clock)
   if (o_.demonstration_period_s > 0 && t >= next_demo_t_ - 1e-6 &&
@@ -465,7 +464,7 @@ TrialResult Runner::Run() {
   const long warnings_before = sim::WarningCount();
   core::Progress progress("trial " + o_.name, max_steps, o_.quiet);
   const auto start = std::chrono::steady_clock::now();
-  long k = 0, success_step = -1;
+  long k = 0, success_step = -1, gave_up_step = -1;
   bool stop = false;  // the observer's request (TrialHooks::on_tick)
   try {
     for (; k <= max_steps; ++k) {
@@ -483,7 +482,12 @@ TrialResult Runner::Run() {
         }
       }
       if (success_ && success_step < 0) success_step = k;
-      if (k == max_steps || (success_step >= 0 && k - success_step >= linger_steps) || stop) break;
+      // an operator that gave up has stopped acting: the trial ends (linger_s later), not idles
+      if (operator_events_.gave_up() && gave_up_step < 0) gave_up_step = k;
+      if (k == max_steps || (success_step >= 0 && k - success_step >= linger_steps) ||
+          (gave_up_step >= 0 && k - gave_up_step >= linger_steps) || stop) {
+        break;
+      }
       const double fraction = std::max(TorqueFraction(drive_out_.tau, master_.limits()),
                                        TorqueFraction(tracker_out_.tau, remote_.limits()));
       result_.max_torque_fraction = std::max(result_.max_torque_fraction, fraction);

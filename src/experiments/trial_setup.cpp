@@ -22,6 +22,17 @@ void EngageWeld(mjModel* m, const mjData* d, const ObjectIds& ids) {
   m->eq_active[ids.weld] = 1;
 }
 
+namespace {
+
+// the scripted operator's own random stream (scatter, tremor phases): the trial's seed, and for a
+// population's member also the member, so that members do not share their draws
+std::uint64_t OperatorSeed(const TrialOptions& o) {
+  if (!o.population.enabled) return o.seed;
+  return o.seed + 0x9E3779B97F4A7C15ULL * (static_cast<std::uint64_t>(o.population.member) + 1);
+}
+
+}  // namespace
+
 std::unique_ptr<operators::Operator> MakeOperator(const TrialOptions& o, const core::Pose& X_start,
                                                   operators::DerivedGrip* grip, TrialCache* cache) {
   if (o.operator_kind == OperatorKind::kRecorded) {
@@ -36,7 +47,7 @@ std::unique_ptr<operators::Operator> MakeOperator(const TrialOptions& o, const c
     return op;
   }
   auto op = std::make_unique<operators::ScriptedOperator>();
-  op->Reset(o.scripted, X_start, o.seed);
+  op->Reset(o.scripted, X_start, OperatorSeed(o));
   return op;
 }
 

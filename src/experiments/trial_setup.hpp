@@ -46,7 +46,8 @@ struct ObjectIds {
 /// The grasp weld, engaged at the current relative pose so that nothing jumps.
 void EngageWeld(mjModel* m, const mjData* d, const ObjectIds& ids);
 
-/// The config's operator: the scripted one, or the recorded one (its recording read through
+/// The config's operator: the scripted one (a population's member: its seed mixes the trial's
+/// seed with the member), or the recorded one (its recording read through
 /// `cache` when there is one and no gripper is derived; the derived grasp into *grip).
 std::unique_ptr<operators::Operator> MakeOperator(const TrialOptions& o, const core::Pose& X_start,
                                                   operators::DerivedGrip* grip, TrialCache* cache);

@@ -177,57 +177,97 @@ std::optional<Outcome> ReadOutcome(const fs::path& dir) {
   return o;
 }
 
+// one row of Table II's Markdown and CSV
+void Table2Row(const std::string& family, const std::string& model, const std::string& mode,
+               const std::string& task, const Table2Cell& c, std::ostream& md, std::ostream& csv) {
+  const stats::PairedComparison& p = c.vs_dc;
+  const stats::Estimate ratio = mode == "dc" ? stats::Estimate{1.0, {}} : p.ratio;
+  const std::string pairs = c.compared ? fmt::format("{} / {} / {} / {}", p.both_succeeded,
+                                                     p.only_a_failed, p.only_b_failed,
+                                                     p.both_failed)
+                                       : "–";
+  md << fmt::format("| {} | {} | {} | {}/{} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                    family == "-" ? "mode config" : family, model, mode, c.success.successes,
+                    c.success.n, WithInterval({c.success.rate, {c.success.lo, c.success.hi}}, 2),
+                    WithInterval(c.time.mean, 1, c.time.n),
+                    WithInterval(c.time.median, 1, c.time.n),
+                    mode == "dc" || c.compared ? WithInterval(ratio, 2, p.both_succeeded) : "–",
+                    c.compared ? pairs : "–", c.compared ? PValue(p) : "–",
+                    PaperTimeText(task, mode, false), PaperTimeText(task, mode, true));
+  csv << fmt::format(
+      "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", task,
+      family, model, mode, c.success.n, c.success.successes, Field(c.success.lo),
+      Field(c.success.hi), c.time.n, Field(c.time.mean.value), Field(c.time.mean.ci.lo),
+      Field(c.time.mean.ci.hi), Field(c.time.median.value), Field(c.time.median.ci.lo),
+      Field(c.time.median.ci.hi), Field(c.time.std), Field(ratio.value), Field(ratio.ci.lo),
+      Field(ratio.ci.hi), c.compared ? std::to_string(p.pairs) : "",
+      c.compared ? std::to_string(p.both_succeeded) : "",
+      c.compared ? std::to_string(p.only_a_failed) : "",
+      c.compared ? std::to_string(p.only_b_failed) : "",
+      c.compared ? std::to_string(p.both_failed) : "",
+      c.compared && p.both_succeeded ? Field(p.wilcoxon.p_value) : "",
+      c.compared && p.both_succeeded ? (p.wilcoxon.exact ? "1" : "0") : "",
+      PaperTimeText(task, mode, false), PaperTimeText(task, mode, true));
+}
+
 Table2Cells Table2(const ReproduceOptions& plan, const TaskData& data, std::uint64_t seed,
                    std::ostream& md, std::ostream& csv, int* missing) {
   const Table2Cells cells = Table2Statistics(data, seed, missing);
   const std::string& task = data.plan->name;
+  const bool population = plan.table2.population.enabled;
   md << "### " << task << "\n\nSuccess: successful / run, the rate with its 95 % Wilson "
      << "interval. Completion time over the successful trials (s): mean with its 95 % BCa and "
         "median with its 95 % percentile bootstrap interval. Ratio to DC: the mode's mean time "
-        "over direct control's over the pairs of trials from the same initial condition in which "
-        "both succeeded, with a 95 % paired BCa interval; pairs: both succeeded / only the mode "
-        "failed / only DC failed / both failed; p: two-sided Wilcoxon signed-rank test of the "
-        "paired time differences."
+        "over direct control's over the pairs of trials "
+     << (population ? "of the same operator (family and member) and initial condition"
+                    : "from the same initial condition")
+     << " in which both succeeded, with a 95 % paired BCa interval; pairs: both succeeded / only "
+        "the mode failed / only DC failed / both failed; p: two-sided Wilcoxon signed-rank test "
+        "of the paired time differences."
+     << (population ? fmt::format(" Per family: {} operators × {} initial conditions.",
+                                  plan.table2.population.size, plan.table2.repeats)
+                    : std::string())
      << FewNote() << "\n\n"
-     << "| model | mode | success | success rate [95 % CI] | time mean [95 % CI] (s) | time "
-        "median [95 % CI] (s) | ratio to DC [95 % CI] | pairs | Wilcoxon p | paper (s) | paper's "
-        "ratio |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const LearnedModel& m : data.models) {
-    for (const std::string& mode : plan.modes) {
-      const auto it = cells.find({mode == "dc" ? "-" : m.variant.name, mode});
-      const Table2Cell c = it == cells.end() ? Table2Cell{} : it->second;
-      const stats::PairedComparison& p = c.vs_dc;
-      const stats::Estimate ratio = mode == "dc" ? stats::Estimate{1.0, {}} : p.ratio;
-      const std::string pairs = c.compared
-                                    ? fmt::format("{} / {} / {} / {}", p.both_succeeded,
-                                                  p.only_a_failed, p.only_b_failed, p.both_failed)
-                                    : "–";
-      md << fmt::format("| {} | {} | {}/{} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
-                        m.variant.name, mode, c.success.successes, c.success.n,
-                        WithInterval({c.success.rate, {c.success.lo, c.success.hi}}, 2),
-                        WithInterval(c.time.mean, 1, c.time.n),
-                        WithInterval(c.time.median, 1, c.time.n),
-                        mode == "dc" || c.compared ? WithInterval(ratio, 2, p.both_succeeded) : "–",
-                        c.compared ? pairs : "–", c.compared ? PValue(p) : "–",
-                        PaperTimeText(task, mode, false), PaperTimeText(task, mode, true));
-      csv << fmt::format(
-          "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-          task, m.variant.name, mode, c.success.n, c.success.successes, Field(c.success.lo),
-          Field(c.success.hi), c.time.n, Field(c.time.mean.value), Field(c.time.mean.ci.lo),
-          Field(c.time.mean.ci.hi), Field(c.time.median.value), Field(c.time.median.ci.lo),
-          Field(c.time.median.ci.hi), Field(c.time.std), Field(ratio.value), Field(ratio.ci.lo),
-          Field(ratio.ci.hi), c.compared ? std::to_string(p.pairs) : "",
-          c.compared ? std::to_string(p.both_succeeded) : "",
-          c.compared ? std::to_string(p.only_a_failed) : "",
-          c.compared ? std::to_string(p.only_b_failed) : "",
-          c.compared ? std::to_string(p.both_failed) : "",
-          c.compared && p.both_succeeded ? Field(p.wilcoxon.p_value) : "",
-          c.compared && p.both_succeeded ? (p.wilcoxon.exact ? "1" : "0") : "",
-          PaperTimeText(task, mode, false), PaperTimeText(task, mode, true));
+     << "| operators | model | mode | success | success rate [95 % CI] | time mean [95 % CI] (s) "
+        "| time median [95 % CI] (s) | ratio to DC [95 % CI] | pairs | Wilcoxon p | paper (s) | "
+        "paper's ratio |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const std::string& family : Table2Families(data)) {
+    for (const LearnedModel& m : data.models) {
+      for (const std::string& mode : plan.modes) {
+        const auto it = cells.find({family, mode == "dc" ? "-" : m.variant.name, mode});
+        const Table2Cell c = it == cells.end() ? Table2Cell{} : it->second;
+        Table2Row(family, m.variant.name, mode, task, c, md, csv);
+      }
     }
   }
   md << "\n";
   return cells;
+}
+
+std::string Table2Protocol(const ReproduceOptions& plan) {
+  const Table2Options& t2 = plan.table2;
+  if (!t2.population.enabled) {
+    return fmt::format(
+        "- **Table II** (execution time): the closed-loop scripted operator of "
+        "`<task>_<mode>.yaml`, from {} initial conditions per mode (the task's configurations, "
+        "test set first; seeds 1, 2, …) under a {} s one-way delay; time to task completion "
+        "(limit {} s).\n\n",
+        t2.repeats, t2.delay_s, t2.time_limit_s);
+  }
+  std::string families;
+  for (const operators::Family f : t2.families) {
+    families += (families.empty() ? "" : ", ") + std::string(operators::FamilyName(f));
+  }
+  return fmt::format(
+      "- **Table II** (execution time): a population of {} simulated operators (seed {}; "
+      "docs/OPERATOR.md: Fitts timing, reaction time and tremor drawn per person from published "
+      "ranges), each family ({}) of them performing each task in every mode from {} initial "
+      "conditions (the task's configurations, test set first; seeds 1, 2, …), the mode's "
+      "options of `<task>_<mode>.yaml`, under a {} s one-way delay; time to task completion "
+      "(limit {} s). Accepting operators judge what the delayed view shows; insisting ones "
+      "correct until the remote reaches their own belief. Every mode meets the same people from "
+      "the same initial conditions.\n\n",
+      t2.population.size, t2.population.seed, families, t2.repeats, t2.delay_s, t2.time_limit_s);
 }
 
 }  // namespace
@@ -277,32 +317,42 @@ Table1Cells Table1Statistics(const std::string& protocol, const std::string& tas
   return cells;
 }
 
+std::vector<std::string> Table2Families(const TaskData& data) {
+  std::vector<std::string> out;
+  for (const Job& j : data.table2) {
+    if (std::find(out.begin(), out.end(), j.family) == out.end()) out.push_back(j.family);
+  }
+  return out;
+}
+
 Table2Cells Table2Statistics(const TaskData& data, std::uint64_t seed, int* missing) {
-  // outcomes per (model, mode) and pair key (initial condition, repeat)
-  std::map<std::pair<std::string, std::string>, std::map<std::pair<int, int>, Outcome>> outcomes;
+  // outcomes per (family, model, mode) and pair key (member, initial condition, repeat)
+  using PairKey = std::tuple<int, int, int>;
+  std::map<Table2Key, std::map<PairKey, Outcome>> outcomes;
   for (const Job& j : data.table2) {
     const std::optional<Outcome> o = ReadOutcome(j.dir);
     if (!o) {
       ++*missing;
       continue;
     }
-    outcomes[{j.model, j.mode}][{j.c, j.repeat}] = *o;
+    outcomes[{j.family, j.model, j.mode}][{j.member, j.c, j.repeat}] = *o;
   }
-  const auto dc = outcomes.find({"-", "dc"});
   Table2Cells cells;
   for (const auto& [key, trials] : outcomes) {
+    const auto& [family, model, mode] = key;
     Table2Cell& cell = cells[key];
     std::vector<double> times;
     for (const auto& [pair, o] : trials) {
       if (o.success) times.push_back(o.time_s);
     }
     cell.success = stats::Wilson(static_cast<int>(times.size()), static_cast<int>(trials.size()));
-    const std::string label =
-        fmt::format("table2/{}/{}/{}/", data.plan->name, key.first, key.second);
+    const std::string label = fmt::format("table2/{}/{}{}/{}/", data.plan->name,
+                                          family == "-" ? "" : family + "/", model, mode);
     stats::BootstrapOptions o;
     o.seed = stats::SeedFor(seed, label + "time");
     cell.time = stats::Summarize(times, o);
-    if (key.second == "dc" || dc == outcomes.end()) continue;
+    const auto dc = outcomes.find({family, "-", "dc"});
+    if (mode == "dc" || dc == outcomes.end()) continue;
     std::vector<stats::PairedTrial> pairs;
     for (const auto& [pair, a] : trials) {
       const auto b = dc->second.find(pair);
@@ -387,18 +437,16 @@ void WriteReadme(const ReproduceOptions& plan, const std::vector<TaskData>& task
             "simulation (delay line, assistance engine, tracker, physics); the remote "
             "end-effector path is compared with the demonstration recorded for c. Direct "
             "control's error is the spread between the demonstrations.\n"
+         << Table2Protocol(plan)
          << fmt::format(
-                "- **Table II** (execution time): the closed-loop scripted operator of "
-                "`<task>_<mode>.yaml`, from {} initial conditions per mode (the task's "
-                "configurations, test set first; seeds 1, 2, …) under a {} s one-way "
-                "delay; time to task completion (limit {} s).\n\n"
                 "Intervals are 95 %: bootstrap (B = 2000, resampling seed {}, `--resampling-seed`) "
                 "for means (BCa), medians (percentile) and each mode's ratio to DC (paired BCa "
-                "over the trials of equal initial condition in which both succeeded), Wilson "
+                "over the trials of equal {} in which both succeeded), Wilson "
                 "score intervals for success rates; the paired time differences also get a "
                 "two-sided Wilcoxon signed-rank p-value.\n\n",
-                plan.table2.repeats, plan.table2.delay_s, plan.table2.time_limit_s,
-                r.resampling_seed)
+                r.resampling_seed,
+                plan.table2.population.enabled ? "operator and initial condition"
+                                               : "initial condition")
          << "The paper's numbers are from a person on a real Baxter; compare through the ratios to "
             "DC on the same protocol. Its \"cm\" are mean squared errors: ours are in cm², "
             "stated per table. Where an ordering of the paper does not appear here, "
@@ -431,7 +479,7 @@ void WriteReport(const ReproduceOptions& plan, const std::vector<TaskData>& task
   t1pairs << "task,model,mode,set,configuration,demonstration,error_cm2\n";
   t1csv << "protocol,task,model,states,parameters,mode,set,pairs,mse_mean_cm2,mse_mean_lo_cm2,"
            "mse_mean_hi_cm2,mse_median_cm2,mse_std_cm2,ratio_to_dc,paper_ratio_to_dc\n";
-  t2csv << "task,model,mode,trials,successes,success_lo,success_hi,time_n,time_mean_s,"
+  t2csv << "task,family,model,mode,trials,successes,success_lo,success_hi,time_n,time_mean_s,"
            "time_mean_lo_s,time_mean_hi_s,time_median_s,time_median_lo_s,time_median_hi_s,"
            "time_std_s,ratio_to_dc,ratio_lo,ratio_hi,pairs,pairs_both_succeeded,"
            "pairs_only_mode_failed,pairs_only_dc_failed,pairs_both_failed,wilcoxon_p,"

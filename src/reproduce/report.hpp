@@ -10,6 +10,7 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "teleassist/core/config.hpp"
@@ -39,7 +40,11 @@ struct Job {
   std::string task, model, mode;  ///< model: a variant's name, `-` for direct control
   int c = 0;                      ///< the scene's configuration (1-based)
   int d = 0;                      ///< Table I: the replayed demonstration; 0 otherwise
-  int repeat = -1;                ///< Table II: the repeat (0-based); −1 otherwise
+  int repeat = -1;                ///< Table II: the initial condition (0-based); −1 otherwise
+  /// Table II: the operators' behaviour family (`accepting`, `insisting`; `-`: the mode config's
+  /// operator) and the population member (−1: none)
+  std::string family = "-";
+  int member = -1;
   experiments::TrialOptions options;
   std::filesystem::path dir;  ///< the trial's folder (sweep runner: out/ID)
 };
@@ -120,20 +125,25 @@ using Table1Cells = std::map<ErrorKey, stats::SampleSummary>;
 Table1Cells Table1Statistics(const std::string& protocol, const std::string& task,
                              const ErrorMap& errors, std::uint64_t seed);
 
-/// Table II's statistics of one (model, mode) of a task.
+/// Table II's statistics of one (family, model, mode) of a task.
 struct Table2Cell {
   stats::Proportion success;      ///< successful / run, Wilson interval
   stats::SampleSummary time;      ///< completion time of the successful trials
   bool compared = false;          ///< a mode other than dc, paired with dc
-  stats::PairedComparison vs_dc;  ///< over the trials of equal initial condition and repeat
+  stats::PairedComparison vs_dc;  ///< over the trials of equal operator and initial condition
 };
-/// Keyed by (model, mode); direct control's model is `-`.
-using Table2Cells = std::map<std::pair<std::string, std::string>, Table2Cell>;
+/// Keyed by (family, model, mode): the operators' family (`-`: the mode configs' operator), the
+/// model variant (`-` for direct control) and the mode.
+using Table2Key = std::tuple<std::string, std::string, std::string>;
+using Table2Cells = std::map<Table2Key, Table2Cell>;
 /// Table II's cells from the trials' metrics: each mode's trial paired with the dc trial of the
-/// same initial condition c and repeat; seeds stats::SeedFor(seed, "table2/<task>/<model>/<mode>/
-/// time" and ".../ratio_to_dc"). Trials without metrics count in `missing`.
+/// same family, population member, initial condition c and repeat; seeds stats::SeedFor(seed,
+/// "table2/<task>/[<family>/]<model>/<mode>/time" and ".../ratio_to_dc"; the family only with a
+/// population). Trials without metrics count in `missing`.
 /// @throws core::FileFormatError for a metrics.json that is not JSON.
 Table2Cells Table2Statistics(const TaskData& data, std::uint64_t seed, int* missing);
+/// The families of a task's Table II trials, in the order they ran.
+std::vector<std::string> Table2Families(const TaskData& data);
 
 /// The plots into `dir` (report_plots.cpp): per task Table I and II as bars with their 95 %
 /// intervals, the paired ratios to DC beside the paper's, one Table I pair's paths, the model.

@@ -279,12 +279,15 @@ std::vector<std::string> WritePlots(const ReproduceOptions& plan,
           return it == table1[t].end() ? stats::Estimate{} : it->second.mean;
         };
         t1.push_back({TaskLabel(mode, m.variant.name), error(false), error(true)});
-        const auto cell = table2[t].find({model, mode});
-        if (cell != table2[t].end()) {
-          t2.push_back({TaskLabel(mode, m.variant.name), cell->second.time.mean, {}});
+        // one bar per operators' family (the label names it when there are families)
+        for (const std::string& family : Table2Families(data)) {
+          const std::string label = family == "-" ? TaskLabel(mode, m.variant.name)
+                                                  : TaskLabel(mode, m.variant.name) + " " + family;
+          const auto cell = table2[t].find({family, model, mode});
+          if (cell == table2[t].end()) continue;
+          t2.push_back({label, cell->second.time.mean, {}});
           if (cell->second.compared) {
-            ratios.push_back({TaskLabel(mode, m.variant.name),
-                              cell->second.vs_dc.ratio,
+            ratios.push_back({label, cell->second.vs_dc.ratio,
                               {PaperTable2(data.plan->name, mode, true), {}}});
           }
         }

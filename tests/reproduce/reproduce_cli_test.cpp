@@ -70,7 +70,7 @@ TEST(ReproduceCli, QuickPlanRunsEndToEndAndResumes) {
     EXPECT_EQ(protocols["offline_real"], 0);
     EXPECT_NE(core::ReadFile(out / "table1.md").find("were not found"), std::string::npos);
   }
-  EXPECT_EQ(Rows(out / "table2.csv").size(), 1u + 2 * 4);  // tasks × modes
+  EXPECT_EQ(Rows(out / "table2.csv").size(), 1u + 2 * 2 * 4);  // tasks × families × modes
   // the own-configuration replays under direct control (task,model,mode,set,c,d,error_cm2)
   int own = 0, own_real = 0;
   for (const std::vector<std::string>& row : Rows(out / "table1_pairs.csv")) {

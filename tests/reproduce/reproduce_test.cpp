@@ -36,11 +36,17 @@ TEST(ReproduceOptions, CommittedPlanIsThePapersProtocol) {
   EXPECT_TRUE(fs::exists(full.real_valve_trial_config));
   EXPECT_EQ(full.table2.repeats, 5);
   EXPECT_DOUBLE_EQ(full.table2.delay_s, 1.0);
+  // Table II over a population: 20 operators of each family (issue 20's >= 20 x 5)
+  EXPECT_TRUE(full.table2.population.enabled);
+  EXPECT_EQ(full.table2.population.size, 20);
+  EXPECT_EQ(full.table2.families, (std::vector<operators::Family>{operators::Family::kAccepting,
+                                                                   operators::Family::kInsisting}));
   // the quick plan keeps the listed variants and fewer repeats
   const ReproduceOptions quick = LoadReproduceOptions(file, true);
   ASSERT_EQ(quick.tasks[1].models.size(), 1u);
   EXPECT_EQ(quick.tasks[1].models[0].name, "testbed");
   EXPECT_EQ(quick.table2.repeats, 2);
+  EXPECT_EQ(quick.table2.population.size, 4);
 }
 
 std::string ErrorOf(const std::string& text) {
@@ -88,6 +94,14 @@ TEST(ReproduceOptions, EveryBadKeyAndValueNamesItsPlace) {
       {"modes: [dc]\n" + task + "video: {width: 321}\n", "video: width and height must be even"},
       {"modes: [dc]\n" + task + "real_valve_data: {folder: ., trial_config: none.yaml}\n",
        "real_valve_data.trial_config: no such file"},
+      {"modes: [dc]\n" + task + "table2: {population: {size: 3, member: 1}}\n",
+       "table2.population.member: Table II runs every member"},
+      {"modes: [dc]\n" + task + "table2: {population: {size: 0}}\n",
+       "table2.population.size: must be >= 1"},
+      {"modes: [dc]\n" + task + "table2: {families: [accepting, stubborn]}\n",
+       "table2.families[1]: unknown family 'stubborn'"},
+      {"modes: [dc]\n" + task + "table2: {families: [insisting, insisting]}\n",
+       "table2.families[1]: listed twice"},
   };
   for (const auto& [text, expected] : cases) {
     const std::string message = ErrorOf(text);

@@ -96,9 +96,9 @@ TEST(SweepExpansion, GoldenIdsStableAcrossRunsAndCheckouts) {
   // Golden IDs: they change when the resolved config changes (a new trial-config key or default,
   // which is a different trial) -- then update this list from `teleassist sweep --dry-run`.
   const std::vector<std::string> golden = {
-      "2a60b6b06c2a7596", "1595fb340d9cb209", "d66c880d49173005", "56c9085104b392a2",
-      "9133a4163de1c697", "8285a5a99a607e70", "afeb765539f973de", "67d2f8e391629c61",
-      "fdf6c10eda83194d", "9a1dc770237c0a7a", "4375e10560e974bf", "0fb8e4e03aecb108"};
+      "5f3cfd51a794278b", "838c3a780c5ef934", "0139295fd14afc30", "4e8e8d8a9af47b87",
+      "46fdb4f109844362", "32b7d33e7db01a55", "c9a4c9db911deb43", "3edde91f3df036b4",
+      "0c02a673ac064388", "09e03c31cc85b907", "9667890394959cfa", "ee0981e5af4157d5"};
   for (std::size_t i = 0; i < golden.size(); ++i) {
     EXPECT_EQ(a.trials[i].id, golden[i]) << "trial " << i;
   }
