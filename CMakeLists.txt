@@ -43,7 +43,7 @@ if(TELEASSIST_BUILD_BENCHMARKS)
 endif()
 
 # modules, in dependency order (lower ones never link upper ones)
-set(TELEASSIST_MODULES core gauss hsmm control robot stats sim render teleop delay operators assist experiments sweep reproduce)
+set(TELEASSIST_MODULES core gauss hsmm control robot stats sim render teleop delay operators assist experiments sweep reproduce claims)
 foreach(module IN LISTS TELEASSIST_MODULES)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt")
     add_subdirectory(src/${module})

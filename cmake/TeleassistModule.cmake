@@ -10,17 +10,18 @@ function(teleassist_add_module name)
   set_target_properties(teleassist_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 
-# teleassist_add_test(<name> SOURCES ... LIBS ...)
-#   A GoogleTest executable registered with CTest test by test. Tests get the source folder as a
-#   compile definition so they find models/, scenes/ and data/ without a working directory.
+# teleassist_add_test(<name> SOURCES ... LIBS ... [LABELS ...])
+#   A GoogleTest executable registered with CTest test by test (each test with the LABELS, for
+#   `ctest -L`). Tests get the source folder as a compile definition so they find models/, scenes/
+#   and data/ without a working directory.
 function(teleassist_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} teleassist::testing GTest::gtest GTest::gmock
                         GTest::gtest_main teleassist::options)
   # the sanitizers' options (TeleassistOptions.cmake; read only in sanitizer builds)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "${TELEASSIST_TEST_ENVIRONMENT}" TIMEOUT 600)
+    PROPERTIES ENVIRONMENT "${TELEASSIST_TEST_ENVIRONMENT}" TIMEOUT 600 LABELS "${ARG_LABELS}")
 endfunction()
 
 # teleassist_add_benchmark(<name> SOURCES ... LIBS ...): built with the tests, run on demand.

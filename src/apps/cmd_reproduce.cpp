@@ -3,9 +3,11 @@
 #include <cstdint>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "command.hpp"
+#include "teleassist/claims/claims.hpp"
 #include "teleassist/core/error.hpp"
 #include "teleassist/reproduce/reproduce.hpp"
 
@@ -18,15 +20,51 @@ struct ReproduceArgs {
   bool full = false;
   bool quiet = false;
   bool no_videos = false;
+  bool check = false;
+  std::string claims;
   int jobs = 0;
   std::uint64_t resampling_seed = stats::kDefaultSeed;
 };
+
+// the claims' sweeps, then every claim of the plan judged; exit 3 when one fails
+void CheckClaims(const claims::ClaimsFile& file, const ReproduceArgs& args,
+                 const reproduce::RunOptions& o) {
+  const std::string plan = args.full ? "full" : "quick";
+  claims::SweepRunOptions sweeps;
+  sweeps.program = o.program;
+  sweeps.source_dir = o.source_dir;
+  sweeps.jobs = o.jobs;
+  sweeps.progress = o.progress;
+  sweeps.resampling_seed = o.resampling_seed;
+  claims::RunClaimSweeps(file, plan, o.out_dir, sweeps);
+  const claims::CheckReport report = claims::CheckClaims(file, o.out_dir, plan);
+  for (const claims::Verdict& v : report.verdicts) {
+    if (v.applies) std::printf("%s\n", claims::VerdictLine(v).c_str());
+  }
+  claims::WriteClaimsReport(report, o.out_dir);
+  std::printf("claims (%s): %d passed, %d failed, %d not of this plan; see %s/claims.md\n",
+              plan.c_str(), report.passed, report.failed, report.skipped, args.out.c_str());
+  std::fflush(stdout);
+  if (report.failed > 0) {
+    throw core::Error(core::ExitCode::kClaimFailed,
+                      "reproduce --check: " + std::to_string(report.failed) + " of " +
+                          std::to_string(report.passed + report.failed) + " claims of " +
+                          file.file.string() + " failed");
+  }
+}
 
 void RunReproduceCommand(const ReproduceArgs& args) {
   const std::filesystem::path config =
       args.config.empty() ? std::filesystem::path(TELEASSIST_SOURCE_DIR) / "configs/reproduce.yaml"
                           : std::filesystem::path(args.config);
   reproduce::ReproduceOptions plan = reproduce::LoadReproduceOptions(config, !args.full);
+  // the claims are read before anything runs: a bad claims file fails in a second, not after
+  // the trials
+  std::optional<claims::ClaimsFile> checks;
+  if (args.check || !args.claims.empty()) {
+    checks = claims::LoadClaims(args.claims.empty() ? config.parent_path() / "claims.yaml"
+                                                    : std::filesystem::path(args.claims));
+  }
   if (args.no_videos) plan.videos = false;
   reproduce::RunOptions o;
   o.out_dir = args.out;
@@ -48,6 +86,7 @@ void RunReproduceCommand(const ReproduceArgs& args) {
                               " trial(s) failed (see the failed/ folders under " + args.out +
                               "/trials); rerun to retry them");
   }
+  if (checks) CheckClaims(*checks, args, o);
 }
 
 const CommandRegistrar kReproduce("reproduce", [](CLI::App& program) {
@@ -61,6 +100,11 @@ const CommandRegistrar kReproduce("reproduce", [](CLI::App& program) {
   cmd->add_flag("--full", args->full,
                 "the complete protocol (every pair, every repeat, every model)");
   cmd->add_flag("--no-videos", args->no_videos, "skip the videos (they take most of the time)");
+  cmd->add_flag("--check", args->check,
+                "then run the sweeps the claims name and judge every claim of docs/RESULTS.md on "
+                "its interval (exit 3 when one fails; claims.md)");
+  cmd->add_option("--claims", args->claims,
+                  "the claims file (implies --check; default: claims.yaml beside the plan)");
   cmd->add_option("-j,--jobs", args->jobs, "parallel trials (default: every core)");
   cmd->add_flag("--quiet", args->quiet, "no progress on stderr");
   cmd->add_option("--resampling-seed", args->resampling_seed,

@@ -106,7 +106,8 @@ int RunProgram(int argc, char** argv) {
   CLI::App program{
       "teleassist: assisted teleoperation under communication delay, simulated with MuJoCo.\n"
       "Exit codes: 0 success, 64 bad usage, 65 bad data in an input file, 66 missing input,\n"
-      "70 internal error, 74 I/O failure.",
+      "70 internal error, 74 I/O failure; 1 a regression (regress), 3 a failed claim\n"
+      "(reproduce --check).",
       "teleassist"};
   program.require_subcommand(1);
   std::string log_level = "info";

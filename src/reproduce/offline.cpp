@@ -99,7 +99,9 @@ OfflineTable OfflineErrors(const std::string& name, teleop::TaskKind task,
           const Eigen::MatrixX3d goal = demos[c].pose.leftCols<3>();
           const double e = task == teleop::TaskKind::kTarget ? SquaredEndPointError(path, goal)
                                                              : MeanSquaredPathError(path, goal);
-          t.errors[{model, mode, in_test}].push_back(kCm2 * e);
+          PairResult r;
+          r.error_cm2 = kCm2 * e;
+          t.errors[{model, mode, in_test}][{static_cast<int>(c) + 1, static_cast<int>(d) + 1}] = r;
         }
       }
       if (mode == "dc") break;  // direct control uses no model

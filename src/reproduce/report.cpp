@@ -21,7 +21,6 @@ namespace teleassist::reproduce {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kCm2 = 1e4;  // m² → cm²
 
 // the paper's Table I (its "cm": mean squared errors, DC and the modes on train / test) and
 // Table II (s), transcribed from ../shared/paper.md
@@ -52,6 +51,8 @@ const std::map<std::string, PaperTask>& Paper() {
   return paper;
 }
 
+}  // namespace
+
 std::string PaperRatio(const std::string& task, const std::string& mode, bool test) {
   const auto t = Paper().find(task);
   if (t == Paper().end()) return "";
@@ -61,34 +62,45 @@ std::string PaperRatio(const std::string& task, const std::string& mode, bool te
                      test ? m->second.test / dc->second.test : m->second.train / dc->second.train);
 }
 
-std::string PaperTimeText(const std::string& task, const std::string& mode, bool ratio) {
-  const double v = PaperTable2(task, mode, ratio);
-  if (std::isnan(v)) return "";
-  return ratio ? fmt::format("{:.2f}", v) : fmt::format("{:.1f}", v);
-}
-
-bool InTest(const TaskPlan& t, int c) {
-  return std::find(t.test.begin(), t.test.end(), c) != t.test.end();
-}
-
 // a number for a CSV field: empty when undefined
 std::string Field(double v) { return std::isnan(v) ? std::string() : core::FormatNumber(v); }
 
-// "v [lo, hi]" to `digits`, "v" without an interval, "–" without a value; " †" after a bootstrap
-// interval of fewer than stats::kFewObservations observations n (n < 0: not a bootstrap)
-std::string WithInterval(const stats::Estimate& e, int digits, int n = -1) {
+std::string WithInterval(const stats::Estimate& e, int digits, int n) {
   if (std::isnan(e.value)) return "–";
   if (!e.ci.defined()) return fmt::format("{:.{}f}", e.value, digits);
   return fmt::format("{:.{}f} [{:.{}f}, {:.{}f}]{}", e.value, digits, e.ci.lo, digits, e.ci.hi,
                      digits, n >= 0 && n < stats::kFewObservations ? " †" : "");
 }
 
-// the footnote of the † above
 std::string FewNote() {
   return fmt::format(
       " † marks a bootstrap interval of fewer than {} observations: resamples of so few take few "
       "values and the interval covers less than 95 %; read it as the spread of the data.",
       stats::kFewObservations);
+}
+
+std::optional<Outcome> ReadOutcome(const fs::path& dir) {
+  const fs::path file = dir / "metrics.json";
+  if (!fs::exists(file)) return std::nullopt;
+  const nlohmann::json j = nlohmann::json::parse(core::ReadFile(file), nullptr, false);
+  if (j.is_discarded()) throw core::FileFormatError(file.string(), "", "not valid JSON");
+  Outcome o;
+  o.success = j.value("success", false);
+  o.time_s = j.value("completion_time_s", -1.0);
+  if (o.success && !(std::isfinite(o.time_s) && o.time_s > 0.0)) {
+    throw core::FileFormatError(
+        file.string(), "completion_time_s",
+        "a successful trial needs a positive completion time, got " + core::FormatNumber(o.time_s));
+  }
+  return o;
+}
+
+namespace {
+
+std::string PaperTimeText(const std::string& task, const std::string& mode, bool ratio) {
+  const double v = PaperTable2(task, mode, ratio);
+  if (std::isnan(v)) return "";
+  return ratio ? fmt::format("{:.2f}", v) : fmt::format("{:.1f}", v);
 }
 
 std::string PValue(const stats::PairedComparison& p) {
@@ -106,76 +118,7 @@ std::string MetricName(teleop::TaskKind task) {
                "path against the demonstration recorded for the configuration (cm²)";
 }
 
-// ---- Table I -----------------------------------------------------------------------------------
-
-// one task's Table I rows (Markdown and CSV) from its errors; returns its statistics
-Table1Cells Table1Section(const std::string& title, const std::string& metric,
-                          const std::string& task, const std::vector<LearnedModel>& models,
-                          const std::vector<std::string>& modes, const ErrorMap& errors,
-                          const std::string& table, std::uint64_t seed, std::ostream& md,
-                          std::ostream& csv) {
-  const Table1Cells cells = Table1Statistics(table, task, errors, seed);
-  const auto stat = [&](const std::string& model, const std::string& mode, bool test) {
-    const auto it = cells.find({mode == "dc" ? "-" : model, mode, test});
-    return it == cells.end() ? stats::SampleSummary{} : it->second;
-  };
-  md << "### " << title << "\n\nMetric: " << metric
-     << "; mean over all (configuration, demonstration) pairs of the set with its 95 % BCa "
-        "bootstrap interval, n pairs per set."
-     << FewNote() << "\n\n"
-     << "| model | K | N_p | mode | n (train / test) | train | test | ratio to DC (train / test) "
-        "| paper's ratio (train / test) |\n|---|---|---|---|---|---|---|---|---|\n";
-  const auto ratio = [](const stats::SampleSummary& s, const stats::SampleSummary& dc) {
-    return s.n && dc.mean.value > 0 ? s.mean.value / dc.mean.value : NAN;
-  };
-  const auto text = [](double v) { return std::isnan(v) ? "–" : fmt::format("{:.2f}", v); };
-  for (const LearnedModel& m : models) {
-    const stats::SampleSummary dc_train = stat(m.variant.name, "dc", false),
-                               dc_test = stat(m.variant.name, "dc", true);
-    for (const std::string& mode : modes) {
-      const stats::SampleSummary train = stat(m.variant.name, mode, false),
-                                 test = stat(m.variant.name, mode, true);
-      md << fmt::format("| {} | {} | {} | {} | {} / {} | {} | {} | {} / {} | {} / {} |\n",
-                        m.variant.name, m.variant.states, m.parameters, mode, train.n, test.n,
-                        WithInterval(train.mean, 3, train.n), WithInterval(test.mean, 3, test.n),
-                        text(ratio(train, dc_train)), text(ratio(test, dc_test)),
-                        PaperRatio(task, mode, false), PaperRatio(task, mode, true));
-      for (bool t : {false, true}) {
-        const stats::SampleSummary& s = t ? test : train;
-        csv << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", table, task,
-                           m.variant.name, m.variant.states, m.parameters, mode,
-                           t ? "test" : "train", s.n, Field(s.mean.value), Field(s.mean.ci.lo),
-                           Field(s.mean.ci.hi), Field(s.median.value), Field(s.std),
-                           Field(ratio(s, t ? dc_test : dc_train)), PaperRatio(task, mode, t));
-      }
-    }
-  }
-  md << "\n";
-  return cells;
-}
-
 // ---- Table II ----------------------------------------------------------------------------------
-
-struct Outcome {
-  bool success = false;
-  double time_s = 0.0;
-};
-
-std::optional<Outcome> ReadOutcome(const fs::path& dir) {
-  const fs::path file = dir / "metrics.json";
-  if (!fs::exists(file)) return std::nullopt;
-  const nlohmann::json j = nlohmann::json::parse(core::ReadFile(file), nullptr, false);
-  if (j.is_discarded()) throw core::FileFormatError(file.string(), "", "not valid JSON");
-  Outcome o;
-  o.success = j.value("success", false);
-  o.time_s = j.value("completion_time_s", -1.0);
-  if (o.success && !(std::isfinite(o.time_s) && o.time_s > 0.0)) {
-    throw core::FileFormatError(
-        file.string(), "completion_time_s",
-        "a successful trial needs a positive completion time, got " + core::FormatNumber(o.time_s));
-  }
-  return o;
-}
 
 // one row of Table II's Markdown and CSV
 void Table2Row(const std::string& family, const std::string& model, const std::string& mode,
@@ -280,41 +223,6 @@ double PaperTable2(const std::string& task, const std::string& mode, bool ratio)
   const auto m = t->second.time_s.find(mode);
   if (m == t->second.time_s.end()) return NAN;
   return ratio ? m->second / t->second.time_s.at("dc") : m->second;
-}
-
-ErrorMap Table1Errors(const TaskData& data, int* missing, std::ostream* pairs) {
-  ErrorMap errors;
-  for (const Job& j : data.table1) {
-    const fs::path path = j.dir / "demonstration.csv";
-    if (!fs::exists(path)) {
-      ++*missing;
-      continue;
-    }
-    const Eigen::MatrixX3d remote = ReadPositions(path);
-    const Eigen::MatrixX3d demo = ReadPositions(data.demo_files[static_cast<std::size_t>(j.c - 1)]);
-    const double e = data.plan->task == teleop::TaskKind::kTarget
-                         ? SquaredEndPointError(remote, demo)
-                         : MeanSquaredPathError(remote, demo);
-    errors[{j.model, j.mode, InTest(*data.plan, j.c)}].push_back(kCm2 * e);
-    if (pairs) {
-      *pairs << fmt::format("{},{},{},{},{},{},{}\n", data.plan->name, j.model, j.mode,
-                            InTest(*data.plan, j.c) ? "test" : "train", j.c, j.d,
-                            core::FormatNumber(kCm2 * e));
-    }
-  }
-  return errors;
-}
-
-Table1Cells Table1Statistics(const std::string& protocol, const std::string& task,
-                             const ErrorMap& errors, std::uint64_t seed) {
-  Table1Cells cells;
-  for (const auto& [key, values] : errors) {
-    stats::BootstrapOptions o;
-    o.seed = stats::SeedFor(seed, fmt::format("table1/{}/{}/{}/{}/{}", protocol, task, key.model,
-                                              key.mode, key.test ? "test" : "train"));
-    cells[key] = stats::Summarize(values, o);
-  }
-  return cells;
 }
 
 std::vector<std::string> Table2Families(const TaskData& data) {
@@ -476,9 +384,8 @@ void WriteReport(const ReproduceOptions& plan, const std::vector<TaskData>& task
                  const std::vector<OfflineTable>& offline, const std::string& offline_note,
                  const RunOptions& r, const Summary& summary, const std::vector<TaskData>& real) {
   std::ostringstream t1md, t1csv, t1pairs, t2md, t2csv, models;
-  t1pairs << "task,model,mode,set,configuration,demonstration,error_cm2\n";
-  t1csv << "protocol,task,model,states,parameters,mode,set,pairs,mse_mean_cm2,mse_mean_lo_cm2,"
-           "mse_mean_hi_cm2,mse_median_cm2,mse_std_cm2,ratio_to_dc,paper_ratio_to_dc\n";
+  t1pairs << "task,model,mode,set,configuration,demonstration,error_cm2,success,vf_phase_back\n";
+  t1csv << Table1CsvHeader();
   t2csv << "task,family,model,mode,trials,successes,success_lo,success_hi,time_n,time_mean_s,"
            "time_mean_lo_s,time_mean_hi_s,time_median_s,time_median_lo_s,time_median_hi_s,"
            "time_std_s,ratio_to_dc,ratio_lo,ratio_hi,pairs,pairs_both_succeeded,"

@@ -3,6 +3,7 @@
 // (tables, plots, README). Not installed.
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -72,7 +73,17 @@ struct ErrorKey {
     return std::tie(model, mode, test) < std::tie(o.model, o.mode, o.test);
   }
 };
-using ErrorMap = std::map<ErrorKey, std::vector<double>>;
+/// One Table I pair's outcome.
+struct PairResult {
+  double error_cm2 = 0.0;
+  int success = -1;  ///< the trial's success (simulation: 0 or 1); −1 offline
+  /// VFC in simulation: the largest drop of the fixture's phase below its running maximum over
+  /// the trial (PhaseRunBack); NaN otherwise
+  double phase_back = NAN;
+};
+/// Per cell, its pairs by (configuration c, demonstration d), both 1-based.
+using PairMap = std::map<std::pair<int, int>, PairResult>;
+using ErrorMap = std::map<ErrorKey, PairMap>;
 
 /// Table I offline: one task's errors from the models' outputs alone.
 struct OfflineTable {
@@ -118,12 +129,27 @@ struct Stat {
 };
 Stat Summarise(const std::vector<double>& values);
 
-/// Table I's statistics per (model, mode, set): the errors' mean with a BCa interval and their
-/// median with a percentile interval (stats::Summarize), seeded per cell with
-/// stats::SeedFor(seed, "table1/<protocol>/<task>/<model>/<mode>/<set>").
-using Table1Cells = std::map<ErrorKey, stats::SampleSummary>;
+/// Table I's statistics of one (model, mode, set).
+struct Table1Cell {
+  stats::SampleSummary error;  ///< the pairs' errors (cm²)
+  /// Σ error / Σ DC's error over the pairs (c, d) both have, with a paired BCa interval (pairs
+  /// resampled); dc: 1 without an interval; NaN without DC's pairs
+  stats::Estimate ratio;
+  stats::Proportion success;       ///< simulation: successful trials / pairs (n = 0 offline)
+  stats::SampleSummary phase_back;  ///< VFC in simulation: PhaseRunBack per trial (n = 0 else)
+  double phase_back_max = NAN;
+};
+/// Per (model, mode, set): the errors' mean with a BCa interval and their median with a
+/// percentile interval (stats::Summarize), seeded per cell with
+/// stats::SeedFor(seed, "table1/<protocol>/<task>/<model>/<mode>/<set>"); the ratio to DC with
+/// ".../ratio_to_dc", the phase's run-back with ".../vf_phase_back".
+using Table1Cells = std::map<ErrorKey, Table1Cell>;
 Table1Cells Table1Statistics(const std::string& protocol, const std::string& task,
                              const ErrorMap& errors, std::uint64_t seed);
+/// The largest drop of column `vf_phase` below its running maximum (the virtual fixture's phase
+/// running back) in a trajectory.csv, over its finite values; NaN without any.
+/// @throws what core::ReadCsv throws (a missing file, a malformed line).
+double PhaseRunBack(const std::filesystem::path& trajectory);
 
 /// Table II's statistics of one (family, model, mode) of a task.
 struct Table2Cell {
@@ -160,6 +186,35 @@ double PaperTable2(const std::string& task, const std::string& mode, bool ratio)
 ErrorMap Table1Errors(const TaskData& data, int* missing, std::ostream* pairs = nullptr);
 /// A gnuplot string literal.
 std::string GpString(const std::string& s);
+
+// ---- the report's text helpers (report.cpp) -----------------------------------------------------
+
+/// The paper's Table I ratio to DC of a task and mode on the test or train set ("" if none).
+std::string PaperRatio(const std::string& task, const std::string& mode, bool test);
+/// A number for a CSV field: empty when NaN.
+std::string Field(double v);
+/// "v [lo, hi]" to `digits`, "v" without an interval, "–" without a value; " †" after a
+/// bootstrap interval of fewer than stats::kFewObservations observations n (n < 0: none).
+std::string WithInterval(const stats::Estimate& e, int digits, int n = -1);
+/// The footnote of the † above.
+std::string FewNote();
+/// One task's Table I rows (Markdown and CSV, table1.cpp) from its errors under `table`
+/// (the protocol); returns the statistics.
+Table1Cells Table1Section(const std::string& title, const std::string& metric,
+                          const std::string& task, const std::vector<LearnedModel>& models,
+                          const std::vector<std::string>& modes, const ErrorMap& errors,
+                          const std::string& table, std::uint64_t seed, std::ostream& md,
+                          std::ostream& csv);
+/// table1.csv's header line.
+std::string Table1CsvHeader();
+/// A trial's outcome from its metrics.json (nullopt without one).
+struct Outcome {
+  bool success = false;
+  double time_s = 0.0;
+};
+/// @throws core::FileFormatError for a metrics.json that is not JSON, or a successful trial
+///         without a positive completion time.
+std::optional<Outcome> ReadOutcome(const std::filesystem::path& dir);
 
 /// Writes table1.{md,csv}, table2.{md,csv}, models.md, plots/ and README.md into r.out_dir;
 /// `real`: Table I in simulation on the real recordings (RealValveTable1), rows `simulation_real`.

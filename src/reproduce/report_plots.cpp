@@ -276,7 +276,7 @@ std::vector<std::string> WritePlots(const ReproduceOptions& plan,
         const std::string model = mode == "dc" ? "-" : m.variant.name;
         const auto error = [&](bool test) {
           const auto it = table1[t].find({model, mode, test});
-          return it == table1[t].end() ? stats::Estimate{} : it->second.mean;
+          return it == table1[t].end() ? stats::Estimate{} : it->second.error.mean;
         };
         t1.push_back({TaskLabel(mode, m.variant.name), error(false), error(true)});
         // one bar per operators' family (the label names it when there are families)

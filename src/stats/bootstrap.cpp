@@ -210,32 +210,39 @@ Estimate PairedRatioOfMeans(std::span<const double> a, std::span<const double> b
   CheckFinite(a, "PairedRatioOfMeans()", "a");
   CheckFinite(b, "PairedRatioOfMeans()", "b");
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (a[i] < 0.0 || b[i] <= 0.0) {
+    if (a[i] < 0.0 || b[i] < 0.0) {
       throw std::invalid_argument("PairedRatioOfMeans(): pair " + std::to_string(i) + " is (" +
                                   std::to_string(a[i]) + ", " + std::to_string(b[i]) +
-                                  "), expected a >= 0 and b > 0");
+                                  "), expected a >= 0 and b >= 0");
     }
   }
   Estimate e;
   const std::size_t n = a.size();
   if (n == 0) return e;
   const double sa = Sum(a), sb = Sum(b);
+  if (!(sb > 0.0)) {
+    throw std::invalid_argument("PairedRatioOfMeans(): every b is 0, expected a positive sum");
+  }
   e.value = sa / sb;
   if (n < 2) return e;
   Rng rng(options.seed);
   std::vector<int> counts;
   std::vector<double> replicates(static_cast<std::size_t>(options.resamples));
   for (double& t : replicates) {
-    DrawCounts(rng, static_cast<int>(n), &counts);
     double ra = 0.0, rb = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      ra += counts[i] * a[i];
-      rb += counts[i] * b[i];
+    while (!(rb > 0.0)) {  // only pairs of b = 0 drawn: no ratio, drawn again
+      DrawCounts(rng, static_cast<int>(n), &counts);
+      ra = rb = 0.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        ra += counts[i] * a[i];
+        rb += counts[i] * b[i];
+      }
     }
     t = ra / rb;
   }
-  std::vector<double> loo(n);
-  for (std::size_t i = 0; i < n; ++i) loo[i] = (sa - a[i]) / (sb - b[i]);
+  std::vector<double> loo(n, 0.0);  // all equal (â = 0) when leaving a pair out leaves Σb = 0
+  const bool jackknife = std::all_of(b.begin(), b.end(), [sb](double v) { return sb - v > 0.0; });
+  for (std::size_t i = 0; jackknife && i < n; ++i) loo[i] = (sa - a[i]) / (sb - b[i]);
   e.ci = BcaInterval(&replicates, e.value, JackknifeAcceleration(loo), options.confidence);
   return e;
 }

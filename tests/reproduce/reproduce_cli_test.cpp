@@ -1,6 +1,7 @@
 // `teleassist reproduce` (the quick plan of configs/reproduce.yaml, without videos) run end to end
 // as a user runs it: demonstrations, learning, Tables I and II through the full simulation,
-// tables, plots, README; a second run reuses every finished trial and writes the same tables.
+// tables, plots, README; a second run reuses every finished trial, writes the same tables and,
+// with --check, judges the quick plan's claims of configs/claims.yaml (labels reproduce, claims).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -18,9 +19,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-testing::ShellResult Reproduce(const fs::path& out) {
-  return testing::RunShell(testing::ShellQuote(TELEASSIST_PROGRAM) +
-                           " reproduce --no-videos --out " + testing::ShellQuote(out.string()));
+testing::ShellResult Reproduce(const fs::path& out, const std::string& options = "") {
+  return testing::RunShell(testing::ShellQuote(TELEASSIST_PROGRAM) + " reproduce --no-videos " +
+                           options + " --out " + testing::ShellQuote(out.string()));
 }
 
 // Replaying a demonstration in its own configuration under direct control reproduces it: the
@@ -71,10 +72,10 @@ TEST(ReproduceCli, QuickPlanRunsEndToEndAndResumes) {
     EXPECT_NE(core::ReadFile(out / "table1.md").find("were not found"), std::string::npos);
   }
   EXPECT_EQ(Rows(out / "table2.csv").size(), 1u + 2 * 2 * 4);  // tasks × families × modes
-  // the own-configuration replays under direct control (task,model,mode,set,c,d,error_cm2)
+  // the own-configuration replays under direct control (task,model,mode,set,c,d,error_cm2,…)
   int own = 0, own_real = 0;
   for (const std::vector<std::string>& row : Rows(out / "table1_pairs.csv")) {
-    if (row.size() != 7 || row[2] != "dc" || row[4] != row[5]) continue;
+    if (row.size() < 7 || row[2] != "dc" || row[4] != row[5]) continue;
     const bool real = row[0] == "valve_real";
     ++(real ? own_real : own);
     EXPECT_LT(std::stod(row[6]), real ? kOwnRealReplayBound_cm2 : kOwnReplayBound_cm2)
@@ -82,12 +83,17 @@ TEST(ReproduceCli, QuickPlanRunsEndToEndAndResumes) {
   }
   EXPECT_EQ(own, 2) << "one own-configuration pair per task in the quick plan";
   EXPECT_EQ(own_real, fs::exists(testing::ValveDataDir() / "frames.csv") ? 1 : 0);
-  // a second run finds every trial complete and writes the same tables
+  // a second run finds every trial complete and writes the same tables; with --check it then
+  // runs the claims' sweeps and judges every claim of configs/claims.yaml for the quick plan on
+  // its interval (docs/RESULTS.md's statements): exit 3 and the failed claims when one fails
   const std::string table1 = core::ReadFile(out / "table1.csv");
   const std::string table2 = core::ReadFile(out / "table2.csv");
-  const testing::ShellResult second = Reproduce(out);
-  ASSERT_EQ(second.code, 0) << second.out;
+  const testing::ShellResult second = Reproduce(out, "--check");
+  EXPECT_EQ(second.code, 0) << "a claim of docs/RESULTS.md failed:\n" << second.out << second.err;
   EXPECT_NE(second.out.find("(0 run now"), std::string::npos) << second.out;
+  EXPECT_NE(second.out.find("claims (quick): "), std::string::npos) << second.out;
+  EXPECT_EQ(second.out.find("FAIL "), std::string::npos) << second.out;
+  EXPECT_TRUE(fs::exists(out / "claims.md"));
   EXPECT_EQ(core::ReadFile(out / "table1.csv"), table1);
   EXPECT_EQ(core::ReadFile(out / "table2.csv"), table2);
 }

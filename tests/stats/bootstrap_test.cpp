@@ -217,14 +217,46 @@ TEST(Bootstrap, RejectsBadOptionsAndData) {
   EXPECT_THROW(PairedRatioOfMeans(std::vector<double>{1}, std::vector<double>{1, 2}, o),
                std::invalid_argument);
   try {
-    PairedRatioOfMeans(std::vector<double>{1, 2}, std::vector<double>{1, 0}, o);
+    PairedRatioOfMeans(std::vector<double>{1, 2}, std::vector<double>{1, -1}, o);
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(
-        std::string(e.what()).find("pair 1 is (2.000000, 0.000000), expected a >= 0 and b > 0"),
+        std::string(e.what()).find("pair 1 is (2.000000, -1.000000), expected a >= 0 and b >= 0"),
         std::string::npos)
         << e.what();
   }
+  try {
+    PairedRatioOfMeans(std::vector<double>{1, 2}, std::vector<double>{0, 0}, o);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("every b is 0"), std::string::npos) << e.what();
+  }
+}
+
+// Table I pairs a demonstration with itself, whose direct-control error is exactly 0: such pairs
+// count in the ratio, a resample of only them is drawn again, and the intervals of data without
+// zeros are unchanged (the same stream).
+TEST(Bootstrap, PairedRatioWithZeroReferences) {
+  const BootstrapOptions o;
+  // two pairs, one with b = 0: of the resamples (counts 2/0, 1/1, 0/2) the first has Σb = 0 and
+  // is drawn again, so every replicate is 4/2 = 2 or 6/4 = 1.5, and the interval spans them
+  const Estimate r = PairedRatioOfMeans(std::vector<double>{1, 3}, std::vector<double>{0, 2}, o);
+  EXPECT_EQ(r.value, 2.0);
+  EXPECT_EQ(r.ci.lo, 1.5);
+  EXPECT_EQ(r.ci.hi, 2.0);
+  // a zero among many: the ratio is the ratio of sums, the interval around it
+  Rng data(5);
+  std::vector<double> a, b;
+  for (int i = 0; i < 20; ++i) {
+    b.push_back(i == 3 ? 0.0 : 1.0 + testing::Exponential(data));
+    a.push_back(0.5 * b.back() + 0.1 * testing::Uniform(data));
+  }
+  const Estimate z = PairedRatioOfMeans(a, b, o);
+  double sa = 0.0, sb = 0.0;
+  for (int i = 0; i < 20; ++i) sa += a[i], sb += b[i];
+  EXPECT_DOUBLE_EQ(z.value, sa / sb);
+  EXPECT_LT(z.ci.lo, z.value);
+  EXPECT_GT(z.ci.hi, z.value);
 }
 
 }  // namespace

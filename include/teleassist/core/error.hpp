@@ -10,6 +10,7 @@
 /// | missing input file                 | MissingInputError  | 66        |
 /// | internal error (a bug, a diverged simulation) | InternalError | 70   |
 /// | I/O failure (disk full, rename failed) | IoError        | 74        |
+/// | a claim of docs/RESULTS.md failed (`reproduce --check`) | — | 3 |
 ///
 /// Only main() and tests catch. A message names the file, the place and the problem:
 /// `demo_3.csv:57: column 'qw': not a number`; main() prints it as `error: <message>`.
@@ -22,6 +23,7 @@ namespace teleassist::core {
 /// Process exit codes, documented in the README.
 enum class ExitCode : int {
   kOk = 0,
+  kClaimFailed = 3,  ///< `teleassist reproduce --check`: a claim's interval is not where it says
   kUsage = 64,
   kDataError = 65,
   kNoInput = 66,

@@ -90,7 +90,11 @@ struct SampleSummary {
 SampleSummary Summarize(std::span<const double> x, const BootstrapOptions& options);
 
 /// Σa / Σb over n pairs (a_i, b_i), with a BCa interval from resampling whole pairs (the pairs'
-/// correlation kept) and the jackknife over pairs. b must be positive, a non-negative (times).
+/// correlation kept) and the jackknife over pairs. a and b must be non-negative (times, squared
+/// errors) with Σb > 0. A b of 0 is allowed (Table I: a demonstration against itself has no
+/// error): a resample whose Σb is 0 (only such pairs drawn) has no ratio and is drawn again, and
+/// when leaving a pair out leaves Σb = 0 the acceleration is 0 (the bias-corrected percentile
+/// interval). With every b > 0 no resample is redrawn.
 /// @throws std::invalid_argument for unequal lengths, bad options, or such data.
 Estimate PairedRatioOfMeans(std::span<const double> a, std::span<const double> b,
                             const BootstrapOptions& options);
