@@ -87,6 +87,9 @@ std::optional<Outcome> ReadOutcome(const fs::path& dir) {
   Outcome o;
   o.success = j.value("success", false);
   o.time_s = j.value("completion_time_s", -1.0);
+  o.corrections = j.value("operator_corrections", 0);
+  o.failed_attempts = j.value("operator_failed_attempts", 0);
+  o.gave_up = j.value("operator_gave_up", false);
   if (o.success && !(std::isfinite(o.time_s) && o.time_s > 0.0)) {
     throw core::FileFormatError(
         file.string(), "completion_time_s",
@@ -129,16 +132,23 @@ void Table2Row(const std::string& family, const std::string& model, const std::s
                                                      p.only_a_failed, p.only_b_failed,
                                                      p.both_failed)
                                        : "–";
-  md << fmt::format("| {} | {} | {} | {}/{} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+  md << fmt::format("| {} | {} | {} | {}/{} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
                     family == "-" ? "mode config" : family, model, mode, c.success.successes,
                     c.success.n, WithInterval({c.success.rate, {c.success.lo, c.success.hi}}, 2),
                     WithInterval(c.time.mean, 1, c.time.n),
                     WithInterval(c.time.median, 1, c.time.n),
                     mode == "dc" || c.compared ? WithInterval(ratio, 2, p.both_succeeded) : "–",
                     c.compared ? pairs : "–", c.compared ? PValue(p) : "–",
+                    c.corrections.n ? fmt::format("{} / {:.2f} / {}",
+                                                  WithInterval(c.corrections.mean, 2,
+                                                               c.corrections.n),
+                                                  c.failed_attempts, c.gave_up)
+                                    : "–",
                     PaperTimeText(task, mode, false), PaperTimeText(task, mode, true));
   csv << fmt::format(
-      "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", task,
+      "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},"
+      "{},{}\n",
+      task,
       family, model, mode, c.success.n, c.success.successes, Field(c.success.lo),
       Field(c.success.hi), c.time.n, Field(c.time.mean.value), Field(c.time.mean.ci.lo),
       Field(c.time.mean.ci.hi), Field(c.time.median.value), Field(c.time.median.ci.lo),
@@ -150,7 +160,9 @@ void Table2Row(const std::string& family, const std::string& model, const std::s
       c.compared ? std::to_string(p.both_failed) : "",
       c.compared && p.both_succeeded ? Field(p.wilcoxon.p_value) : "",
       c.compared && p.both_succeeded ? (p.wilcoxon.exact ? "1" : "0") : "",
-      PaperTimeText(task, mode, false), PaperTimeText(task, mode, true));
+      PaperTimeText(task, mode, false), PaperTimeText(task, mode, true),
+      Field(c.corrections.mean.value), Field(c.corrections.mean.ci.lo),
+      Field(c.corrections.mean.ci.hi), Field(c.failed_attempts), c.gave_up);
 }
 
 Table2Cells Table2(const ReproduceOptions& plan, const TaskData& data, std::uint64_t seed,
@@ -166,14 +178,16 @@ Table2Cells Table2(const ReproduceOptions& plan, const TaskData& data, std::uint
                     : "from the same initial condition")
      << " in which both succeeded, with a 95 % paired BCa interval; pairs: both succeeded / only "
         "the mode failed / only DC failed / both failed; p: two-sided Wilcoxon signed-rank test "
-        "of the paired time differences."
+        "of the paired time differences; operators: corrective strokes per trial (mean with "
+        "its 95 % BCa interval) / failed attempts per trial / trials given up, over every trial."
      << (population ? fmt::format(" Per family: {} operators × {} initial conditions.",
                                   plan.table2.population.size, plan.table2.repeats)
                     : std::string())
      << FewNote() << "\n\n"
      << "| operators | model | mode | success | success rate [95 % CI] | time mean [95 % CI] (s) "
-        "| time median [95 % CI] (s) | ratio to DC [95 % CI] | pairs | Wilcoxon p | paper (s) | "
-        "paper's ratio |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "| time median [95 % CI] (s) | ratio to DC [95 % CI] | pairs | Wilcoxon p | operators: "
+        "corrections / failed attempts / gave up | paper (s) | paper's ratio |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const std::string& family : Table2Families(data)) {
     for (const LearnedModel& m : data.models) {
       for (const std::string& mode : plan.modes) {
@@ -259,6 +273,17 @@ Table2Cells Table2Statistics(const TaskData& data, std::uint64_t seed, int* miss
     stats::BootstrapOptions o;
     o.seed = stats::SeedFor(seed, label + "time");
     cell.time = stats::Summarize(times, o);
+    std::vector<double> corrections;
+    double attempts = 0.0;
+    for (const auto& [pair, t] : trials) {
+      corrections.push_back(t.corrections);
+      attempts += t.failed_attempts;
+      cell.gave_up += t.gave_up ? 1 : 0;
+    }
+    o.seed = stats::SeedFor(seed, label + "corrections");
+    cell.corrections = stats::Summarize(corrections, o);
+    cell.failed_attempts = attempts / static_cast<double>(trials.size());
+    o.seed = stats::SeedFor(seed, label + "time");
     const auto dc = outcomes.find({family, "-", "dc"});
     if (mode == "dc" || dc == outcomes.end()) continue;
     std::vector<stats::PairedTrial> pairs;
@@ -390,7 +415,8 @@ void WriteReport(const ReproduceOptions& plan, const std::vector<TaskData>& task
            "time_mean_lo_s,time_mean_hi_s,time_median_s,time_median_lo_s,time_median_hi_s,"
            "time_std_s,ratio_to_dc,ratio_lo,ratio_hi,pairs,pairs_both_succeeded,"
            "pairs_only_mode_failed,pairs_only_dc_failed,pairs_both_failed,wilcoxon_p,"
-           "wilcoxon_exact,paper_time_s,paper_ratio_to_dc\n";
+           "wilcoxon_exact,paper_time_s,paper_ratio_to_dc,corrections_mean,corrections_lo,"
+           "corrections_hi,failed_attempts_mean,gave_up\n";
   models << "| task | model | K | frames | N_p | N_p (phase model) | log-likelihood | EM "
             "iterations | unused states |\n|---|---|---|---|---|---|---|---|---|\n";
   int missing1 = 0, missing2 = 0;

@@ -157,6 +157,11 @@ struct Table2Cell {
   stats::SampleSummary time;      ///< completion time of the successful trials
   bool compared = false;          ///< a mode other than dc, paired with dc
   stats::PairedComparison vs_dc;  ///< over the trials of equal operator and initial condition
+  /// what the operators did, over every trial (why a mode is or is not faster): corrective
+  /// strokes per trial (mean, BCa), failed attempts per trial, trials given up
+  stats::SampleSummary corrections;
+  double failed_attempts = NAN;
+  int gave_up = 0;
 };
 /// Keyed by (family, model, mode): the operators' family (`-`: the mode configs' operator), the
 /// model variant (`-` for direct control) and the mode.
@@ -211,6 +216,8 @@ std::string Table1CsvHeader();
 struct Outcome {
   bool success = false;
   double time_s = 0.0;
+  int corrections = 0, failed_attempts = 0;  ///< the operator's (metrics operator_*)
+  bool gave_up = false;
 };
 /// @throws core::FileFormatError for a metrics.json that is not JSON, or a successful trial
 ///         without a positive completion time.
