@@ -408,7 +408,8 @@ void WriteReadme(const ReproduceOptions& plan, const std::vector<TaskData>& task
 void WriteReport(const ReproduceOptions& plan, const std::vector<TaskData>& tasks,
                  const std::vector<OfflineTable>& offline, const std::string& offline_note,
                  const RunOptions& r, const Summary& summary, const std::vector<TaskData>& real) {
-  std::ostringstream t1md, t1csv, t1pairs, t2md, t2csv, models;
+  std::ostringstream t1md, t1csv, t1pairs, t2md, t2csv, t2phases, models;
+  t2phases << "task,family,model,mode,phase,n,mean_s,mean_lo_s,mean_hi_s\n";
   t1pairs << "task,model,mode,set,configuration,demonstration,error_cm2,success,vf_phase_back\n";
   t1csv << Table1CsvHeader();
   t2csv << "task,family,model,mode,trials,successes,success_lo,success_hi,time_n,time_mean_s,"
@@ -428,6 +429,7 @@ void WriteReport(const ReproduceOptions& plan, const std::vector<TaskData>& task
                                     data.models, plan.modes, errors, "simulation",
                                     r.resampling_seed, t1md, t1csv));
     t2cells.push_back(Table2(plan, data, r.resampling_seed, t2md, t2csv, &missing2));
+    t2md << Table2Phases(plan, data, r.resampling_seed, t2phases);
     for (const LearnedModel& m : data.models) {
       models << fmt::format("| {} | {} | {} | {} | {} | {} | {:.1f} | {} | {} |\n", data.plan->name,
                             m.variant.name, m.variant.states, m.frames, m.parameters,
@@ -462,6 +464,7 @@ void WriteReport(const ReproduceOptions& plan, const std::vector<TaskData>& task
   core::WriteFileAtomically(r.out_dir / "table1_pairs.csv", t1pairs.str());
   core::WriteFileAtomically(r.out_dir / "table2.md", t2md.str());
   core::WriteFileAtomically(r.out_dir / "table2.csv", t2csv.str());
+  core::WriteFileAtomically(r.out_dir / "table2_phases.csv", t2phases.str());
   core::WriteFileAtomically(r.out_dir / "models.md", models.str());
   const std::vector<std::string> plots =
       WritePlots(plan, tasks, t1cells, t2cells, r.out_dir / "plots");

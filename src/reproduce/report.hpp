@@ -173,6 +173,13 @@ using Table2Cells = std::map<Table2Key, Table2Cell>;
 /// population). Trials without metrics count in `missing`.
 /// @throws core::FileFormatError for a metrics.json that is not JSON.
 Table2Cells Table2Statistics(const TaskData& data, std::uint64_t seed, int* missing);
+/// Where Table II's time goes (table2_phases.cpp): per (family, model, mode) the mean duration of
+/// each of the operator's phases (events.csv: from a phase's first start to the next phase's, the
+/// last to the success) over the successful trials, with a BCa interval (seeds
+/// "table2_phases/<task>/<family>/<model>/<mode>/<phase>"); rows
+/// `task,family,model,mode,phase,n,mean_s,mean_lo_s,mean_hi_s` into `csv`; returns the Markdown.
+std::string Table2Phases(const ReproduceOptions& plan, const TaskData& data, std::uint64_t seed,
+                         std::ostream& csv);
 /// The families of a task's Table II trials, in the order they ran.
 std::vector<std::string> Table2Families(const TaskData& data);
 

@@ -1,0 +1,101 @@
+#!/usr/bin/env bash
+# Shows that the claims of configs/claims.yaml can fail (issue 20 item 5): runs the quick plan's
+# check on perturbed inputs and lists which claims each perturbation fails. Every claim of the
+# quick plan must fail under at least one of them; the script exits 1 otherwise.
+#
+#   off        every assisted mode's trial config switched to direct control (assistance.mode: dc),
+#              and the real Baxter recordings replaced by the run's own simulated demonstrations
+#   ac_is_sc   AC's trial configs run shared control instead
+#   insisting  the claims' sweeps with the insisting family of operators (they correct toward
+#              their own belief instead of accepting what they see)
+#   BUILDS     perturbed builds, `BUILDS="name=/path/to/teleassist ..."`: the unperturbed configs
+#              checked by another program (docs/RESULTS.md, "Claims", says which were used: e.g.
+#              delay lines that ignore the configured delay, for the claims about delay)
+#
+# Usage: [BUILDS=...] scripts/claims_perturbed.sh [OUT]   (after building teleassist; OUT default
+# /tmp/teleassist_claims_perturbed). Each run is a quick check (some 3-4 min on 2 cores).
+set -uo pipefail
+cd "$(dirname "$0")/.."
+src="$(pwd)"
+program="${TELEASSIST:-$src/build/release/src/apps/teleassist}"
+out="${1:-/tmp/teleassist_claims_perturbed}"
+jobs="${JOBS:-2}"
+mkdir -p "$out"
+
+# a copy of configs/ whose relative paths (../models, ../data) still resolve
+copy_configs() {
+  local dir="$out/$1"
+  rm -rf "$dir"
+  mkdir -p "$dir"
+  cp -r "$src/configs" "$dir/configs"
+  ln -s "$src/models" "$dir/models"
+  ln -s "$src/data" "$dir/data"
+  echo "$dir/configs"
+}
+
+# runs the quick check of a perturbed copy; prints the ids of the claims that failed
+check() {
+  local name="$1" configs="$2"
+  echo "claims_perturbed: $name: reproduce --check (quick) in $out/$name/run" >&2
+  nice -n 10 "$program" reproduce "$configs/reproduce.yaml" --no-videos --check --quiet \
+    -j "$jobs" --out "$out/$name/run" >"$out/$name/check.log" 2>&1
+  local code=$?
+  echo "claims_perturbed: $name: exit $code" >&2
+  grep '^FAIL ' "$out/$name/check.log" | sed 's/^FAIL \([^:]*\):.*/\1/' | tee "$out/$name/failed"
+}
+
+# off: sc, ac, vfc as direct control; the real recordings are the run's own demonstrations
+c="$(copy_configs off)"
+for f in "$c"/{target,valve}_{sc,ac,vfc}.yaml; do
+  sed -i 's/^  mode: \(sc\|ac\|vfc\)$/  mode: dc/' "$f"
+done
+sed -i "s|^real_valve_data: {folder: ../data/baxter_valve,|real_valve_data: {folder: $out/off/run/demos/valve,|" \
+  "$c/reproduce.yaml"
+check off "$c" >/dev/null
+
+# ac_is_sc: AC's configs run shared control
+c="$(copy_configs ac_is_sc)"
+sed -i 's/^  mode: ac$/  mode: sc/' "$c/target_ac.yaml" "$c/valve_ac.yaml"
+check ac_is_sc "$c" >/dev/null
+
+# insisting: the claims' sweeps with the insisting family
+c="$(copy_configs insisting)"
+for f in "$c"/sweeps/*.yaml; do
+  if grep -q '^set: {' "$f"; then
+    sed -i 's/^set: {/set: {operator.population.family: insisting, /' "$f"
+  else
+    sed -i 's/^grid:$/set: {operator.population.family: insisting}\ngrid:/' "$f"
+  fi
+done
+check insisting "$c" >/dev/null
+
+# builds perturbed by hand (BUILDS="name=/path/to/teleassist ..."): the unperturbed configs run
+# by another program, e.g. one whose delay lines ignore the configured delay
+runs="off ac_is_sc insisting"
+for b in ${BUILDS:-}; do
+  name="${b%%=*}"
+  c="$(copy_configs "$name")"
+  program="${b#*=}" check "$name" "$c" >/dev/null
+  runs="$runs $name"
+done
+
+# every quick claim must have failed somewhere
+all="$(grep -h '^  - id: ' "$src/configs/claims.yaml" | sed 's/^  - id: //')"
+status=0
+printf '\n%-55s %s\n' "claim" "failed under"
+for id in $all; do
+  under=""
+  for p in $runs; do
+    if grep -qx "$id" "$out/$p/failed" 2>/dev/null; then under="$under $p"; fi
+  done
+  if [ -z "$under" ]; then
+    if grep -q "^$id," "$out/off/run/claims.csv" 2>/dev/null && ! grep -q "^$id,skip," "$out/off/run/claims.csv"; then
+      under=" (none: NOT SHOWN TO FAIL)"
+      status=1
+    else
+      under=" (not a claim of the quick plan)"
+    fi
+  fi
+  printf '%-55s%s\n' "$id" "$under"
+done
+exit $status
