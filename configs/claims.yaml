@@ -439,6 +439,13 @@ claims:
     where: {operator.scripted.perception.target_position: '[0.05, 0, 0]', assistance.mode: sc}
     statistic: time_ratio_to_dc
     below: 1
+  - id: misperception.target.sc_not_faster_y
+    says: target believed 5 cm off along y, member 0 - SC not shown faster than DC
+    doc: RESULTS.md, Delay and misperception
+    table: sweep:target_misperception
+    where: {operator.scripted.perception.target_position: '[0, 0.05, 0]', assistance.mode: sc}
+    statistic: time_ratio_to_dc
+    not_below: 1
   - id: misperception.target.ac_faster_x
     says: target believed 5 cm off along x, member 0 - AC faster than DC
     doc: RESULTS.md, Delay and misperception

@@ -4,7 +4,8 @@
 # quick plan must fail under at least one of them; the script exits 1 otherwise.
 #
 #   off        every assisted mode's trial config switched to direct control (assistance.mode: dc),
-#              and the real Baxter recordings replaced by the run's own simulated demonstrations
+#              and the real Baxter recordings' test pair (7, 8) replaced by copies of training
+#              recordings 1 and 2
 #   ac_is_sc   AC's trial configs run shared control instead
 #   insisting  the claims' sweeps with the insisting family of operators (they correct toward
 #              their own belief instead of accepting what they see)
@@ -49,7 +50,17 @@ c="$(copy_configs off)"
 for f in "$c"/{target,valve}_{sc,ac,vfc}.yaml; do
   sed -i 's/^  mode: \(sc\|ac\|vfc\)$/  mode: dc/' "$f"
 done
-sed -i "s|^real_valve_data: {folder: ../data/baxter_valve,|real_valve_data: {folder: $out/off/run/demos/valve,|" \
+# the real recordings' test pair (7, 8) replaced by copies of training recordings 1 and 2
+real="$out/off/baxter_valve"
+mkdir -p "$real"
+cp "$src"/data/baxter_valve/demo_{1,2,3,4,5,6}.csv "$real/"
+cp "$real/demo_1.csv" "$real/demo_7.csv"
+cp "$real/demo_2.csv" "$real/demo_8.csv"
+awk -F, 'NR == 1 || $1 <= 6 { print } NR > 1 && ($1 == 1 || $1 == 2) { r[++n] = $0 }
+         END { for (i = 1; i <= n; ++i) { split(r[i], f, ","); f[1] += 6; line = f[1];
+               for (k = 2; k <= 9; ++k) line = line "," f[k]; print line } }' \
+  "$src/data/baxter_valve/frames.csv" > "$real/frames.csv"
+sed -i "s|^real_valve_data: {folder: ../data/baxter_valve,|real_valve_data: {folder: $real,|" \
   "$c/reproduce.yaml"
 check off "$c" >/dev/null
 
@@ -89,7 +100,7 @@ for id in $all; do
     if grep -qx "$id" "$out/$p/failed" 2>/dev/null; then under="$under $p"; fi
   done
   if [ -z "$under" ]; then
-    if grep -q "^$id," "$out/off/run/claims.csv" 2>/dev/null && ! grep -q "^$id,skip," "$out/off/run/claims.csv"; then
+    if ! grep -qh "^$id,skip," "$out"/*/run/claims.csv 2>/dev/null; then
       under=" (none: NOT SHOWN TO FAIL)"
       status=1
     else
