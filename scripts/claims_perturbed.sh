@@ -9,12 +9,15 @@
 #   ac_is_sc   AC's trial configs run shared control instead
 #   insisting  the claims' sweeps with the insisting family of operators (they correct toward
 #              their own belief instead of accepting what they see)
+#   dc_misperceives  direct control's operator believes the valve 30 deg and the target 5 cm off
+#   sc_is_vfc  SC's trial configs run the virtual fixture instead
+#   assist_slowed    the claims' sweeps with the assistance's acceleration bound at 0.3 m/s²
 #   BUILDS     perturbed builds, `BUILDS="name=/path/to/teleassist ..."`: the unperturbed configs
 #              checked by another program (docs/RESULTS.md, "Claims", says which were used: e.g.
 #              delay lines that ignore the configured delay, for the claims about delay)
 #
 # Usage: [BUILDS=...] scripts/claims_perturbed.sh [OUT]   (after building teleassist; OUT default
-# /tmp/teleassist_claims_perturbed). Each run is a quick check (some 3-4 min on 2 cores).
+# /tmp/teleassist_claims_perturbed). Each run is a quick check (some 2-3 min on 2 cores).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 src="$(pwd)"
@@ -22,6 +25,8 @@ program="${TELEASSIST:-$src/build/release/src/apps/teleassist}"
 out="${1:-/tmp/teleassist_claims_perturbed}"
 jobs="${JOBS:-2}"
 mkdir -p "$out"
+# ONLY="name ...": run only these perturbations (the others' earlier results in OUT still count)
+want() { [ -z "${ONLY:-}" ] || [[ " $ONLY " == *" $1 "* ]]; }
 
 # a copy of configs/ whose relative paths (../models, ../data) still resolve
 copy_configs() {
@@ -46,6 +51,7 @@ check() {
 }
 
 # off: sc, ac, vfc as direct control; the real recordings are the run's own demonstrations
+if want off; then
 c="$(copy_configs off)"
 for f in "$c"/{target,valve}_{sc,ac,vfc}.yaml; do
   sed -i 's/^  mode: \(sc\|ac\|vfc\)$/  mode: dc/' "$f"
@@ -63,13 +69,17 @@ awk -F, 'NR == 1 || $1 <= 6 { print } NR > 1 && ($1 == 1 || $1 == 2) { r[++n] = 
 sed -i "s|^real_valve_data: {folder: ../data/baxter_valve,|real_valve_data: {folder: $real,|" \
   "$c/reproduce.yaml"
 check off "$c" >/dev/null
+fi
 
 # ac_is_sc: AC's configs run shared control
+if want ac_is_sc; then
 c="$(copy_configs ac_is_sc)"
 sed -i 's/^  mode: ac$/  mode: sc/' "$c/target_ac.yaml" "$c/valve_ac.yaml"
 check ac_is_sc "$c" >/dev/null
+fi
 
 # insisting: the claims' sweeps with the insisting family
+if want insisting; then
 c="$(copy_configs insisting)"
 for f in "$c"/sweeps/*.yaml; do
   if grep -q '^set: {' "$f"; then
@@ -79,15 +89,44 @@ for f in "$c"/sweeps/*.yaml; do
   fi
 done
 check insisting "$c" >/dev/null
+fi
+
+# dc_misperceives: direct control's operator believes the valve 30 deg and the target 5 cm (x) off
+if want dc_misperceives; then
+c="$(copy_configs dc_misperceives)"
+sed -i 's/^  population: \(.*\)$/  population: \1\n  scripted: {perception: {valve_angle_deg: 30}}/' "$c/valve_dc.yaml"
+sed -i 's/^  population: \(.*\)$/  population: \1\n  scripted: {perception: {target_position: [0.05, 0, 0]}}/' "$c/target_dc.yaml"
+check dc_misperceives "$c" >/dev/null
+fi
+
+# sc_is_vfc: SC's configs run the virtual fixture
+if want sc_is_vfc; then
+c="$(copy_configs sc_is_vfc)"
+sed -i 's/^  mode: sc$/  mode: vfc/' "$c/target_sc.yaml" "$c/valve_sc.yaml"
+check sc_is_vfc "$c" >/dev/null
+fi
+
+# assist_slowed: the claims' sweeps with the assistance's acceleration bound at 0.3 m/s² (SC and
+# VFC slowed, AC failing; direct control passes the operator's pose and is unchanged)
+if want assist_slowed; then
+c="$(copy_configs assist_slowed)"
+for f in "$c"/sweeps/*.yaml; do
+  if grep -q '^set: {' "$f"; then
+    sed -i 's/^set: {/set: {assistance.max_acceleration.linear_m_s2: 0.3, /' "$f"
+  else
+    sed -i 's/^grid:$/set: {assistance.max_acceleration.linear_m_s2: 0.3}\ngrid:/' "$f"
+  fi
+done
+check assist_slowed "$c" >/dev/null
+fi
 
 # builds perturbed by hand (BUILDS="name=/path/to/teleassist ..."): the unperturbed configs run
 # by another program, e.g. one whose delay lines ignore the configured delay
-runs="off ac_is_sc insisting"
 for b in ${BUILDS:-}; do
   name="${b%%=*}"
+  want "$name" || continue
   c="$(copy_configs "$name")"
   program="${b#*=}" check "$name" "$c" >/dev/null
-  runs="$runs $name"
 done
 
 # every quick claim must have failed somewhere
@@ -96,8 +135,9 @@ status=0
 printf '\n%-55s %s\n' "claim" "failed under"
 for id in $all; do
   under=""
-  for p in $runs; do
-    if grep -qx "$id" "$out/$p/failed" 2>/dev/null; then under="$under $p"; fi
+  for f in "$out"/*/failed; do
+    p="$(basename "$(dirname "$f")")"
+    if grep -qx "$id" "$f"; then under="$under $p"; fi
   done
   if [ -z "$under" ]; then
     if ! grep -qh "^$id,skip," "$out"/*/run/claims.csv 2>/dev/null; then

@@ -124,7 +124,8 @@ std::size_t SelectRow(const ClaimsFile& f, const TextTable& t, const RowSelectio
     const int c = t.Column(k);
     if (c < 0) {
       FailAt(f, s,
-             fmt::format("{} has no column '{}' (columns: {})", t.file, k, fmt::join(t.columns, ", ")));
+             fmt::format("{} has no column '{}' (columns: {})", t.file, k,
+                         fmt::join(t.columns, ", ")));
     }
     columns.push_back(c);
   }
@@ -154,8 +155,10 @@ Interval Read(const TextTable& t, std::size_t r, const StatisticColumns& s) {
   const auto field = [&](const std::string& column) {
     const int c = t.Column(column);
     if (c < 0) {
-      throw core::FileFormatError(t.file, "1", "no column '" + column + "' (an older table? "
-                                                                        "rerun to rewrite it)");
+      throw core::FileFormatError(t.file, "1",
+                                  "no column '" + column +
+                                      "' (an older table? "
+                                      "rerun to rewrite it)");
     }
     return Number(t.rows[r][static_cast<std::size_t>(c)]).value_or(NAN);
   };
@@ -190,11 +193,21 @@ void Judge(const Interval& x, const Interval* other, Verdict* v) {
     return;
   }
   switch (c.bound) {
-    case Bound::kBelow: v->pass = x.hi < c.value; break;
-    case Bound::kAbove: v->pass = x.lo > c.value; break;
-    case Bound::kNotBelow: v->pass = x.hi >= c.value; break;
-    case Bound::kNotAbove: v->pass = x.lo <= c.value; break;
-    case Bound::kContains: v->pass = x.lo <= c.value && c.value <= x.hi; break;
+    case Bound::kBelow:
+      v->pass = x.hi < c.value;
+      break;
+    case Bound::kAbove:
+      v->pass = x.lo > c.value;
+      break;
+    case Bound::kNotBelow:
+      v->pass = x.hi >= c.value;
+      break;
+    case Bound::kNotAbove:
+      v->pass = x.lo <= c.value;
+      break;
+    case Bound::kContains:
+      v->pass = x.lo <= c.value && c.value <= x.hi;
+      break;
     case Bound::kBelowRow:
     case Bound::kAboveRow:
       v->other_lo = other->lo;
@@ -211,13 +224,20 @@ void Judge(const Interval& x, const Interval* other, Verdict* v) {
 
 std::string BoundText(const Claim& c) {
   switch (c.bound) {
-    case Bound::kBelow: return fmt::format("below {}", core::FormatNumber(c.value));
-    case Bound::kAbove: return fmt::format("above {}", core::FormatNumber(c.value));
-    case Bound::kNotBelow: return fmt::format("not below {}", core::FormatNumber(c.value));
-    case Bound::kNotAbove: return fmt::format("not above {}", core::FormatNumber(c.value));
-    case Bound::kContains: return fmt::format("contains {}", core::FormatNumber(c.value));
-    case Bound::kBelowRow: return "below the row " + WhereText(c.other);
-    case Bound::kAboveRow: return "above the row " + WhereText(c.other);
+    case Bound::kBelow:
+      return fmt::format("below {}", core::FormatNumber(c.value));
+    case Bound::kAbove:
+      return fmt::format("above {}", core::FormatNumber(c.value));
+    case Bound::kNotBelow:
+      return fmt::format("not below {}", core::FormatNumber(c.value));
+    case Bound::kNotAbove:
+      return fmt::format("not above {}", core::FormatNumber(c.value));
+    case Bound::kContains:
+      return fmt::format("contains {}", core::FormatNumber(c.value));
+    case Bound::kBelowRow:
+      return "below the row " + WhereText(c.other);
+    case Bound::kAboveRow:
+      return "above the row " + WhereText(c.other);
   }
   return "";
 }
@@ -276,8 +296,9 @@ CheckReport CheckClaims(const ClaimsFile& claims, const fs::path& results,
     if (!tables.count(c.table)) tables.emplace(c.table, ReadTable(path));
     const TextTable& t = tables.at(c.table);
     const std::vector<StatisticColumns>& known = Statistics(Kind(c.table));
-    const StatisticColumns& s = *std::find_if(
-        known.begin(), known.end(), [&](const StatisticColumns& k) { return k.name == c.statistic; });
+    const StatisticColumns& s =
+        *std::find_if(known.begin(), known.end(),
+                      [&](const StatisticColumns& k) { return k.name == c.statistic; });
     const Interval x = Read(t, SelectRow(claims, t, c.row), s);
     std::optional<Interval> other;
     if (c.bound == Bound::kBelowRow || c.bound == Bound::kAboveRow)
@@ -299,9 +320,10 @@ std::string VerdictLine(const Verdict& v) {
 void WriteClaimsReport(const CheckReport& report, const fs::path& dir) {
   std::ostringstream md, csv;
   md << "# Claims (`teleassist reproduce --check`, " << report.plan << " plan)\n\n"
-     << fmt::format("{} passed, {} failed, {} not claims of this plan. Each claim is judged on "
-                    "the 95 % interval of its statistic.\n\n",
-                    report.passed, report.failed, report.skipped)
+     << fmt::format(
+            "{} passed, {} failed, {} not claims of this plan. Each claim is judged on "
+            "the 95 % interval of its statistic.\n\n",
+            report.passed, report.failed, report.skipped)
      << "| claim | says | statistic [95 % interval] | bound | verdict | table |\n"
         "|---|---|---|---|---|---|\n";
   csv << "id,verdict,statistic,value,lo,hi,other_lo,other_hi,bound,table\n";

@@ -19,9 +19,9 @@ struct BoundKey {
   Bound bound;
 };
 constexpr BoundKey kBounds[] = {
-    {"below", Bound::kBelow},         {"above", Bound::kAbove},
-    {"not_below", Bound::kNotBelow},  {"not_above", Bound::kNotAbove},
-    {"contains", Bound::kContains},   {"below_row", Bound::kBelowRow},
+    {"below", Bound::kBelow},        {"above", Bound::kAbove},
+    {"not_below", Bound::kNotBelow}, {"not_above", Bound::kNotAbove},
+    {"contains", Bound::kContains},  {"below_row", Bound::kBelowRow},
     {"above_row", Bound::kAboveRow},
 };
 
@@ -58,9 +58,10 @@ void ParseBound(const core::ConfigNode& node, Claim* c) {
     }
   }
   if (found != 1) {
-    node.Fail(fmt::format("needs exactly one bound (below, above, not_below, not_above, "
-                          "contains, below_row, above_row), has {}",
-                          found));
+    node.Fail(
+        fmt::format("needs exactly one bound (below, above, not_below, not_above, "
+                    "contains, below_row, above_row), has {}",
+                    found));
   }
 }
 

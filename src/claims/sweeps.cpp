@@ -50,9 +50,9 @@ void RunClaimSweeps(const ClaimsFile& claims, const std::string& plan, const fs:
     const sweep::RunSummary r = sweep::RunSweep(s, run);
     if (r.interrupted) throw core::InternalError("claims: sweep " + cs->name + " interrupted");
     if (r.failed > 0) {
-      throw core::InternalError(fmt::format(
-          "claims: {} trial(s) of sweep {} failed (see {}/failed); rerun to retry them", r.failed,
-          cs->name, dir.string()));
+      throw core::InternalError(
+          fmt::format("claims: {} trial(s) of sweep {} failed (see {}/failed); rerun to retry them",
+                      r.failed, cs->name, dir.string()));
     }
     sweep::ReportOptions report;
     report.resampling_seed = options.resampling_seed;

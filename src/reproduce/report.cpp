@@ -128,28 +128,27 @@ void Table2Row(const std::string& family, const std::string& model, const std::s
                const std::string& task, const Table2Cell& c, std::ostream& md, std::ostream& csv) {
   const stats::PairedComparison& p = c.vs_dc;
   const stats::Estimate ratio = mode == "dc" ? stats::Estimate{1.0, {}} : p.ratio;
-  const std::string pairs = c.compared ? fmt::format("{} / {} / {} / {}", p.both_succeeded,
-                                                     p.only_a_failed, p.only_b_failed,
-                                                     p.both_failed)
-                                       : "–";
-  md << fmt::format("| {} | {} | {} | {}/{} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
-                    family == "-" ? "mode config" : family, model, mode, c.success.successes,
-                    c.success.n, WithInterval({c.success.rate, {c.success.lo, c.success.hi}}, 2),
-                    WithInterval(c.time.mean, 1, c.time.n),
-                    WithInterval(c.time.median, 1, c.time.n),
-                    mode == "dc" || c.compared ? WithInterval(ratio, 2, p.both_succeeded) : "–",
-                    c.compared ? pairs : "–", c.compared ? PValue(p) : "–",
-                    c.corrections.n ? fmt::format("{} / {:.2f} / {}",
-                                                  WithInterval(c.corrections.mean, 2,
-                                                               c.corrections.n),
-                                                  c.failed_attempts, c.gave_up)
-                                    : "–",
-                    PaperTimeText(task, mode, false), PaperTimeText(task, mode, true));
+  const std::string pairs = c.compared
+                                ? fmt::format("{} / {} / {} / {}", p.both_succeeded,
+                                              p.only_a_failed, p.only_b_failed, p.both_failed)
+                                : "–";
+  md << fmt::format(
+      "| {} | {} | {} | {}/{} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+      family == "-" ? "mode config" : family, model, mode, c.success.successes, c.success.n,
+      WithInterval({c.success.rate, {c.success.lo, c.success.hi}}, 2),
+      WithInterval(c.time.mean, 1, c.time.n), WithInterval(c.time.median, 1, c.time.n),
+      mode == "dc" || c.compared ? WithInterval(ratio, 2, p.both_succeeded) : "–",
+      c.compared ? pairs : "–", c.compared ? PValue(p) : "–",
+      c.corrections.n
+          ? fmt::format("{} / {:.2f} / {}", WithInterval(c.corrections.mean, 2, c.corrections.n),
+                        c.failed_attempts, c.gave_up)
+          : "–",
+      PaperTimeText(task, mode, false), PaperTimeText(task, mode, true));
   csv << fmt::format(
-      "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},"
+      "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}"
+      ","
       "{},{}\n",
-      task,
-      family, model, mode, c.success.n, c.success.successes, Field(c.success.lo),
+      task, family, model, mode, c.success.n, c.success.successes, Field(c.success.lo),
       Field(c.success.hi), c.time.n, Field(c.time.mean.value), Field(c.time.mean.ci.lo),
       Field(c.time.mean.ci.hi), Field(c.time.median.value), Field(c.time.median.ci.lo),
       Field(c.time.median.ci.hi), Field(c.time.std), Field(ratio.value), Field(ratio.ci.lo),

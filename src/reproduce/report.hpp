@@ -135,7 +135,7 @@ struct Table1Cell {
   /// Σ error / Σ DC's error over the pairs (c, d) both have, with a paired BCa interval (pairs
   /// resampled); dc: 1 without an interval; NaN without DC's pairs
   stats::Estimate ratio;
-  stats::Proportion success;       ///< simulation: successful trials / pairs (n = 0 offline)
+  stats::Proportion success;        ///< simulation: successful trials / pairs (n = 0 offline)
   stats::SampleSummary phase_back;  ///< VFC in simulation: PhaseRunBack per trial (n = 0 else)
   double phase_back_max = NAN;
 };

@@ -93,20 +93,19 @@ ErrorMap Table1Errors(const TaskData& data, int* missing, std::ostream* pairs) {
     const Eigen::MatrixX3d remote = ReadPositions(path);
     const Eigen::MatrixX3d demo = ReadPositions(data.demo_files[static_cast<std::size_t>(j.c - 1)]);
     PairResult r;
-    r.error_cm2 = kCm2 * (data.plan->task == teleop::TaskKind::kTarget
-                              ? SquaredEndPointError(remote, demo)
-                              : MeanSquaredPathError(remote, demo));
+    r.error_cm2 =
+        kCm2 * (data.plan->task == teleop::TaskKind::kTarget ? SquaredEndPointError(remote, demo)
+                                                             : MeanSquaredPathError(remote, demo));
     const std::optional<Outcome> outcome = ReadOutcome(j.dir);
     r.success = outcome ? (outcome->success ? 1 : 0) : -1;
     if (j.mode == "vfc" && fs::exists(j.dir / "trajectory.csv"))
       r.phase_back = PhaseRunBack(j.dir / "trajectory.csv");
     errors[{j.model, j.mode, InTest(*data.plan, j.c)}][{j.c, j.d}] = r;
     if (pairs) {
-      *pairs << fmt::format("{},{},{},{},{},{},{},{},{}\n", data.plan->name, j.model, j.mode,
-                            InTest(*data.plan, j.c) ? "test" : "train", j.c, j.d,
-                            core::FormatNumber(r.error_cm2),
-                            r.success < 0 ? std::string() : std::to_string(r.success),
-                            Field(r.phase_back));
+      *pairs << fmt::format(
+          "{},{},{},{},{},{},{},{},{}\n", data.plan->name, j.model, j.mode,
+          InTest(*data.plan, j.c) ? "test" : "train", j.c, j.d, core::FormatNumber(r.error_cm2),
+          r.success < 0 ? std::string() : std::to_string(r.success), Field(r.phase_back));
     }
   }
   return errors;
@@ -168,12 +167,12 @@ Table1Cells Table1Section(const std::string& title, const std::string& metric,
         const stats::SampleSummary& s = c.error;
         const stats::SampleSummary& b = c.phase_back;
         csv << fmt::format(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", table,
-            task, m.variant.name, m.variant.states, m.parameters, mode, t ? "test" : "train", s.n,
-            Field(s.mean.value), Field(s.mean.ci.lo), Field(s.mean.ci.hi), Field(s.median.value),
-            Field(s.std), Field(c.ratio.value), Field(c.ratio.ci.lo), Field(c.ratio.ci.hi),
-            PaperRatio(task, mode, t), c.success.n, c.success.successes, Field(c.success.lo),
-            Field(c.success.hi), b.n, Field(b.mean.value), Field(b.mean.ci.lo),
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            table, task, m.variant.name, m.variant.states, m.parameters, mode, t ? "test" : "train",
+            s.n, Field(s.mean.value), Field(s.mean.ci.lo), Field(s.mean.ci.hi),
+            Field(s.median.value), Field(s.std), Field(c.ratio.value), Field(c.ratio.ci.lo),
+            Field(c.ratio.ci.hi), PaperRatio(task, mode, t), c.success.n, c.success.successes,
+            Field(c.success.lo), Field(c.success.hi), b.n, Field(b.mean.value), Field(b.mean.ci.lo),
             Field(b.mean.ci.hi), Field(c.phase_back_max));
       }
     }
@@ -185,9 +184,8 @@ Table1Cells Table1Section(const std::string& title, const std::string& metric,
       md << fmt::format(
           "VFC's phase ran back (its largest drop below its running maximum per trial), {} on "
           "the {} set: mean {} over {} trials, at most {:.3f}.\n\n",
-          m.variant.name, t ? "test" : "train",
-          WithInterval(c.phase_back.mean, 3, c.phase_back.n), c.phase_back.n,
-          c.phase_back_max);
+          m.variant.name, t ? "test" : "train", WithInterval(c.phase_back.mean, 3, c.phase_back.n),
+          c.phase_back.n, c.phase_back_max);
     }
   }
   md << "\n";

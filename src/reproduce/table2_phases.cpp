@@ -88,13 +88,12 @@ std::string Table2Phases(const ReproduceOptions& plan, const TaskData& data, std
             continue;
           }
           stats::BootstrapOptions o;
-          o.seed = stats::SeedFor(seed, fmt::format("table2_phases/{}/{}/{}/{}/{}",
-                                                    data.plan->name, family, model, mode, p));
+          o.seed = stats::SeedFor(seed, fmt::format("table2_phases/{}/{}/{}/{}/{}", data.plan->name,
+                                                    family, model, mode, p));
           const stats::SampleSummary s = stats::Summarize(d->second, o);
           md << " " << WithInterval(s.mean, 2, s.n) << " (" << s.n << ") |";
           csv << fmt::format("{},{},{},{},{},{},{},{},{}\n", data.plan->name, family, model, mode,
-                             p, s.n, Field(s.mean.value), Field(s.mean.ci.lo),
-                             Field(s.mean.ci.hi));
+                             p, s.n, Field(s.mean.value), Field(s.mean.ci.lo), Field(s.mean.ci.hi));
         }
         md << "\n";
       }

@@ -3,6 +3,8 @@
 // several is a claims-file error; and every claim of configs/claims.yaml can fail: judged on a
 // table whose interval is on the wrong side of its bound, it fails (none is true whatever the
 // data), and on the right side it passes.
+#include "teleassist/claims/claims.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +13,6 @@
 #include <set>
 #include <string>
 
-#include "teleassist/claims/claims.hpp"
 #include "teleassist/core/atomic_file.hpp"
 #include "teleassist/core/error.hpp"
 #include "testing.hpp"
@@ -69,8 +70,8 @@ TEST(ClaimsFile, ErrorsNameThePlaceAndTheProblem) {
   EXPECT_NE(LoadError(table + "    below: 1\n").find("no sweep 'delay' under sweeps"),
             std::string::npos)
       << LoadError(table + "    below: 1\n");
-  EXPECT_NE(LoadError(std::string(kOneClaim) + "    below: 1\n" +
-                      std::string(kOneClaim).substr(8) + "    below: 1\n")
+  EXPECT_NE(LoadError(std::string(kOneClaim) + "    below: 1\n" + std::string(kOneClaim).substr(8) +
+                      "    below: 1\n")
                 .find("claim id 'a' is used twice"),
             std::string::npos);
   EXPECT_NE(LoadError(std::string(kOneClaim) + "    below: 1\n    plans: [fast]\n")
@@ -92,12 +93,13 @@ TEST(ClaimsFile, ErrorsNameThePlaceAndTheProblem) {
 // a results folder with a table2.csv of one row per (task, mode): ratio_to_dc [lo, hi]
 fs::path Results(const std::map<std::string, std::tuple<double, double, double>>& ac_rows) {
   const fs::path dir = testing::MakeTempDir("claims_results");
-  std::string csv = "task,mode,ratio_to_dc,ratio_lo,ratio_hi,trials,successes,success_lo,success_hi,"
-                    "note\n";
+  std::string csv =
+      "task,mode,ratio_to_dc,ratio_lo,ratio_hi,trials,successes,success_lo,success_hi,"
+      "note\n";
   for (const auto& [task, r] : ac_rows) {
     const auto [v, lo, hi] = r;
-    csv += task + ",ac," + std::to_string(v) + "," + std::to_string(lo) + "," +
-           std::to_string(hi) + ",10,9,0.6,0.98,\"a, quoted \"\"note\"\"\"\n";
+    csv += task + ",ac," + std::to_string(v) + "," + std::to_string(lo) + "," + std::to_string(hi) +
+           ",10,9,0.6,0.98,\"a, quoted \"\"note\"\"\"\n";
   }
   Write(dir, "table2.csv", csv);
   return dir;
@@ -116,8 +118,8 @@ TEST(ClaimsCheck, EveryBoundOnTheInterval) {
     EXPECT_EQ(c.passed + c.failed, 1);
     return c.passed == 1;
   };
-  EXPECT_TRUE(pass("    below: 1\n"));       // hi 0.95 < 1
-  EXPECT_FALSE(pass("    below: 0.9\n"));    // the point 0.8 is below, the interval is not
+  EXPECT_TRUE(pass("    below: 1\n"));     // hi 0.95 < 1
+  EXPECT_FALSE(pass("    below: 0.9\n"));  // the point 0.8 is below, the interval is not
   EXPECT_TRUE(pass("    above: 0.6\n"));
   EXPECT_FALSE(pass("    above: 0.75\n"));
   EXPECT_TRUE(pass("    not_below: 0.9\n"));  // hi >= 0.9
@@ -163,9 +165,10 @@ TEST(ClaimsCheck, NoIntervalFailsAndSelectionsMustBeUnique) {
   EXPECT_THROW(CheckClaims(LoadClaims(Write(dir, "d.yaml", none + "    below: 1\n")), dir, "quick"),
                core::ConfigError);
   // a claim of another plan is skipped, not judged; a missing table is a missing input
-  const CheckReport full = CheckClaims(
-      LoadClaims(Write(dir, "e.yaml", std::string(kOneClaim) + "    below: 1\n    plans: [full]\n")),
-      dir, "quick");
+  const CheckReport full =
+      CheckClaims(LoadClaims(Write(dir, "e.yaml",
+                                   std::string(kOneClaim) + "    below: 1\n    plans: [full]\n")),
+                  dir, "quick");
   EXPECT_EQ(full.skipped, 1);
   EXPECT_EQ(full.passed + full.failed, 0);
   EXPECT_THROW(CheckOne("    below: 1\n", testing::MakeTempDir("claims_empty")),
@@ -194,8 +197,9 @@ TEST(ClaimsCheck, NumbersMatchAsNumbersAndQuotedFieldsRead) {
   ASSERT_EQ(c.passed, 1) << VerdictLine(c.verdicts[0]);
   EXPECT_EQ(c.verdicts[0].other_lo, 1.4);
   WriteClaimsReport(c, dir);
-  EXPECT_NE(core::ReadFile(dir / "claims.csv").find("lead,pass,time_ratio_to_dc,0.55,0.5,0.6,1.4,1.6"),
-            std::string::npos)
+  EXPECT_NE(
+      core::ReadFile(dir / "claims.csv").find("lead,pass,time_ratio_to_dc,0.55,0.5,0.6,1.4,1.6"),
+      std::string::npos)
       << core::ReadFile(dir / "claims.csv");
 }
 
@@ -204,13 +208,20 @@ TEST(ClaimsCheck, NumbersMatchAsNumbersAndQuotedFieldsRead) {
 std::tuple<double, double, double> Interval(const Claim& c, bool pass) {
   const double b = c.value;
   switch (c.bound) {
-    case Bound::kBelow: return pass ? std::tuple{b - 2, b - 3, b - 1} : std::tuple{b, b - 1, b + 1};
-    case Bound::kAbove: return pass ? std::tuple{b + 2, b + 1, b + 3} : std::tuple{b, b - 1, b + 1};
-    case Bound::kNotBelow: return pass ? std::tuple{b, b - 1, b + 1} : std::tuple{b - 2, b - 3, b - 1};
-    case Bound::kNotAbove: return pass ? std::tuple{b, b - 1, b + 1} : std::tuple{b + 2, b + 1, b + 3};
-    case Bound::kContains: return pass ? std::tuple{b, b - 1, b + 1} : std::tuple{b + 2, b + 1, b + 3};
-    case Bound::kBelowRow: return pass ? std::tuple{0.0, -1.0, 1.0} : std::tuple{10.0, 9.5, 10.5};
-    case Bound::kAboveRow: return pass ? std::tuple{0.0, -1.0, 1.0} : std::tuple{-10.0, -10.5, -9.5};
+    case Bound::kBelow:
+      return pass ? std::tuple{b - 2, b - 3, b - 1} : std::tuple{b, b - 1, b + 1};
+    case Bound::kAbove:
+      return pass ? std::tuple{b + 2, b + 1, b + 3} : std::tuple{b, b - 1, b + 1};
+    case Bound::kNotBelow:
+      return pass ? std::tuple{b, b - 1, b + 1} : std::tuple{b - 2, b - 3, b - 1};
+    case Bound::kNotAbove:
+      return pass ? std::tuple{b, b - 1, b + 1} : std::tuple{b + 2, b + 1, b + 3};
+    case Bound::kContains:
+      return pass ? std::tuple{b, b - 1, b + 1} : std::tuple{b + 2, b + 1, b + 3};
+    case Bound::kBelowRow:
+      return pass ? std::tuple{0.0, -1.0, 1.0} : std::tuple{10.0, 9.5, 10.5};
+    case Bound::kAboveRow:
+      return pass ? std::tuple{0.0, -1.0, 1.0} : std::tuple{-10.0, -10.5, -9.5};
   }
   return {};
 }
@@ -243,8 +254,8 @@ TEST(ClaimsCheck, EveryCommittedClaimCanFail) {
       const fs::path dir = testing::MakeTempDir("claims_each");
       const std::string kind = c.table.rfind("sweep:", 0) == 0 ? "sweep" : c.table;
       const std::vector<StatisticColumns>& known = Statistics(kind);
-      const StatisticColumns s = *std::find_if(known.begin(), known.end(),
-                                               [&](const auto& k) { return k.name == c.statistic; });
+      const StatisticColumns s = *std::find_if(
+          known.begin(), known.end(), [&](const auto& k) { return k.name == c.statistic; });
       std::set<std::string> cols = {s.lo, s.hi, "trials", "successes"};
       if (!s.value.empty()) cols.insert(s.value);
       for (const auto& [k, v] : c.row.where) cols.insert(k);
@@ -253,10 +264,8 @@ TEST(ClaimsCheck, EveryCommittedClaimCanFail) {
       std::string csv;
       for (const std::string& col : columns) csv += (csv.empty() ? "" : ",") + col;
       csv += "\n" + Row(columns, c.row, s, Interval(c, pass));
-      if (c.bound == Bound::kBelowRow)
-        csv += Row(columns, c.other, s, {10.5, 10.0, 11.0});
-      if (c.bound == Bound::kAboveRow)
-        csv += Row(columns, c.other, s, {-10.5, -11.0, -10.0});
+      if (c.bound == Bound::kBelowRow) csv += Row(columns, c.other, s, {10.5, 10.0, 11.0});
+      if (c.bound == Bound::kAboveRow) csv += Row(columns, c.other, s, {-10.5, -11.0, -10.0});
       const fs::path table = kind == "sweep" ? SweepDir(dir, c.table.substr(6)) / "cells.csv"
                                              : dir / (c.table + ".csv");
       Write(table.parent_path(), table.filename().string(), csv);

@@ -107,7 +107,7 @@ void RunClaimSweeps(const ClaimsFile& claims, const std::string& plan,
 
 /// A claim judged.
 struct Verdict {
-  Claim claim;  ///< a copy: a report outlives the claims file it came from
+  Claim claim;          ///< a copy: a report outlives the claims file it came from
   bool applies = true;  ///< false: not a claim of this plan (skipped)
   bool pass = false;
   double value = NAN, lo = NAN, hi = NAN;  ///< the statistic and its interval (NaN: none)
