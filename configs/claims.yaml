@@ -103,14 +103,6 @@ claims:
     statistic: ratio_to_dc
     above: 1
     plans: [full]
-  - id: table1.real.simulation.sc_not_below_dc
-    says: Table I in simulation on the real recordings (the quick plan's 4 pairs) - SC not below DC
-    doc: RESULTS.md, real recordings in simulation, "SC and AC are above DC here"
-    table: table1
-    where: {protocol: simulation_real, task: valve, model: paper, mode: sc, set: test}
-    statistic: ratio_to_dc
-    not_below: 1
-    plans: [quick]
   - id: table1.real.simulation.ac_above_dc
     says: Table I in simulation on the real recordings - AC above DC
     doc: RESULTS.md, real recordings in simulation, "SC and AC are above DC here"

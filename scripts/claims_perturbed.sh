@@ -11,6 +11,7 @@
 #              their own belief instead of accepting what they see)
 #   dc_misperceives  direct control's operator believes the valve 30 deg and the target 5 cm off
 #   sc_is_vfc  SC's trial configs run the virtual fixture instead
+#   sc_fast_dc_slow  both of the above
 #   assist_slowed    the claims' sweeps with the assistance's acceleration bound at 0.3 m/s²
 #   BUILDS     perturbed builds, `BUILDS="name=/path/to/teleassist ..."`: the unperturbed configs
 #              checked by another program (docs/RESULTS.md, "Claims", says which were used: e.g.
@@ -104,6 +105,15 @@ if want sc_is_vfc; then
 c="$(copy_configs sc_is_vfc)"
 sed -i 's/^  mode: sc$/  mode: vfc/' "$c/target_sc.yaml" "$c/valve_sc.yaml"
 check sc_is_vfc "$c" >/dev/null
+fi
+
+# sc_fast_dc_slow: both of the above (SC run as the fixture, DC's operator misperceiving)
+if want sc_fast_dc_slow; then
+c="$(copy_configs sc_fast_dc_slow)"
+sed -i 's/^  population: \(.*\)$/  population: \1\n  scripted: {perception: {valve_angle_deg: 30}}/' "$c/valve_dc.yaml"
+sed -i 's/^  population: \(.*\)$/  population: \1\n  scripted: {perception: {target_position: [0.05, 0, 0]}}/' "$c/target_dc.yaml"
+sed -i 's/^  mode: sc$/  mode: vfc/' "$c/target_sc.yaml" "$c/valve_sc.yaml"
+check sc_fast_dc_slow "$c" >/dev/null
 fi
 
 # assist_slowed: the claims' sweeps with the assistance's acceleration bound at 0.3 m/s² (SC and
