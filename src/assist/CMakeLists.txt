@@ -4,7 +4,7 @@
 # A policy is one file in policies/ plus one line in policies/policies.def (docs/EXTENDING.md).
 file(GLOB TELEASSIST_POLICY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/policies/*.cpp)
 teleassist_add_module(assist
-  SOURCES engine.cpp held_object.cpp options.cpp phase_dynamics.cpp pose_math.cpp registry.cpp
+  SOURCES engine.cpp held_object.cpp limits.cpp options.cpp phase_dynamics.cpp pose_math.cpp registry.cpp
           remote_controller.cpp
           ${TELEASSIST_POLICY_SOURCES}
   PUBLIC teleassist::hsmm teleassist::control teleassist::delay teleassist::teleop teleassist::core

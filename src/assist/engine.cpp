@@ -63,8 +63,8 @@ std::vector<teleop::TaskFrameId> ResolveFrames(const hsmm::TpHsmm& model, teleop
     if (f.moving != teleop::TaskFrameMoves(*id)) {
       throw core::ConfigError(
           config_file, where,
-          fmt::format("{}{}: task frame {} ('{}') is {} in the model but {} in the task",
-                      what, file.string(), j, f.name, f.moving ? "moving" : "static",
+          fmt::format("{}{}: task frame {} ('{}') is {} in the model but {} in the task", what,
+                      file.string(), j, f.name, f.moving ? "moving" : "static",
                       teleop::TaskFrameMoves(*id) ? "moving" : "static"));
     }
     ids.push_back(*id);
@@ -114,7 +114,8 @@ Engine::Engine(const AssistOptions& options, const EngineSetup& setup,
     task->site_offset =
         files.task == teleop::TaskKind::kTarget ? setup.tool_tip_offset : setup.grasp_offset;
     if (!files.model.empty()) {
-      task->model = LoadChecked(setup, files.model, 7, config_file, key + ".model", files.model_place);
+      task->model =
+          LoadChecked(setup, files.model, 7, config_file, key + ".model", files.model_place);
       task->frames = ResolveFrames(*task->model, files.task, files.model, config_file,
                                    key + ".model", files.model_place);
       task->adapted = std::make_unique<hsmm::AdaptedModel>(*task->model);
@@ -127,10 +128,11 @@ Engine::Engine(const AssistOptions& options, const EngineSetup& setup,
       dim = std::max(dim, task->model->dim);
     }
     if (!files.phase_model.empty()) {
-      task->phase_model = LoadChecked(setup, files.phase_model, 1, config_file, key + ".phase_model",
-                                      files.phase_model_place);
-      task->phase_frames = ResolveFrames(*task->phase_model, files.task, files.phase_model,
-                                         config_file, key + ".phase_model", files.phase_model_place);
+      task->phase_model = LoadChecked(setup, files.phase_model, 1, config_file,
+                                      key + ".phase_model", files.phase_model_place);
+      task->phase_frames =
+          ResolveFrames(*task->phase_model, files.task, files.phase_model, config_file,
+                        key + ".phase_model", files.phase_model_place);
       task->adapted_phase = std::make_unique<hsmm::AdaptedModel>(*task->phase_model);
     }
     tasks_.push_back(std::move(task));
@@ -231,6 +233,8 @@ void Engine::Switch(int mode, bool requested, double time, EngineOutput* out) {
   mode_ = mode;
   switch_time_ = time;
   activate_ = true;
+  stalled_ = false;  // a new mode gets its own chance
+  stall_anchor_s_ = time;
 }
 
 // Re-adapts a task's models when their frames moved: static frames (the target, the valve's
@@ -458,15 +462,20 @@ core::Status Engine::Step(const EngineInput& in, EngineOutput* out) {
     activate_ = false;
   }
   out->mode = mode_;
-  // the support test guards policies that follow the operator's command
+  // the support test guards policies that follow the operator's command; the limits every model
+  // mode (limits.cpp)
+  if (!reach_checked_) CheckReach(out);
   const bool inside = alone || CheckSupport(pin, out);
-  out->fallback = !inside;
-  core::Status status = core::Status::kOk;
-  if (inside) status = active.Step(pin, &out->reference);
-  if (inside && !core::IsUsable(status)) {
-    AddEvent(out, EngineEvent::Kind::kPolicyStatus, static_cast<double>(status));
-    out->fallback = true;
+  const bool limited = ModelMode() && (beyond_reach_ || stalled_);
+  out->fallback = !inside || limited;
+  if (!out->fallback) {
+    const core::Status status = active.Step(pin, &out->reference);
+    if (!core::IsUsable(status)) {
+      AddEvent(out, EngineEvent::Kind::kPolicyStatus, static_cast<double>(status));
+      out->fallback = true;
+    }
   }
+  if (!out->fallback && ModelMode()) CheckStall(in, out);
   if (out->fallback) Fallback(pin, &out->reference);
 
   out->blend = 1.0;

@@ -72,6 +72,16 @@ void ParseSchedule(const core::ConfigNode& list, AssistOptions* o) {
   }
 }
 
+void ParseLimits(const core::ConfigNode& node, LimitOptions* l) {
+  node.ExpectKeys(
+      {"enabled", "reach_tolerance_m", "stall_window_s", "stall_distance_m", "stall_motion_m"});
+  l->enabled = node.GetBool("enabled", l->enabled);
+  l->reach_tolerance_m = Positive(node, "reach_tolerance_m", l->reach_tolerance_m);
+  l->stall_window_s = Positive(node, "stall_window_s", l->stall_window_s);
+  l->stall_distance_m = Positive(node, "stall_distance_m", l->stall_distance_m);
+  l->stall_motion_m = Positive(node, "stall_motion_m", l->stall_motion_m);
+}
+
 }  // namespace
 
 AssistOptions AssistOptions::Defaults() {
@@ -82,11 +92,20 @@ AssistOptions AssistOptions::Defaults() {
 
 void ParseAssistOptions(const core::ConfigNode& node, const std::filesystem::path& base,
                         AssistOptions* o) {
-  std::vector<std::string> keys = {
-      "mode",           "models",    "schedule",         "blend_s",
-      "support_bound",  "workspace", "recognize_task",   "recognition_memory_s",
-      "delay_aware",    "lqt",       "max_acceleration", "start_task",
-      "frame_weighting"};
+  std::vector<std::string> keys = {"mode",
+                                   "models",
+                                   "schedule",
+                                   "blend_s",
+                                   "support_bound",
+                                   "workspace",
+                                   "recognize_task",
+                                   "recognition_memory_s",
+                                   "delay_aware",
+                                   "lqt",
+                                   "max_acceleration",
+                                   "start_task",
+                                   "frame_weighting",
+                                   "limits"};
   for (const PolicyRegistration& r : Policies()) keys.emplace_back(r.name);
   node.ExpectKeys(keys);
   if (o->policies.size() != Policies().size()) *o = AssistOptions::Defaults();
@@ -120,6 +139,7 @@ void ParseAssistOptions(const core::ConfigNode& node, const std::filesystem::pat
       node.Child("frame_weighting").Fail("expected product or relevance, got '" + w + "'");
     }
   }
+  if (node.Has("limits")) ParseLimits(node.Child("limits"), &o->limits);
   o->start_task = node.GetString("start_task", o->start_task);
   if (!o->start_task.empty() && !teleop::ParseTask(o->start_task)) {
     node.Child("start_task")
@@ -191,6 +211,18 @@ void EmitAssistOptions(core::YamlWriter& w, const AssistOptions& o) {
   w.String("frame_weighting",
            o.frame_weighting == hsmm::FrameWeighting::kProduct ? "product" : "relevance",
            "fusion of a model's frames: the paper's product, or weighted by frame relevance");
+  w.Begin(
+      "limits",
+      "model modes that cannot get the arm where their model asks: an event, then direct control");
+  w.Bool("enabled", o.limits.enabled);
+  w.Number(
+      "reach_tolerance_m", o.limits.reach_tolerance_m,
+      "a model state the arm stays farther from (inverse kinematics, at the start): beyond reach");
+  w.Number("stall_window_s", o.limits.stall_window_s,
+           "stalled: the arm this long farther than stall_distance_m from the reference");
+  w.Number("stall_distance_m", o.limits.stall_distance_m);
+  w.Number("stall_motion_m", o.limits.stall_motion_m, "while moving less than this");
+  w.End();
   w.Begin("max_acceleration", "bounds on the remote desired acceleration (direction kept)");
   w.Number("linear_m_s2", o.max_linear_acceleration_m_s2);
   w.Number("angular_rad_s2", o.max_angular_acceleration_rad_s2);

@@ -49,8 +49,10 @@ struct Residual {
 
 class Ik {
  public:
-  Ik(const sim::Model& model, const sim::Arm& arm)
-      : m_(model.get()),
+  /// `rotation_weight` 0: position only (the orientation left free).
+  Ik(const sim::Model& model, const sim::Arm& arm, double rotation_weight = kRotationWeight)
+      : rotation_weight_(rotation_weight),
+        m_(model.get()),
         data_(model),
         arm_(arm),
         jacp_(3, model.get()->nv),
@@ -63,12 +65,13 @@ class Ik {
     Residual r;
     for (int it = 0;; ++it) {
       Eigen::Matrix<double, 6, 1> e = Error(*q, X_des.p, R_des, &r);
-      if (it == iterations || (r.position < kDonePosition && r.angle < kDoneAngle)) return r;
+      const bool oriented = rotation_weight_ == 0.0 || r.angle < kDoneAngle;
+      if (it == iterations || (r.position < kDonePosition && oriented)) return r;
       mj_jacSite(m_, data_.get(), jacp_.data(), jacr_.data(), arm_.site_id());
       for (int i = 0; i < arm_.dof(); ++i) {
         J_.block<3, 1>(0, i) = jacp_.col(arm_.dof_ids()[static_cast<std::size_t>(i)]);
         J_.block<3, 1>(3, i) =
-            kRotationWeight * jacr_.col(arm_.dof_ids()[static_cast<std::size_t>(i)]);
+            rotation_weight_ * jacr_.col(arm_.dof_ids()[static_cast<std::size_t>(i)]);
       }
       const Eigen::Matrix<double, 6, 6> A =
           J_ * J_.transpose() +
@@ -89,12 +92,13 @@ class Ik {
     const core::Pose X = sim::SitePose(data_.get(), arm_.site_id());
     const Eigen::AngleAxisd rotation(R_des * core::QuatToRotation(X.q).transpose());
     Eigen::Matrix<double, 6, 1> e;
-    e << p_des - X.p, kRotationWeight * rotation.angle() * rotation.axis();
+    e << p_des - X.p, rotation_weight_ * rotation.angle() * rotation.axis();
     r->position = e.head<3>().norm();
     r->angle = rotation.angle();
     return e;
   }
 
+  double rotation_weight_;
   const mjModel* m_;
   sim::Data data_;
   const sim::Arm& arm_;
@@ -215,6 +219,20 @@ JointPath SolveJointPath(const sim::Model& model, const sim::Arm& arm, const std
   }
   if (!have_best) best = Continue(&ik, arm, t, path, q_hint);  // nothing reached: the hint's
   best.branches = static_cast<int>(branches.size());
+  return best;
+}
+
+double ReachResidual(const sim::Model& model, const sim::Arm& arm, const core::Pose& X,
+                     const Eigen::VectorXd& q_hint) {
+  Ik ik(model, arm, 0.0);
+  const core::ArmLimits& limits = arm.limits();
+  double best = std::numeric_limits<double>::infinity();
+  for (const Eigen::VectorXd& start : Starts(q_hint)) {
+    Eigen::VectorXd q = start.cwiseMax(limits.q_min).cwiseMin(limits.q_max);
+    const Residual r = ik.Solve(X, kFirstIterations, &q);
+    if (r.position <= kReachPosition) return r.position;
+    best = std::min(best, r.position);
+  }
   return best;
 }
 

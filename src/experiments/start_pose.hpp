@@ -63,6 +63,13 @@ JointPath SolveJointPath(const sim::Model& model, const sim::Arm& arm, const std
                          const std::vector<core::Pose>& path, const Eigen::VectorXd& q_hint,
                          bool search = true);
 
+/// How far (m) the arm's site stays from the position of X at best: the smallest residual of
+/// position-only inverse kinematics (the orientation free, within the joint limits) over
+/// SolveJointPath's starts around `q_hint`; at most 1 mm once a start gets within 1 mm. A lower
+/// bound of how far the pose itself is out of reach. Deterministic.
+double ReachResidual(const sim::Model& model, const sim::Arm& arm, const core::Pose& X,
+                     const Eigen::VectorXd& q_hint);
+
 /// The joint positions of `path` at time `time` (linear between samples, held before the first
 /// and after the last) into *q (sized dof(); no allocation).
 void JointPathAt(const JointPath& path, double time, Eigen::VectorXd* q);

@@ -20,8 +20,8 @@
 #include "teleassist/sim/model.hpp"
 #include "teleassist/sim/simulation.hpp"
 #include "trial_log.hpp"
-#include "trial_setup.hpp"
 #include "trial_operator.hpp"
+#include "trial_setup.hpp"
 
 namespace teleassist::experiments {
 namespace {
@@ -84,6 +84,12 @@ class Runner {
   void SendDownlink(double t);
   void LogRow(double t);
   void Finish(TrialResult* result);
+  // target: tip–target distance; valve: hand–handle distance (end_error_m, final_error_m)
+  double TaskError(const core::Pose& X_tool) const {
+    return o_.task == teleop::TaskKind::kTarget
+               ? (X_tool.p - objects_.X_target.p).norm()
+               : (remote_state_.X_WE.p - objects_.X_handle.p).norm();
+  }
   TrialTick TickView(double t) const {
     TrialTick v;
     v.t = t;
@@ -167,6 +173,9 @@ void Runner::ResetStages() {
   downlink_.Reset(o_.downlink, o_.seed * 2 + 2);
   const double control_dt = 1.0 / o_.control_rate_hz;
   engine_setup_ = EngineSetupFor(o_, m_, d_, remote_state_.X_WE, control_dt, cache_);
+  engine_setup_.reach_residual = [this](const core::Pose& X) {
+    return internal::ReachResidual(model_, remote_, X, remote_state_.q);
+  };
   engine_ = std::make_unique<assist::Engine>(o_.assistance, engine_setup_, o_.config_file);
   engine_out_ = engine_->MakeOutput();
   controller_.Reset(assist::ControllerOptionsFor(o_.assistance, *engine_, control_dt, o_.lqr_r));
@@ -317,6 +326,18 @@ void Runner::LogEngineEvents(double t) {
         log_->Event(t, "assist_gripper", e.value,
                     e.value > 0 ? "closed by the engine" : "opened by the engine");
         break;
+      case Kind::kBeyondReach:
+        log_->Event(t, "beyond_reach", e.value,
+                    fmt::format("the arm cannot reach state {} of the model in this configuration "
+                                "(it stays {:.1f} cm away): direct control for the model modes",
+                                e.mode, 100.0 * e.value));
+        break;
+      case Kind::kStalled:
+        log_->Event(t, "assist_stalled", e.value,
+                    fmt::format("the arm stayed {:.1f} cm from the {} reference without "
+                                "getting closer: direct control until the next mode switch",
+                                100.0 * e.value, assist::Engine::ModeName(engine_out_.mode)));
+        break;
       case Kind::kPolicyStatus:
         log_->Event(
             t, "policy_status", e.value,
@@ -385,6 +406,7 @@ void Runner::ControlTick(double t) {
     success_ = true;
     result_.success = true;
     result_.completion_time_s = t;
+    result_.end_error_m = TaskError(X_tool);
     log_->Event(t, "success", t);
   }
   operator_events_.Update(t, op_out_, *operator_, log_.get(), &result_);
@@ -523,9 +545,8 @@ TrialResult Runner::Run() {
 void Runner::Finish(TrialResult* r) {
   r->sim_time_s = d_->time;
   r->final_valve_angle_rad = objects_.valve_angle;
-  r->end_error_m = o_.task == teleop::TaskKind::kTarget
-                       ? (sim::SitePose(d_, tool_site_).p - objects_.X_target.p).norm()
-                       : (remote_state_.X_WE.p - objects_.X_handle.p).norm();
+  r->final_error_m = TaskError(sim::SitePose(d_, tool_site_));
+  if (!success_) r->end_error_m = r->final_error_m;
   if (squared_error_count_ > 0)
     r->trajectory_rmse_m = std::sqrt(squared_error_sum_ / squared_error_count_);
   r->uplink = uplink_.stats();

@@ -303,8 +303,7 @@ void WriteDemonstration(const std::filesystem::path& out_dir, const std::vector<
     ids.push_back(*teleop::FindTaskFrame(options.task, name));
   }
   if (ids.empty()) {
-    ids = teleop::DefaultTaskFrames(options.task,
-                                    options.task == teleop::TaskKind::kValve ? 2 : 1);
+    ids = teleop::DefaultTaskFrames(options.task, options.task == teleop::TaskKind::kValve ? 2 : 1);
   }
   const double theta0 = options.valve_angle_rad, open = options.success.open_angle_rad;
   WriteStaticFrames(out_dir, ids, objects, theta0, open);
@@ -325,6 +324,7 @@ std::string MetricsJson(const TrialOptions& options, const TrialResult& r) {
   m["sim_time_s"] = r.sim_time_s;
   m["steps"] = r.steps;
   m["end_error_m"] = r.end_error_m;
+  m["final_error_m"] = r.final_error_m;
   m["final_valve_angle_rad"] = r.final_valve_angle_rad;
   m["trajectory_rmse_m"] = r.trajectory_rmse_m;
   m["max_torque_fraction"] = r.max_torque_fraction;

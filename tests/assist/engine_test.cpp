@@ -311,5 +311,152 @@ TEST(RemoteController, AccelerationBoundScalesEachPartAndKeepsItsDirection) {
   EXPECT_GT(b.a_d.head<3>().norm(), 0.5);
 }
 
+// ---- moving task frames and honest limits -------------------------------------------------------
+
+namespace moving {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+// the fixture's engine on a 3-frame model named as the valve task's frames (handle_initial,
+// handle, open), the handle at the sensed pose at θ0 = the fixture's angle
+void UseValveFrames(EngineFixture* f) {
+  std::mt19937 rng(11);
+  f->model = hsmm::test::RandomModel(4, 3, 7, rng);
+  f->model.s_max = 30;
+  f->model.dt = 0.1;
+  for (int i = 0; i < 4; ++i) {
+    f->model.duration_mean(i) = 8.0;
+    f->model.duration_std(i) = 2.0;
+  }
+  f->model.frames = {hsmm::FrameInfo{"handle_initial", false, true},
+                     hsmm::FrameInfo{"handle", true, true}, hsmm::FrameInfo{"open", false, true}};
+  hsmm::SaveModel(f->file, f->model);
+  f->setup.open_angle_rad = 0.0;
+}
+
+// the frame's position in an adapted model (b = [0; p; 0], task_frame.hpp)
+Eigen::Vector3d FramePosition(const hsmm::AdaptedModel& a, int j) {
+  return a.frame(j).b.segment<3>(7);
+}
+
+}  // namespace moving
+
+TEST(AssistEngine, TheMovingHandleFrameFollowsTheSensedHandleAtTheModelsRate) {
+  EngineFixture f("moving");
+  moving::UseValveFrames(&f);
+  Engine engine(f.Options("sc"), f.setup, "trial.yaml");
+  EngineOutput out = engine.MakeOutput();
+  const double theta0 = f.objects.valve_angle;
+  const core::Pose X_handle0 = f.objects.X_handle;
+  f.Send(f.StatePose(0), 0.0);
+  ASSERT_EQ(engine.Step(f.Input(0.0), &out), core::Status::kOk);
+  const hsmm::AdaptedModel& adapted = *engine.task(0).adapted;
+  // the valve turns by 20°/s for 0.5 s, sensed every 1 ms tick
+  const std::uint64_t before = adapted.generation();
+  double last_adapted_angle = theta0;
+  std::uint64_t seen = before;
+  for (int k = 1; k <= 500; ++k) {
+    const double t = k * 1e-3;
+    const double theta = theta0 - 20.0 * moving::kDeg * t;
+    f.objects.valve_angle = theta;
+    f.objects.X_handle = teleop::RotateAboutValveAxis(f.objects.X_valve, X_handle0, theta - theta0);
+    ASSERT_EQ(engine.Step(f.Input(t), &out), core::Status::kOk);
+    if (adapted.generation() != seen) {
+      seen = adapted.generation();
+      last_adapted_angle = theta;
+      // the moving frame is the sensed handle; the static ones where the direct formulas put them:
+      // the handle rotated back to θ0 (its initial pose) and on to the open angle
+      EXPECT_LT((moving::FramePosition(adapted, 1) - f.objects.X_handle.p).norm(), 1e-12);
+      EXPECT_LT((moving::FramePosition(adapted, 0) - X_handle0.p).norm(), 1e-12);
+      const core::Pose X_open = teleop::RotateAboutValveAxis(f.objects.X_valve, X_handle0,
+                                                             f.setup.open_angle_rad - theta0);
+      EXPECT_LT((moving::FramePosition(adapted, 2) - X_open.p).norm(), 1e-12);
+    }
+  }
+  // at most once per model step Δt = 0.1 s over 0.5 s (and at least every Δt while it turns)
+  const std::uint64_t adaptations = seen - before;
+  EXPECT_GE(adaptations, 4u);
+  EXPECT_LE(adaptations, 5u);
+  EXPECT_LT(std::abs(f.objects.valve_angle - last_adapted_angle), 0.1 * 20.0 * moving::kDeg + 1e-9);
+}
+
+TEST(AssistEngine, AModelStateOutOfReachIsAnEventAndDirectControl) {
+  EngineFixture f("reach");
+  EngineSetup setup = f.setup;
+  // a reach oracle: anything farther than 0.5 m from the origin stays that far beyond it
+  setup.reach_residual = [](const core::Pose& X) { return std::max(0.0, X.p.norm() - 0.5); };
+  Engine engine(f.Options("sc"), setup, "trial.yaml");
+  EngineOutput out = engine.MakeOutput();
+  f.Send(f.StatePose(1), 0.0);
+  ASSERT_EQ(engine.Step(f.Input(0.0), &out), core::Status::kOk);
+  // independently: the farthest adapted state output beyond the oracle's reach
+  hsmm::AdaptedModel adapted = AdaptedToTheObjects(f);
+  double worst = 0.0;
+  int state = -1;
+  for (int i = 0; i < f.model.num_states; ++i) {
+    const double r = std::max(0.0, adapted.mean(i).segment<3>(7).norm() - 0.5);
+    if (r > worst) {
+      worst = r;
+      state = i;
+    }
+  }
+  ASSERT_GT(worst, 0.01) << "the fixture's states must lie beyond the oracle's reach";
+  ASSERT_EQ(out.num_events, 1);
+  EXPECT_EQ(out.events[0].kind, EngineEvent::Kind::kBeyondReach);
+  EXPECT_NEAR(out.events[0].value, worst, 1e-9);
+  EXPECT_EQ(out.events[0].mode, state);
+  EXPECT_TRUE(out.fallback);
+  // direct control's reference, as a direct-control engine gives it
+  Engine direct(f.Options("dc"), setup, "trial.yaml");
+  EngineOutput dc = direct.MakeOutput();
+  ASSERT_EQ(direct.Step(f.Input(0.0), &dc), core::Status::kOk);
+  EXPECT_LT((out.reference.mu - dc.reference.mu).cwiseAbs().maxCoeff(), 1e-12);
+  // the same engine with the limits off follows the model
+  AssistOptions off = f.Options("sc");
+  off.limits.enabled = false;
+  Engine unlimited(off, setup, "trial.yaml");
+  EngineOutput o2 = unlimited.MakeOutput();
+  ASSERT_EQ(unlimited.Step(f.Input(0.0), &o2), core::Status::kOk);
+  EXPECT_FALSE(o2.fallback);
+  EXPECT_EQ(o2.num_events, 0);
+}
+
+TEST(AssistEngine, AnArmHeldShortOfTheReferenceStallsIntoDirectControl) {
+  EngineFixture f("stall");
+  Engine engine(f.Options("sc"), f.setup, "trial.yaml");
+  EngineOutput out = engine.MakeOutput();
+  // the command at state 1, the arm held 10 cm from wherever the reference is
+  const core::Pose X = f.StatePose(1);
+  f.Send(X, 0.0);
+  ASSERT_EQ(engine.Step(f.Input(0.0), &out), core::Status::kOk);
+  ASSERT_FALSE(out.fallback);
+  f.arm.X_WE = X;
+  f.arm.X_WE.p = out.reference.mu.head<3>() + Eigen::Vector3d(0.1, 0.0, 0.0);
+  double stalled_at = -1.0, gap = 0.0;
+  for (int k = 1; k <= 3000 && stalled_at < 0; ++k) {
+    const double t = k * 1e-3;
+    f.rx.fresh = false;
+    ASSERT_EQ(engine.Step(f.Input(t), &out), core::Status::kOk);
+    for (int e = 0; e < out.num_events; ++e) {
+      if (out.events[static_cast<std::size_t>(e)].kind == EngineEvent::Kind::kStalled) {
+        stalled_at = t;
+        gap = out.events[static_cast<std::size_t>(e)].value;
+      }
+    }
+  }
+  // after the window (2 s by default) from the first tick the gap was open, at that gap
+  EXPECT_NEAR(stalled_at, 0.001 + AssistOptions{}.limits.stall_window_s, 2e-3);
+  EXPECT_NEAR(gap, 0.1, 0.02);  // the reference moves a little with the filter's belief
+  EXPECT_TRUE(out.fallback);
+  // it stays in direct control (the command), and a mode switch gives the mode a new chance
+  ASSERT_EQ(engine.Step(f.Input(3.1), &out), core::Status::kOk);
+  EXPECT_TRUE(out.fallback);
+  f.Send(X, 3.2, static_cast<int>(teleop::Mode::kDirect));
+  ASSERT_EQ(engine.Step(f.Input(3.2), &out), core::Status::kOk);
+  f.Send(X, 3.3, static_cast<int>(teleop::Mode::kShared));
+  ASSERT_EQ(engine.Step(f.Input(3.3), &out), core::Status::kOk);
+  EXPECT_FALSE(out.fallback);
+}
+
 }  // namespace
 }  // namespace teleassist::assist

@@ -59,6 +59,14 @@ struct Bench {
     arm.X_WE = path.front();
   }
 
+  // the valve turning by `rate` (rad/s) about its axis: the moving handle frame re-adapts once per
+  // model step
+  void Turn(double rate) {
+    const double delta = -rate * 1e-3;
+    objects.X_handle = teleop::RotateAboutValveAxis(objects.X_valve, objects.X_handle, delta);
+    objects.valve_angle += delta;
+  }
+
   void Tick() {
     const double t = static_cast<double>(k) * 1e-3;
     const core::Pose& X = path[static_cast<std::size_t>(k) % path.size()];
@@ -104,6 +112,27 @@ BENCHMARK_CAPTURE(BM_EngineStep, sc, "sc");
 BENCHMARK_CAPTURE(BM_EngineStep, ac, "ac");
 BENCHMARK_CAPTURE(BM_EngineStep, vfc, "vfc");
 BENCHMARK_CAPTURE(BM_EngineStep, blend, "blend");
+
+// the same with the valve turning at 20°/s (the handle frame moves every tick; the engine
+// re-adapts it once per model step Δt = 0.1 s): the difference to BM_EngineStep is the per-tick
+// cost of a moving frame
+void BM_EngineStepValveTurning(benchmark::State& state, const char* mode) {
+  Bench b(mode, 0.5);
+  for (int i = 0; i < 100; ++i) b.Tick();
+  const std::uint64_t before = b.engine->task(0).adapted->generation();
+  long ticks = 0;
+  for (auto _ : state) {
+    b.Turn(20.0 * 3.14159265358979323846 / 180.0);
+    b.Tick();
+    ++ticks;
+  }
+  state.counters["adaptations_per_tick"] =
+      static_cast<double>(b.engine->task(0).adapted->generation() - before) /
+      static_cast<double>(std::max(1L, ticks));
+}
+BENCHMARK_CAPTURE(BM_EngineStepValveTurning, sc, "sc");
+BENCHMARK_CAPTURE(BM_EngineStepValveTurning, ac, "ac");
+BENCHMARK_CAPTURE(BM_EngineStepValveTurning, vfc, "vfc");
 
 // autonomous control re-planning at every tick: the difference to BM_EngineStep/ac is the cost of
 // one re-plan (horizon 150 model steps, K = 14) plus the LQT re-solve its new plan triggers

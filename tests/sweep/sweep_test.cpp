@@ -96,9 +96,9 @@ TEST(SweepExpansion, GoldenIdsStableAcrossRunsAndCheckouts) {
   // Golden IDs: they change when the resolved config changes (a new trial-config key or default,
   // which is a different trial) -- then update this list from `teleassist sweep --dry-run`.
   const std::vector<std::string> golden = {
-      "5f3cfd51a794278b", "838c3a780c5ef934", "0139295fd14afc30", "4e8e8d8a9af47b87",
-      "46fdb4f109844362", "32b7d33e7db01a55", "c9a4c9db911deb43", "3edde91f3df036b4",
-      "0c02a673ac064388", "09e03c31cc85b907", "9667890394959cfa", "ee0981e5af4157d5"};
+      "08f8dcec08dc2903", "4b28b565b437a9ae", "5ae29d3ddaafb512", "19f468f52a8b8d27",
+      "38bcab0446a5d43c", "3ece66ea8adeac75", "76c51d3555a4a6eb", "57e3c005fb29be2e",
+      "4453f5228d7c56ba", "26af7395717da1a7", "9c99f90dc0357ce4", "4b89718ad1d0c0f5"};
   for (std::size_t i = 0; i < golden.size(); ++i) {
     EXPECT_EQ(a.trials[i].id, golden[i]) << "trial " << i;
   }

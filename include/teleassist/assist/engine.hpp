@@ -44,8 +44,8 @@ namespace teleassist::assist {
 /// The model files of one task (paths as resolved against the config's folder).
 struct TaskModelFiles {
   teleop::TaskKind task = teleop::TaskKind::kValve;
-  std::filesystem::path model;        ///< pose-input model (SC, AC, recognition)
-  std::filesystem::path phase_model;  ///< phase-input model (VFC), optional
+  std::filesystem::path model;         ///< pose-input model (SC, AC, recognition)
+  std::filesystem::path phase_model;   ///< phase-input model (VFC), optional
   std::string model_place = {};        ///< line:column of `model` in the config (messages)
   std::string phase_model_place = {};  ///< and of `phase_model`
 };
@@ -57,6 +57,25 @@ struct ScheduledSwitch {
 };
 
 /// The `assistance:` section of a trial config.
+/// Honest limits (limits.cpp): where a model-based mode cannot get the arm to what its model asks,
+/// the engine says so with an event and falls back to direct control instead of stalling.
+struct LimitOptions {
+  bool enabled = true;
+  /// Beyond reach: at the start, a state of the trial's model adapted to the sensed frames whose
+  /// position the remote arm cannot reach within this (EngineSetup::reach_residual; the success
+  /// tolerance of the target task) makes every model mode fall back for the trial. A state the
+  /// arm reaches in position but not in orientation is left to the stall test.
+  double reach_tolerance_m = 0.01;
+  /// Stalled: the arm further than stall_distance_m from the active mode's reference and moving
+  /// less than stall_motion_m in stall_window_s — the tracker cannot get there (the edge of the
+  /// reach, a joint at its limit, an object that does not move): direct control until the next
+  /// mode switch. 2 cm is twice the target tolerance; 5 mm in 2 s is 2.5 mm/s, a tenth of the
+  /// slowest stroke of the scripted operator.
+  double stall_window_s = 2.0;
+  double stall_distance_m = 0.02;
+  double stall_motion_m = 0.005;
+};
+
 struct AssistOptions {
   std::string mode = "dc";             ///< mode at the start
   std::vector<TaskModelFiles> models;  ///< one entry per task the engine can assist
@@ -86,6 +105,7 @@ struct AssistOptions {
   /// How the model-based policies fuse a model's frames (GMR's product, the plan's states): the
   /// paper's product or weighted by frame relevance (hsmm/relevance.hpp).
   hsmm::FrameWeighting frame_weighting = hsmm::FrameWeighting::kRelevance;
+  LimitOptions limits;
   /// Plan tracking (autonomous control): the finite-horizon LQT's R = r·I, its preview window and
   /// how often it is re-solved (control::RecedingHorizonTracker).
   double lqt_r = 10.0;
@@ -118,10 +138,12 @@ struct EngineEvent {
     kTaskChange,       ///< value: the new task index
     kGripper,          ///< value: 1 closed by the policy, 0 opened by it
     kPolicyStatus,     ///< value: the status code (the tick fell back to direct control)
+    kBeyondReach,      ///< value: how far (m) the arm stays from the farthest model state
+    kStalled,          ///< value: the arm's distance (m) from the reference it could not reach
   };
   Kind kind = Kind::kModeSwitch;
   double value = 0.0;
-  int mode = 0;            ///< kModeSwitch: the mode it came from
+  int mode = 0;            ///< kModeSwitch: the mode it came from; kBeyondReach: the state
   bool requested = false;  ///< kModeSwitch: requested by the operator (uplink) vs scheduled
 };
 
@@ -165,6 +187,9 @@ struct EngineSetup {
   /// Reads a model file; empty: hsmm::LoadModel. A sweep worker passes its cache's, so that each
   /// file is read once per worker (experiments::TrialCache).
   std::function<std::shared_ptr<const hsmm::TpHsmm>(const std::filesystem::path&)> load_model;
+  /// How far (m) the remote arm's tracked site stays from the position of pose X (W) at best
+  /// (inverse kinematics); empty: no reach check. Called at the first tick only (it may allocate).
+  std::function<double(const core::Pose&)> reach_residual;
 };
 
 class Engine {
@@ -207,6 +232,9 @@ class Engine {
   void Belief(EngineOutput* out) const;
   void AddEvent(EngineOutput* out, EngineEvent::Kind kind, double value) const;
   PolicyInput MakePolicyInput(const EngineInput& in) const;
+  void CheckReach(EngineOutput* out);
+  void CheckStall(const EngineInput& in, EngineOutput* out);
+  bool ModelMode() const;
 
   AssistOptions options_;
   EngineSetup setup_;
@@ -225,6 +253,10 @@ class Engine {
   std::vector<hsmm::FilterInput> filter_in_;  // per task
   OperatorCommand command_;
   bool predict_only_ = false;  // this tick's filter step predicts only (Observation::kPrediction)
+  // honest limits (limits.cpp)
+  bool reach_checked_ = false, beyond_reach_ = false, stalled_ = false;
+  double stall_anchor_s_ = 0.0;
+  Eigen::Vector3d stall_anchor_p_ = Eigen::Vector3d::Zero();
   // scratch
   std::vector<core::Pose> scratch_frames_;
   Eigen::VectorXd xi_;

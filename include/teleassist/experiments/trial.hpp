@@ -34,8 +34,8 @@
 #include "teleassist/core/error.hpp"
 #include "teleassist/delay/delay_line.hpp"
 #include "teleassist/experiments/hold_trial.hpp"
-#include "teleassist/operators/recorded_operator.hpp"
 #include "teleassist/operators/population.hpp"
+#include "teleassist/operators/recorded_operator.hpp"
 #include "teleassist/operators/scripted_operator.hpp"
 #include "teleassist/robot/workcell.hpp"
 #include "teleassist/teleop/clutch_map.hpp"
@@ -157,7 +157,12 @@ struct TrialResult {
   double sim_time_s = 0.0;
   long steps = 0;
   double wall_time_s = 0.0;  ///< loop only (not in metrics.json: it varies)
-  double end_error_m = 0.0;  ///< target: tip–target distance at the end; valve: hand–handle
+  /// Target: tip–target distance; valve: hand–handle distance; at the first success (the end of
+  /// the task's last required phase), or at the end of a trial without success.
+  double end_error_m = 0.0;
+  /// The same distance at the end of the trial (after a release and retreat that follow the
+  /// success).
+  double final_error_m = 0.0;
   double final_valve_angle_rad = 0.0;
   double trajectory_rmse_m = -1.0;   ///< against reference_path, -1 without one
   double max_torque_fraction = 0.0;  ///< max |τ_i| / τ_max,i over both arms and all steps
@@ -168,7 +173,7 @@ struct TrialResult {
   /// Largest change of a remote joint torque between two control ticks, relative to its limit.
   double max_torque_step_fraction = 0.0;
   int operator_corrections = 0, operator_failed_attempts = 0;
-  bool operator_gave_up = false;         ///< the operator gave up (a failed state); the trial ended
+  bool operator_gave_up = false;  ///< the operator gave up (a failed state); the trial ended
   double operator_gave_up_time_s = -1.0;  ///< when, −1 when it did not
   double operator_adapted_time_s = -1.0;  ///< when it stopped correcting (adaptation), −1: never
   delay::ChannelStats uplink, downlink;
