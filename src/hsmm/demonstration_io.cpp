@@ -168,12 +168,16 @@ std::vector<Demonstration> AttachFrames(std::vector<Demonstration> demos,
   const std::set<int> moving_ids = MovingIds(moving);
   for (size_t i = 0; i < demos.size(); ++i) {
     const auto found = frames.poses.find(ids[i]);
-    if (found == frames.poses.end()) {
+    if (found != frames.poses.end()) {
+      demos[i].frames = found->second;
+    } else if (frames.poses.empty() && frames.num_frames > 0) {
+      // every frame moves: placeholders, each set from its track by AttachMoving()
+      demos[i].frames.assign(static_cast<size_t>(frames.num_frames), core::Pose());
+    } else {
       throw FileFormatError(
           frames.file, "",
           "no frames for demo " + std::to_string(ids[i]) + " (" + how_named[i] + ")");
     }
-    demos[i].frames = found->second;
     AttachMoving(moving, moving_ids, ids[i], how_named[i], &demos[i]);
   }
   if (require_all) {
@@ -196,6 +200,24 @@ std::vector<Demonstration> AttachFrames(std::vector<Demonstration> demos,
     }
   }
   return demos;
+}
+
+/// The table of a frames file without rows: every frame moves (the moving ids are 1..P), no demo
+/// has static poses; an error when nothing moves.
+FramesTable EveryFrameMoving(const std::string& file, const std::set<int>& moving_ids) {
+  if (moving_ids.empty()) throw FileFormatError(file, "", "no frame rows");
+  FramesTable frames;
+  frames.file = file;
+  frames.num_frames = static_cast<int>(moving_ids.size());
+  if (*moving_ids.rbegin() != frames.num_frames) {
+    std::vector<std::string> listed;
+    for (const int frame : moving_ids) listed.push_back(std::to_string(frame));
+    throw FileFormatError(file, "",
+                          fmt::format("no frame rows, and {} has frames {} (frames are numbered "
+                                      "1..P over both files)",
+                                      kMovingFramesFile, Join(listed, ", ")));
+  }
+  return frames;
 }
 
 /// The moving frames beside a frames file, or an empty table when there is no such file.
@@ -323,7 +345,7 @@ FramesTable ParseFramesCsv(const std::string& text, const std::string& file,
           "missing column '" + column + "' (a frames file has " + Join(kFramesColumns, ",") + ")");
     }
   }
-  if (table.values.rows() == 0) throw FileFormatError(file, "", "no frame rows");
+  if (table.values.rows() == 0) return EveryFrameMoving(file, moving_ids);
 
   const int demo_column = table.ColumnIndex("demo");
   const int frame_column = table.ColumnIndex("frame");

@@ -85,5 +85,70 @@ TEST(NoAllocTest, OnlinePieces) {
   }
 }
 
+// GMR with relevance weighting, with responsibilities under the adapted output, and with given
+// responsibilities, on the fixed-size paths (two and three frames) and the dynamic one (five): per
+// tick, with and without the Jacobian, across re-adaptations (which refresh the caches and the
+// adapted-output Gaussians).
+TEST(NoAllocTest, GmrOptions) {
+  for (const int P : {2, 3, 5}) {
+    std::mt19937 rng(120 + P);
+    const TpHsmm m = test::RandomModel(5, P, 7, rng);
+    AdaptedModel adapted(m);
+    GmrOptions relevance;
+    relevance.weighting = FrameWeighting::kRelevance;
+    GmrOptions output = relevance;
+    output.responsibility = GmrOptions::Responsibility::kAdaptedOutput;
+    Gmr gmr_relevance(adapted, relevance), gmr_output(adapted, output);
+    GmrResult a = gmr_relevance.MakeResult(), b = gmr_output.MakeResult();
+    GmrResult c = gmr_relevance.MakeResult();
+    // the phase layout (D_in = 1, the virtual fixture's) weighted too
+    const TpHsmm phase_model = test::RandomModel(5, P, 1, rng);
+    AdaptedModel phase_adapted(phase_model);
+    Gmr gmr_phase(phase_adapted, relevance);
+    GmrResult p = gmr_phase.MakeResult();
+    const Eigen::VectorXd s_in = Eigen::VectorXd::Constant(1, 0.3);
+    std::vector<core::Pose> frames, moved;
+    for (int j = 0; j < P; ++j) {
+      frames.push_back(test::RandomPose(rng));
+      moved.push_back(test::RandomPose(rng));
+    }
+    const Eigen::VectorXd x = adapted.mean(1).head(7);
+    Eigen::VectorXd h(5), sparse(5);
+    h << 0.1, 0.3, 0.25, 0.15, 0.2;
+    sparse << 0.0, 0.7, 0.3, 0.0, 0.0;
+    core::Status s_adapt = core::Status::kOk, s_a = core::Status::kOk, s_b = core::Status::kOk;
+    core::Status s_c = core::Status::kOk, s_d = core::Status::kOk;
+    core::Status s_phase = core::Status::kOk, s_phase_given = core::Status::kOk;
+    core::Status s_phase_adapt = core::Status::kOk;
+    const long n = CountAllocations([&] {
+      for (int tick = 0; tick < 200; ++tick) {
+        if (tick % 50 == 0) {
+          s_adapt = adapted.Adapt(tick % 100 == 0 ? frames : moved);
+          s_phase_adapt = phase_adapted.Adapt(tick % 100 == 0 ? moved : frames);
+        }
+        const bool jac = tick % 2 == 0;
+        gmr_relevance.set_compute_jacobian(jac);
+        gmr_output.set_compute_jacobian(jac);
+        s_a = gmr_relevance.Step(x, &a);
+        s_b = gmr_output.Step(x, &b);
+        s_c = gmr_relevance.Step(x, tick % 3 == 0 ? sparse : h, &c);
+        s_d = gmr_output.Step(x, h, &b);
+        gmr_phase.set_compute_jacobian(jac);
+        s_phase = gmr_phase.StepPhase(0.01 * (tick % 100), &p);
+        s_phase_given = gmr_phase.Step(s_in, sparse, &p);
+      }
+    });
+    EXPECT_EQ(n, 0) << "P = " << P;
+    EXPECT_EQ(s_adapt, core::Status::kOk);
+    EXPECT_EQ(s_a, core::Status::kOk);
+    EXPECT_EQ(s_b, core::Status::kOk);
+    EXPECT_EQ(s_c, core::Status::kOk);
+    EXPECT_EQ(s_d, core::Status::kOk);
+    EXPECT_EQ(s_phase_adapt, core::Status::kOk);
+    EXPECT_EQ(s_phase, core::Status::kOk);
+    EXPECT_EQ(s_phase_given, core::Status::kOk);
+  }
+}
+
 }  // namespace
 }  // namespace teleassist::hsmm

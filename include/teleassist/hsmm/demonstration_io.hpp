@@ -87,7 +87,8 @@ Demonstration ParseDemonstrationCsv(const std::string& text, const std::string& 
 ///         quaternion).
 FramesTable ReadFramesCsv(const std::filesystem::path& path);
 /// `moving_ids`: the frame ids a moving-frames file gives; they count as present in the 1..P
-/// check and get a placeholder (identity) pose in `poses`.
+/// check and get a placeholder (identity) pose in `poses`. When they are every frame (1..P), the
+/// file may have no rows: then `poses` is empty and num_frames = P.
 FramesTable ParseFramesCsv(const std::string& text, const std::string& file,
                            const std::set<int>& moving_ids = {});
 
