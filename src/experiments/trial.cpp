@@ -32,6 +32,7 @@ using internal::EngineSetupFor;
 using internal::LoadScene;
 using internal::MakeOperator;
 using internal::ObjectIds;
+using internal::SpeedFraction;
 using internal::TorqueFraction;
 using internal::TrajectoryRow;
 
@@ -396,6 +397,9 @@ void Runner::SendDownlink(double t) {
 void Runner::ControlTick(double t) {
   master_.Read(m_, d_, &master_state_);
   remote_.Read(m_, d_, &remote_state_);
+  const double speed = SpeedFraction(remote_state_.qd, remote_.limits());
+  result_.max_joint_speed_fraction = std::max(result_.max_joint_speed_fraction, speed);
+  if (speed > 1.0) ++result_.over_speed_ticks;
   objects_ = ids_.Sense(d_);
   objects_.held = grasped_;  // the remote side senses its own grasp
   OperatorSide(t);

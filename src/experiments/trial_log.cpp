@@ -328,6 +328,8 @@ std::string MetricsJson(const TrialOptions& options, const TrialResult& r) {
   m["final_valve_angle_rad"] = r.final_valve_angle_rad;
   m["trajectory_rmse_m"] = r.trajectory_rmse_m;
   m["max_torque_fraction"] = r.max_torque_fraction;
+  m["max_joint_speed_fraction"] = r.max_joint_speed_fraction;
+  m["over_speed_ticks"] = r.over_speed_ticks;
   m["saturated_steps"] = r.saturated_steps;
   m["mujoco_warnings"] = r.mujoco_warnings;
   m["grasps"] = r.grasps;

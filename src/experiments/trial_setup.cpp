@@ -94,6 +94,11 @@ double TorqueFraction(const Eigen::VectorXd& tau, const core::ArmLimits& limits)
   return (tau.array().abs() / limits.tau_max.array()).maxCoeff();
 }
 
+double SpeedFraction(const Eigen::VectorXd& qd, const core::ArmLimits& limits) {
+  if (qd.size() == 0 || limits.qd_max.size() != qd.size()) return 0.0;
+  return (qd.array().abs() / limits.qd_max.array()).maxCoeff();
+}
+
 // a start pose outside the arm's limits is a config error (the limits come from the model)
 void CheckStartPose(const TrialOptions& o, const char* key, const Eigen::VectorXd& q0,
                     const sim::Arm& arm) {

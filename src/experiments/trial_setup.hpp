@@ -61,6 +61,8 @@ assist::EngineSetup EngineSetupFor(const TrialOptions& o, const mjModel* m, cons
 
 /// max |τ_i| / τ_max,i.
 double TorqueFraction(const Eigen::VectorXd& tau, const core::ArmLimits& limits);
+/// max_i |q̇_i| / q̇_max,i (0 when the limits give no speeds)
+double SpeedFraction(const Eigen::VectorXd& qd, const core::ArmLimits& limits);
 
 /// A start pose outside the arm's limits is a config error (the limits come from the model).
 /// @throws core::ConfigError naming `key`.

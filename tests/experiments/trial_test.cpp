@@ -104,6 +104,33 @@ TEST(TrialTest, ScriptedOperatorOpensTheValveInDirectControl) {
   EXPECT_EQ(ResolvedConfigYaml(again), core::ReadFile(dir / "config.yaml"));
 }
 
+// The joint-speed metric against the logged joint speeds of every control tick and Baxter's
+// published limits (docs BAXTER.md: 1.5 rad/s s0–e1, 4 rad/s w0–w2; the tracker does not enforce
+// them, the metric says how far a trial went past them).
+TEST(TrialTest, JointSpeedMetricIsThePeakOverTheLogAgainstThePublishedLimits) {
+  const std::filesystem::path dir = testing::MakeTempDir("trial_speed");
+  TrialOptions o = Config(kValve);
+  o.time_limit_s = 3.0;
+  o.log_period_s = 0.001;  // every control tick
+  const TrialResult r = RunTrial(o, dir);
+  const double limit[7] = {1.5, 1.5, 1.5, 1.5, 4.0, 4.0, 4.0};
+  const char* joint[7] = {"s0", "s1", "e0", "e1", "w0", "w1", "w2"};
+  const core::CsvTable log = core::ReadCsv(dir / "trajectory.csv");
+  Eigen::MatrixXd fraction(log.values.rows(), 7);
+  for (int i = 0; i < 7; ++i) {
+    fraction.col(i) = log.Column(std::string("remote_") + joint[i] + "_qd").cwiseAbs() / limit[i];
+  }
+  const Eigen::VectorXd tick = fraction.rowwise().maxCoeff();
+  const double peak = tick.maxCoeff();
+  const long over = (tick.array() > 1.0).count();
+  EXPECT_NEAR(r.max_joint_speed_fraction, peak, 1e-9);
+  EXPECT_EQ(r.over_speed_ticks, over);
+  EXPECT_GT(peak, 0.1);
+  const nlohmann::json m = Metrics(dir);
+  EXPECT_DOUBLE_EQ(m["max_joint_speed_fraction"].get<double>(), r.max_joint_speed_fraction);
+  EXPECT_EQ(m["over_speed_ticks"].get<long>(), r.over_speed_ticks);
+}
+
 TEST(TrialTest, GraspEngagesWithoutAJumpAndTheValveFollowsTheHand) {
   const std::filesystem::path dir = testing::MakeTempDir("trial_grasp");
   TrialOptions o = Config(kValve);

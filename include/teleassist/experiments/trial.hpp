@@ -166,6 +166,10 @@ struct TrialResult {
   double final_valve_angle_rad = 0.0;
   double trajectory_rmse_m = -1.0;   ///< against reference_path, -1 without one
   double max_torque_fraction = 0.0;  ///< max |τ_i| / τ_max,i over both arms and all steps
+  /// max |q̇_i| / q̇_max,i of the remote arm over its joints and the control ticks (the published
+  /// joint speed limits, which the tracker does not enforce), and the ticks above 1
+  double max_joint_speed_fraction = 0.0;
+  long over_speed_ticks = 0;
   long saturated_steps = 0;
   long mujoco_warnings = 0;
   int grasps = 0, releases = 0, mode_switches = 0;
