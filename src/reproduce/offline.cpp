@@ -93,6 +93,9 @@ OfflineTable OfflineErrors(const std::string& name, teleop::TaskKind task,
       for (std::size_t c = 0; c < demos.size(); ++c) {
         const bool in_test =
             std::find(test.begin(), test.end(), static_cast<int>(c) + 1) != test.end();
+        const std::optional<SegmentBounds> segments =
+            task == teleop::TaskKind::kValve ? ValveSegments(demos[c], kGraspHalf_s)
+                                             : std::nullopt;
         for (std::size_t d = 0; d < demos.size(); ++d) {
           const Eigen::MatrixX3d path = ModePath(mode, &om.model, &om.phase_model, seen[c], seen[d],
                                                  om.phase_steepness, om.info.variant.weighting);
@@ -101,6 +104,10 @@ OfflineTable OfflineErrors(const std::string& name, teleop::TaskKind task,
                                                              : MeanSquaredPathError(path, goal);
           PairResult r;
           r.error_cm2 = kCm2 * e;
+          if (segments) {
+            r.segment_cm2 = SegmentErrors(path, goal, *segments);
+            for (double& v : r.segment_cm2) v *= kCm2;
+          }
           t.errors[{model, mode, in_test}][{static_cast<int>(c) + 1, static_cast<int>(d) + 1}] = r;
         }
       }

@@ -445,22 +445,29 @@ void WriteReport(const ReproduceOptions& plan, const std::vector<TaskData>& task
                   "valve", data.models, plan.modes, errors, "simulation_real", r.resampling_seed,
                   t1md, t1csv);
   }
-  std::ostringstream offmd;
+  std::ostringstream offmd, segments;
+  segments << "table,model,mode,segment,pairs,mse_mean_cm2,ratio_to_dc,ratio_lo,ratio_hi\n";
   for (const OfflineTable& t : offline) {
     const bool on_real = t.name.find("real") != std::string::npos;
+    const std::string table = on_real ? "offline_real" : "offline";
     Table1Section(t.name,
                   MetricName(t.task) +
                       " — the model's output alone (dc: the demonstration "
                       "itself; sc: GMR on every sample; ac: the plan from the "
                       "first sample; vfc: GMR on the phase of normalised time)",
                   t.task == teleop::TaskKind::kTarget ? "target" : "valve", t.models, plan.modes,
-                  t.errors, on_real ? "offline_real" : "offline", r.resampling_seed, offmd, t1csv);
+                  t.errors, table, r.resampling_seed, offmd, t1csv);
+    if (t.task == teleop::TaskKind::kValve) {
+      Table1Segments(t.name, table, t.models, plan.modes, t.errors, r.resampling_seed, offmd,
+                     segments);
+    }
   }
   if (!offline_note.empty()) offmd << offline_note << "\n\n";
   t1md << "## Offline (model output only)\n\n" << offmd.str();
   core::WriteFileAtomically(r.out_dir / "table1.md", t1md.str());
   core::WriteFileAtomically(r.out_dir / "table1.csv", t1csv.str());
   core::WriteFileAtomically(r.out_dir / "table1_pairs.csv", t1pairs.str());
+  core::WriteFileAtomically(r.out_dir / "table1_segments.csv", segments.str());
   core::WriteFileAtomically(r.out_dir / "table2.md", t2md.str());
   core::WriteFileAtomically(r.out_dir / "table2.csv", t2csv.str());
   core::WriteFileAtomically(r.out_dir / "table2_phases.csv", t2phases.str());

@@ -3,6 +3,7 @@
 // (tables, plots, README). Not installed.
 
 #include <Eigen/Core>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -73,9 +74,18 @@ struct ErrorKey {
     return std::tie(model, mode, test) < std::tie(o.model, o.mode, o.test);
   }
 };
+/// The valve task's segments for Table I's error per segment (table1_segments.cpp).
+inline constexpr int kSegments = 4;
+inline constexpr std::array<const char*, kSegments> kSegmentNames = {"reach", "grasp", "turn",
+                                                                      "retreat"};
+/// Half the grasp segment about the gripper's closing (s).
+inline constexpr double kGraspHalf_s = 0.5;
 /// One Table I pair's outcome.
 struct PairResult {
   double error_cm2 = 0.0;
+  /// the squared error's mean per segment (valve, offline), NaN for an empty segment or another
+  /// task
+  std::array<double, kSegments> segment_cm2 = {NAN, NAN, NAN, NAN};
   int success = -1;  ///< the trial's success (simulation: 0 or 1); −1 offline
   /// VFC in simulation: the largest drop of the fixture's phase below its running maximum over
   /// the trial (PhaseRunBack); NaN otherwise
@@ -121,6 +131,25 @@ Eigen::MatrixX3d ReadPositions(const std::filesystem::path& file);
 double MeanSquaredPathError(const Eigen::MatrixX3d& a, const Eigen::MatrixX3d& b);
 /// Table I's target metric: the squared distance of the last rows (m²).
 double SquaredEndPointError(const Eigen::MatrixX3d& a, const Eigen::MatrixX3d& b);
+
+/// Sample bounds of the valve's segments in configuration c's demonstration: reach [b0, b1),
+/// grasp [b1, b2) (kGraspHalf_s either side of the gripper's closing), turn [b2, b3) (to the
+/// release), retreat [b3, b4 = N). The gripper is the demonstration's column, or derived from its
+/// path (operators/gripper_derivation.hpp, frame 1 the handle, frame 2 the open pose) without one.
+using SegmentBounds = std::array<Eigen::Index, kSegments + 1>;
+/// nullopt when the gripper never closes (or, without a column, fewer than two frames).
+/// @throws what operators::DeriveGrip throws (a path that never dwells at the handle).
+std::optional<SegmentBounds> ValveSegments(const hsmm::Demonstration& c, double grasp_half_s);
+/// MeanSquaredPathError over each segment's samples (of those both paths have); NaN when empty.
+std::array<double, kSegments> SegmentErrors(const Eigen::MatrixX3d& path,
+                                            const Eigen::MatrixX3d& goal, const SegmentBounds& b);
+/// The per-segment table of a valve Table I (test set) as Markdown, and CSV rows
+/// `table,model,mode,segment,pairs,mse_mean_cm2,ratio_to_dc,ratio_lo,ratio_hi`; seeds
+/// stats::SeedFor(seed, "table1_segments/<table>/<model>/<mode>/<segment>").
+void Table1Segments(const std::string& title, const std::string& table,
+                    const std::vector<LearnedModel>& models, const std::vector<std::string>& modes,
+                    const ErrorMap& errors, std::uint64_t seed, std::ostream& md,
+                    std::ostream& csv);
 
 /// Mean and sample standard deviation.
 struct Stat {

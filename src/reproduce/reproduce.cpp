@@ -430,8 +430,19 @@ std::vector<OfflineTable> Offline(const ReproduceOptions& plan, const std::vecto
   OfflineModel learned = LearnOffline(demos, valve->train, paper);
   OfflineModel weighted = learned;
   weighted.info.variant = relevance;
+  // and with the robot's base as a third, static frame (the identity): after the release the
+  // recordings retreat to where they go relative to the robot, which neither valve frame holds
+  std::vector<hsmm::Demonstration> with_base = demos;
+  for (hsmm::Demonstration& d : with_base) {
+    d.frames.push_back(core::Pose{});
+    if (!d.frame_tracks.empty()) d.frame_tracks.emplace_back();
+  }
+  ModelVariant base = relevance;
+  base.name = "base_relevance";
+  OfflineModel based = LearnOffline(with_base, valve->train, base);
+  learned.info.frame_indices = weighted.info.frame_indices = {0, 1};
   out.push_back(OfflineErrors("valve, real Baxter recordings", teleop::TaskKind::kValve, plan.modes,
-                              demos, valve->test, {learned, weighted}));
+                              with_base, valve->test, {learned, weighted, based}));
   return out;
 }
 

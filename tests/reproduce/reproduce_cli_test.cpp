@@ -63,10 +63,18 @@ TEST(ReproduceCli, QuickPlanRunsEndToEndAndResumes) {
   for (const std::vector<std::string>& row : Rows(out / "table1.csv")) ++protocols[row.front()];
   EXPECT_EQ(protocols["simulation"], 2 * 4 * 2);  // tasks × modes × {train, test}
   EXPECT_EQ(protocols["offline"], 2 * 4 * 2);
+  // the valve's offline error per segment on the test set: (modes) × 4 segments
+  std::map<std::string, int> segments;
+  for (const std::vector<std::string>& row : Rows(out / "table1_segments.csv")) {
+    ++segments[row.front()];
+  }
+  EXPECT_EQ(segments["offline"], 4 * 4);
   if (fs::exists(testing::ValveDataDir() / "frames.csv")) {
-    // the real recordings: one task, the paper's product and its relevance weighting
-    EXPECT_EQ(protocols["offline_real"], 4 * 2 * 2);
+    // the real recordings: one task, the paper's product, its relevance weighting, and relevance
+    // with the robot's base as a third frame
+    EXPECT_EQ(protocols["offline_real"], 4 * 2 * 3);
     EXPECT_EQ(protocols["simulation_real"], 4 * 2);
+    EXPECT_EQ(segments["offline_real"], (1 + 3 * 3) * 4);  // dc once, 3 models × 3 modes
   } else {
     EXPECT_EQ(protocols["offline_real"], 0);
     EXPECT_NE(core::ReadFile(out / "table1.md").find("were not found"), std::string::npos);

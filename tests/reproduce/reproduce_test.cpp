@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
+#include <sstream>
 
 #include "report.hpp"
 #include "teleassist/core/error.hpp"
@@ -129,6 +131,102 @@ TEST(ReproduceMetrics, PathErrorIsTheMeanSquaredDistanceOverTheCommonSamples) {
   EXPECT_DOUBLE_EQ(MeanSquaredPathError(a, a), 0.0);
   // the end point: the last rows of each, whatever their lengths
   EXPECT_DOUBLE_EQ(SquaredEndPointError(a, b), 16.0 + 4.0 + 1.0);
+}
+
+// 10 Hz samples over 10 s, the hand at x = k mm (so that any path is easy to write down)
+hsmm::Demonstration TenSeconds() {
+  hsmm::Demonstration c;
+  c.source = "synthetic";
+  const int n = 100;
+  c.t.resize(n);
+  c.pose.setZero(n, 7);
+  for (int k = 0; k < n; ++k) {
+    c.t(k) = 0.1 * k;
+    c.pose(k, 3) = 1.0;
+  }
+  return c;
+}
+
+TEST(ReproduceSegments, BoundsFollowTheGripperColumn) {
+  hsmm::Demonstration c = TenSeconds();
+  c.gripper.setZero(100);
+  c.gripper.segment(30, 40).setOnes();  // closed from 3.0 s to 6.9 s
+  const std::optional<SegmentBounds> b = ValveSegments(c, 0.5);
+  ASSERT_TRUE(b.has_value());
+  // reach until 2.5 s, grasp 2.5–3.5 s, turn to the first open sample (7.0 s), retreat after
+  EXPECT_EQ(*b, (SegmentBounds{0, 25, 35, 70, 100}));
+  c.gripper.setZero(100);
+  EXPECT_FALSE(ValveSegments(c, 0.5).has_value());  // never closes: no segments
+}
+
+TEST(ReproduceSegments, WithoutAGripperColumnTheGraspIsDerivedFromTheDwells) {
+  // at rest at the handle (frame 1, x = 0.3) from 2 to 3 s, at the open pose (frame 2, y = 0.3)
+  // from 6 to 7 s, moving at 10 cm/s between and after
+  hsmm::Demonstration c = TenSeconds();
+  c.frames = {core::Pose{}, core::Pose{}};
+  c.frames[0].p = Eigen::Vector3d(0.3, 0.0, 0.0);
+  c.frames[1].p = Eigen::Vector3d(0.3, 0.3, 0.0);
+  for (int k = 0; k < 100; ++k) {
+    const double t = c.t(k);
+    Eigen::Vector3d p;
+    if (t < 2.0) p << 0.3 - 0.1 * (2.0 - t), 0.0, 0.0;
+    else if (t <= 3.0) p << 0.3, 0.0, 0.0;
+    else if (t < 6.0) p << 0.3, 0.1 * (t - 3.0), 0.0;
+    else if (t <= 7.0) p << 0.3, 0.3, 0.0;
+    else p << 0.3, 0.3, 0.1 * (t - 7.0);
+    c.pose.row(k).head<3>() = p.transpose();
+  }
+  const std::optional<SegmentBounds> b = ValveSegments(c, 0.5);
+  ASSERT_TRUE(b.has_value());
+  // the speed is the central difference (operators/gripper_derivation.hpp): the first sample at
+  // rest at the handle is 2.1 s (2.0 s still has the arriving neighbour), the last at the open pose
+  // 6.9 s; so reach to 1.6 s, grasp 1.6–2.6 s, turn to 6.9 s, retreat from 7.0 s
+  EXPECT_EQ(*b, (SegmentBounds{0, 16, 26, 70, 100}));
+}
+
+TEST(ReproduceSegments, ErrorsAreThePathErrorOfEachSegment) {
+  const SegmentBounds b{0, 2, 3, 7, 10};
+  Eigen::MatrixX3d goal = Eigen::MatrixX3d::Zero(10, 3), path = goal;
+  const double offset[4] = {1.0, 2.0, 3.0, 4.0};
+  for (int s = 0; s < 4; ++s) {
+    for (Eigen::Index k = b[s]; k < b[s + 1]; ++k) path(k, 1) = offset[s];
+  }
+  const std::array<double, 4> e = SegmentErrors(path, goal, b);
+  double weighted = 0.0;
+  for (int s = 0; s < 4; ++s) {
+    EXPECT_DOUBLE_EQ(e[s], offset[s] * offset[s]);
+    weighted += e[s] * static_cast<double>(b[s + 1] - b[s]);
+  }
+  // the segments partition the samples: their length-weighted mean is the whole path's error
+  EXPECT_DOUBLE_EQ(weighted / 10.0, MeanSquaredPathError(path, goal));
+  // a path that ends in the turn: the retreat has no common samples
+  const std::array<double, 4> short_path = SegmentErrors(path.topRows(5), goal, b);
+  EXPECT_DOUBLE_EQ(short_path[2], 9.0);
+  EXPECT_TRUE(std::isnan(short_path[3]));
+}
+
+TEST(ReproduceSegments, TableGivesEachSegmentsMeanAndItsRatioToDirectControl) {
+  ErrorMap errors;
+  PairResult dc1, dc2, sc1, sc2;
+  dc1.segment_cm2 = {1.0, 2.0, 4.0, NAN};
+  dc2.segment_cm2 = {3.0, 2.0, 4.0, 8.0};
+  sc1.segment_cm2 = {2.0, 1.0, 1.0, 1.0};
+  sc2.segment_cm2 = {2.0, 1.0, 3.0, 3.0};
+  errors[{"-", "dc", true}] = {{{7, 1}, dc1}, {{7, 2}, dc2}};
+  errors[{"m", "sc", true}] = {{{7, 1}, sc1}, {{7, 2}, sc2}};
+  LearnedModel model;
+  model.variant.name = "m";
+  std::ostringstream md, csv;
+  Table1Segments("valve", "offline", {model}, {"dc", "sc"}, errors, 1, md, csv);
+  const std::string rows = csv.str();
+  // reach: mean 2 against DC's 2; turn: 2 against 4; retreat: SC's mean over both pairs (2), the
+  // ratio over the one pair DC has (3 / 8)
+  EXPECT_NE(rows.find("offline,-,dc,reach,2,2,1,,\n"), std::string::npos) << rows;
+  EXPECT_NE(rows.find("offline,m,sc,reach,2,2,1,"), std::string::npos) << rows;
+  EXPECT_NE(rows.find("offline,m,sc,turn,2,2,0.5,"), std::string::npos) << rows;
+  EXPECT_NE(rows.find("offline,m,sc,retreat,2,2,0.375,"), std::string::npos) << rows;
+  EXPECT_NE(md.str().find("| - | dc |"), std::string::npos);
+  EXPECT_NE(md.str().find("| m | sc |"), std::string::npos);
 }
 
 TEST(ReproduceMetrics, SummaryIsTheMeanAndTheSampleStandardDeviation) {
