@@ -94,6 +94,20 @@ claims:
     where: {protocol: offline_real, task: valve, model: paper, mode: vfc, set: test}
     statistic: ratio_to_dc
     above: 1
+  - id: table1.real.offline.base_frame.sc_above_dc
+    says: Table I offline on the real recordings with the robot's base as a third frame (relevance) - SC still above DC
+    doc: RESULTS.md, Beyond the demonstrations, "Where the real recordings' error is"
+    table: table1
+    where: {protocol: offline_real, task: valve, model: base_relevance, mode: sc, set: test}
+    statistic: ratio_to_dc
+    above: 1
+  - id: table1.real.offline.base_frame.ac_above_dc
+    says: Table I offline on the real recordings with the robot's base as a third frame (relevance) - AC still above DC
+    doc: RESULTS.md, Beyond the demonstrations, "Where the real recordings' error is"
+    table: table1
+    where: {protocol: offline_real, task: valve, model: base_relevance, mode: ac, set: test}
+    statistic: ratio_to_dc
+    above: 1
   # ---- the real recordings in simulation (RESULTS.md, "The real Baxter recordings in simulation")
   - id: table1.real.simulation.sc_above_dc
     says: Table I in simulation on the real recordings (16 pairs) - SC above DC
