@@ -17,6 +17,7 @@ void ZeroOutput(TrackerOutput* output) {
   output->a_cmd.setZero();
   output->F.setZero();
   output->saturated_joints = 0;
+  output->speed_limited_joints = 0;
 }
 
 bool StateSizesMatch(const core::ArmState& arm, int n) {
@@ -64,6 +65,12 @@ void OperationalSpaceTracker::Reset(const core::ArmLimits& limits,
                              options.posture_damping_ratio);
   detail::RequireNonNegative(kResetFn, "options.limit_margin", options.limit_margin);
   detail::RequireNonNegative(kResetFn, "options.limit_stiffness", options.limit_stiffness);
+  detail::RequireNonNegative(kResetFn, "options.speed_limit_fraction",
+                             options.speed_limit_fraction);
+  detail::RequireNonNegative(kResetFn, "options.speed_limit_gain", options.speed_limit_gain);
+  if (options.speed_limit_fraction > 0.0) {
+    detail::RequireShape(kResetFn, "limits.qd_max", limits.qd_max.rows(), 1, n, 1);
+  }
 
   n_ = static_cast<int>(n);
   options_ = options;
@@ -81,6 +88,19 @@ void OperationalSpaceTracker::Reset(const core::ArmLimits& limits,
     ZeroOutput(output);
     output->saturated_ticks = 0;
   }
+}
+
+int OperationalSpaceTracker::BrakeSpeeds(const core::ArmState& arm, Eigen::VectorXd* tau) const {
+  const double f = options_.speed_limit_fraction;
+  if (!(f > 0.0)) return 0;
+  int braked = 0;
+  for (int i = 0; i < n_; ++i) {
+    const double excess = std::abs(arm.qd(i)) - f * limits_.qd_max(i);
+    if (!(excess > 0.0)) continue;
+    (*tau)(i) -= std::copysign(arm.M(i, i) * options_.speed_limit_gain * excess, arm.qd(i));
+    ++braked;
+  }
+  return braked;
 }
 
 core::Status OperationalSpaceTracker::Step(const TrackerInput& input, TrackerOutput* output) {
@@ -155,6 +175,7 @@ core::Status OperationalSpaceTracker::Step(const TrackerInput& input, TrackerOut
   output->tau += tau0_;
   output->tau.noalias() -= arm.J.transpose() * Fv;
 
+  output->speed_limited_joints = BrakeSpeeds(arm, &output->tau);
   if (!output->tau.allFinite()) {
     ZeroOutput(output);
     return core::Status::kNotFinite;

@@ -130,7 +130,8 @@ void ParseOperator(const core::ConfigNode& node, TrialOptions* o) {
 // the remote arm's operational-space tracker (control/operational_space_tracker.hpp)
 void ParseRemoteTracker(const core::ConfigNode& node, TrialOptions* o) {
   node.ExpectKeys({"sigma_min", "damping", "posture_frequency_rad_s", "posture_damping_ratio",
-                   "limit_margin_rad", "limit_stiffness"});
+                   "limit_margin_rad", "limit_stiffness", "speed_limit_fraction",
+                   "speed_limit_gain_1_s"});
   control::OperationalSpaceOptions& t = o->remote_tracker;
   t.sigma_min = Positive(node, "sigma_min", t.sigma_min);
   t.damping = NonNegative(node, "damping", t.damping);
@@ -138,6 +139,8 @@ void ParseRemoteTracker(const core::ConfigNode& node, TrialOptions* o) {
   t.posture_damping_ratio = NonNegative(node, "posture_damping_ratio", t.posture_damping_ratio);
   t.limit_margin = NonNegative(node, "limit_margin_rad", t.limit_margin);
   t.limit_stiffness = NonNegative(node, "limit_stiffness", t.limit_stiffness);
+  t.speed_limit_fraction = NonNegative(node, "speed_limit_fraction", t.speed_limit_fraction);
+  t.speed_limit_gain = NonNegative(node, "speed_limit_gain_1_s", t.speed_limit_gain);
 }
 
 void ParseControl(const core::ConfigNode& node, TrialOptions* o) {

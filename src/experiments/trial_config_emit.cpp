@@ -231,6 +231,9 @@ void EmitControl(YamlWriter& w, const TrialOptions& o) {
   w.Number("posture_damping_ratio", t.posture_damping_ratio, "its damping ratio");
   w.Number("limit_margin_rad", t.limit_margin, "joint-limit repulsion starts this near a limit");
   w.Number("limit_stiffness", t.limit_stiffness, "its stiffness (N·m/rad)");
+  w.Number("speed_limit_fraction", t.speed_limit_fraction,
+           "brake a joint above this fraction of its published speed limit (0: off)");
+  w.Number("speed_limit_gain_1_s", t.speed_limit_gain, "the brake's rate (1/s)");
   w.End();
   w.Vector("master_q0", o.master_q0, "start pose of the master (left) arm (rad)");
   w.Vector("remote_q0", o.remote_q0, "start pose of the remote (right) arm (rad)");

@@ -161,6 +161,41 @@ TEST(OperationalSpaceTrackerTest, SaturationIsClampedAndCounted) {
   }
 }
 
+// The speed brake: joints above speed_limit_fraction·q̇_max get −M_ii·gain·excess against their
+// motion, the others nothing; off by default.
+TEST(OperationalSpaceTrackerTest, JointsAboveTheSpeedLimitAreBrakedInProportionToTheExcess) {
+  std::mt19937 rng(79);
+  core::ArmState arm = synthetic::RandomArm(rng);
+  arm.qd << 1.5, -0.2, -1.8, 0.9, 0.0, 2.6, -1.01;  // WideLimits: q̇_max = 2, the cap at 0.5: 1
+  OperationalSpaceTracker tracker;
+  TrackerOutput free_out, braked_out;
+  TrackerInput in;
+  in.arm = &arm;
+  in.a_d = synthetic::RandomMatrix(6, 1, rng);
+  tracker.Reset(synthetic::WideLimits(), arm.q, NoPosture(), &free_out);
+  ASSERT_EQ(tracker.Step(in, &free_out), core::Status::kOk);
+  EXPECT_EQ(free_out.speed_limited_joints, 0);
+  OperationalSpaceOptions options = NoPosture();
+  options.speed_limit_fraction = 0.5;
+  options.speed_limit_gain = 40.0;
+  tracker.Reset(synthetic::WideLimits(), arm.q, options, &braked_out);
+  ASSERT_EQ(tracker.Step(in, &braked_out), core::Status::kOk);
+  EXPECT_EQ(braked_out.speed_limited_joints, 4);
+  for (int i = 0; i < 7; ++i) {
+    const double excess = std::max(0.0, std::abs(arm.qd(i)) - 1.0);
+    const double brake = excess > 0.0 ? -std::copysign(arm.M(i, i) * 40.0 * excess, arm.qd(i)) : 0.0;
+    EXPECT_NEAR(braked_out.tau(i) - free_out.tau(i), brake, 1e-9) << "joint " << i;
+  }
+  // a negative fraction, or a brake without speed limits, is refused at Reset
+  options.speed_limit_fraction = -0.1;
+  EXPECT_THROW(tracker.Reset(synthetic::WideLimits(), arm.q, options, &braked_out),
+               std::invalid_argument);
+  options.speed_limit_fraction = 0.9;
+  core::ArmLimits no_speeds = synthetic::WideLimits();
+  no_speeds.qd_max.resize(0);
+  EXPECT_THROW(tracker.Reset(no_speeds, arm.q, options, &braked_out), std::invalid_argument);
+}
+
 TEST(OperationalSpaceTrackerTest, SingularJacobianStaysBounded) {
   std::mt19937 rng(73);
   core::ArmState arm = synthetic::RandomArm(rng);

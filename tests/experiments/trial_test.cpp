@@ -131,6 +131,27 @@ TEST(TrialTest, JointSpeedMetricIsThePeakOverTheLogAgainstThePublishedLimits) {
   EXPECT_EQ(m["over_speed_ticks"].get<long>(), r.over_speed_ticks);
 }
 
+// Shared control on the valve runs the elbow past its published speed on the approach; the
+// tracker's speed brake (remote_tracker.speed_limit_fraction 0.9) keeps every joint under its
+// limit, and the task still completes.
+TEST(TrialTest, SpeedBrakeKeepsSharedControlUnderThePublishedJointSpeeds) {
+  const std::filesystem::path source = testing::SourceDir();
+  for (const double fraction : {0.0, 0.9}) {
+    const std::filesystem::path dir = testing::MakeTempDir("trial_speed_brake");
+    TrialOptions o = LoadTrialConfig(source / "configs" / "valve_sc.yaml", source);
+    o.remote_tracker.speed_limit_fraction = fraction;
+    const TrialResult r = RunTrial(o, dir);
+    EXPECT_TRUE(r.success) << fraction;
+    if (fraction == 0.0) {
+      EXPECT_GT(r.max_joint_speed_fraction, 1.05);
+      EXPECT_GT(r.over_speed_ticks, 0);
+    } else {
+      EXPECT_LT(r.max_joint_speed_fraction, 1.0);
+      EXPECT_EQ(r.over_speed_ticks, 0);
+    }
+  }
+}
+
 TEST(TrialTest, GraspEngagesWithoutAJumpAndTheValveFollowsTheHand) {
   const std::filesystem::path dir = testing::MakeTempDir("trial_grasp");
   TrialOptions o = Config(kValve);

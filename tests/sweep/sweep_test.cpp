@@ -96,9 +96,9 @@ TEST(SweepExpansion, GoldenIdsStableAcrossRunsAndCheckouts) {
   // Golden IDs: they change when the resolved config changes (a new trial-config key or default,
   // which is a different trial) -- then update this list from `teleassist sweep --dry-run`.
   const std::vector<std::string> golden = {
-      "08f8dcec08dc2903", "4b28b565b437a9ae", "5ae29d3ddaafb512", "19f468f52a8b8d27",
-      "38bcab0446a5d43c", "3ece66ea8adeac75", "76c51d3555a4a6eb", "57e3c005fb29be2e",
-      "4453f5228d7c56ba", "26af7395717da1a7", "9c99f90dc0357ce4", "4b89718ad1d0c0f5"};
+      "34e6209ebf4f9203", "3eea7c9b93ead62c", "de2472f3abf95430", "26bec712f6b05237",
+      "d17954852466a9a6", "8c7d8dad49d29ca9", "15640732fa12758b", "e8ca8caa918d7bac",
+      "c48071bb5a2ba5d8", "d09ed721f452f7b7", "0c3067cc5f9712ee", "365d9dbc47754229"};
   for (std::size_t i = 0; i < golden.size(); ++i) {
     EXPECT_EQ(a.trials[i].id, golden[i]) << "trial " << i;
   }

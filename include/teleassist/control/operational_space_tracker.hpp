@@ -21,6 +21,9 @@
 ///
 /// Joint limits: within `limit_margin` of a limit, a spring limit_stiffness·(margin − distance)
 /// pushes away; it is part of τ_0, so it never disturbs the task (the task has priority).
+/// Joint speeds (optional, `speed_limit_fraction` > 0): a joint faster than that fraction of
+/// ArmLimits::qd_max is braked in proportion to the excess, over the task; braked joints are
+/// counted (TrackerOutput::speed_limited_joints).
 /// Torques are clamped to ±ArmLimits::tau_max joint by joint; clamped joints are counted.
 ///
 /// Model: `bias` is taken as every non-actuated generalized force, M q̈ + bias = τ, which is what
@@ -49,6 +52,11 @@ struct OperationalSpaceOptions {
   double posture_damping_ratio = 1.0;  ///< ζ of the posture PD
   double limit_margin = 0.15;          ///< distance to a joint limit where repulsion starts (rad)
   double limit_stiffness = 20.0;       ///< repulsion stiffness (N·m/rad)
+  /// Joint speeds: 0 (the default) leaves them free; f > 0 brakes a joint whose |q̇_i| exceeds
+  /// f·q̇_max,i by M_ii·speed_limit_gain·(|q̇_i| − f·q̇_max,i) against its motion, before the
+  /// torque clamp (it overrides the task: the limit has priority).
+  double speed_limit_fraction = 0.0;
+  double speed_limit_gain = 50.0;  ///< the brake's rate (1/s)
 };
 
 struct TrackerInput {
@@ -66,6 +74,7 @@ struct TrackerOutput {
   Vector6d a_cmd = Vector6d::Zero();  ///< commanded end-effector acceleration
   Vector6d F = Vector6d::Zero();      ///< task-space force Λ(a_cmd − J̇q̇) [N; N·m]
   int saturated_joints = 0;           ///< joints clamped this tick
+  int speed_limited_joints = 0;       ///< joints braked for their speed this tick
   long saturated_ticks = 0;           ///< ticks with any clamping since Reset()
   double min_task_eigenvalue = 0.0;   ///< smallest σ of J M⁻¹ Jᵀ (singularity indicator)
 };
@@ -92,6 +101,9 @@ class OperationalSpaceTracker {
   const Matrix6d& Lambda() const { return Lambda_; }
 
  private:
+  // the speed brake on τ (see the class comment); returns the joints braked
+  int BrakeSpeeds(const core::ArmState& arm, Eigen::VectorXd* tau) const;
+
   int n_ = 0;
   OperationalSpaceOptions options_;
   core::ArmLimits limits_;
