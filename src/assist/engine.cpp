@@ -212,23 +212,34 @@ EngineOutput Engine::MakeOutput() const {
   return out;
 }
 
-void Engine::AddEvent(EngineOutput* out, EngineEvent::Kind kind, double value) const {
-  if (out->num_events >= static_cast<int>(out->events.size())) return;
+// the new event, or nullptr when the tick's events are full (counted in dropped_events)
+EngineEvent* Engine::AddEvent(EngineOutput* out, EngineEvent::Kind kind, double value) const {
+  if (out->num_events >= static_cast<int>(out->events.size())) {
+    ++out->dropped_events;
+    return nullptr;
+  }
   EngineEvent& e = out->events[static_cast<std::size_t>(out->num_events++)];
   e = EngineEvent{};
   e.kind = kind;
   e.value = value;
+  return &e;
 }
 
 void Engine::Switch(int mode, bool requested, double time, EngineOutput* out) {
-  if (mode == mode_ || mode < 0 || mode >= static_cast<int>(policies_.size()) ||
-      !policies_[static_cast<std::size_t>(mode)]) {
+  if (mode == mode_) return;
+  const bool registered = mode >= 0 && mode < static_cast<int>(policies_.size());
+  if (!registered || !policies_[static_cast<std::size_t>(mode)]) {
+    // only an uplink request can name such a mode (the schedule's are checked at construction)
+    if (EngineEvent* e = AddEvent(out, EngineEvent::Kind::kModeRefused, mode)) {
+      e->mode = registered ? mode : -1;
+      e->requested = requested;
+    }
     return;
   }
-  AddEvent(out, EngineEvent::Kind::kModeSwitch, mode);
-  EngineEvent& e = out->events[static_cast<std::size_t>(out->num_events - 1)];
-  e.mode = mode_;
-  e.requested = requested;
+  if (EngineEvent* e = AddEvent(out, EngineEvent::Kind::kModeSwitch, mode)) {
+    e->mode = mode_;
+    e->requested = requested;
+  }
   previous_mode_ = mode_;
   mode_ = mode;
   switch_time_ = time;
@@ -347,13 +358,15 @@ void Engine::Recognize(EngineOutput* out) {
   }
 }
 
+// direct control clamped to the workspace box; a command that is not finite holds the arm's pose
 void Engine::Fallback(const PolicyInput& in, PolicyOutput* out) const {
   *out = PolicyOutput{};
-  const core::Pose& X = in.command.X;
+  const bool finite = in.command.X.p.allFinite() && in.command.X.q.allFinite();
+  const core::Pose& X = finite ? in.command.X : in.arm->X_WE;
   const Eigen::Vector3d p = X.p.cwiseMax(options_.workspace_min).cwiseMin(options_.workspace_max);
   out->mu << p, X.q;
   out->Sigma = setup_.direct_covariance;
-  out->V_ff = p == X.p ? in.command.V : Vector6d::Zero();
+  out->V_ff = finite && p == X.p && in.command.V.allFinite() ? in.command.V : Vector6d::Zero();
   out->bounded = false;
 }
 
@@ -438,6 +451,7 @@ core::Status Engine::Step(const EngineInput& in, EngineOutput* out) {
   if (in.arm == nullptr || in.objects == nullptr) return core::Status::kSizeMismatch;
   if (!std::isfinite(in.time) || !in.arm->X_WE.p.allFinite()) return core::Status::kNotFinite;
   out->num_events = 0;
+  out->dropped_events = 0;
   if (!started_) Start(in);
   TakeCommand(in, out);
   while (next_switch_ < options_.schedule.size() &&

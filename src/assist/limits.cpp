@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "teleassist/assist/engine.hpp"
+#include "teleassist/assist/policy_support.hpp"
 #include "teleassist/assist/registry.hpp"
 
 namespace teleassist::assist {
@@ -21,13 +22,12 @@ void Engine::CheckReach(EngineOutput* out) {
   if (!options_.limits.enabled || !setup_.reach_residual || tasks_.empty()) return;
   const TaskModel& t = *tasks_[static_cast<std::size_t>(task_)];
   if (!t.model || !t.adapted->valid() || t.model->dim < t.model->input_dim + 7) return;
-  const core::Pose to_tracked = PoseInverse(t.site_offset);
   double worst = 0.0;
   int state = -1;
   for (int i = 0; i < t.model->num_states; ++i) {
-    Vector7d mu = t.adapted->mean(i).segment<7>(t.model->input_dim);
-    mu.tail<4>().normalize();
-    const core::Pose X = core::Pose::FromVector(PoseTimes(core::Pose::FromVector(mu), to_tracked));
+    Vector7d mu = StateOutputPose(*t.adapted, i);
+    ToTrackedSite(t.site_offset, &mu);
+    const core::Pose X = core::Pose::FromVector(mu);
     const double residual = setup_.reach_residual(X);
     if (residual > worst) {
       worst = residual;
@@ -36,8 +36,7 @@ void Engine::CheckReach(EngineOutput* out) {
   }
   if (worst <= options_.limits.reach_tolerance_m) return;
   beyond_reach_ = true;
-  AddEvent(out, EngineEvent::Kind::kBeyondReach, worst);
-  if (out->num_events > 0) out->events[static_cast<std::size_t>(out->num_events - 1)].mode = state;
+  if (EngineEvent* e = AddEvent(out, EngineEvent::Kind::kBeyondReach, worst)) e->mode = state;
 }
 
 // The arm held away from the active mode's reference: the reference position of this tick (a
@@ -55,8 +54,8 @@ void Engine::CheckStall(const EngineInput& in, EngineOutput* out) {
         std::clamp<Eigen::Index>(static_cast<Eigen::Index>(std::floor(steps)), 0, rows - 1);
     Vector7d mu = r.plan->means.row(row).head<7>().transpose();
     mu.tail<4>().normalize();
-    const TaskModel& t = *tasks_[static_cast<std::size_t>(task_)];
-    ref = PoseTimes(core::Pose::FromVector(mu), PoseInverse(t.site_offset)).head<3>();
+    ToTrackedSite(tasks_[static_cast<std::size_t>(task_)]->site_offset, &mu);
+    ref = mu.head<3>();
   }
   const Eigen::Vector3d& p = in.arm->X_WE.p;
   const double gap = (ref - p).norm();

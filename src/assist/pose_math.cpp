@@ -1,8 +1,9 @@
-// Pose helpers shared by the engine and the policies (policy.hpp).
+// Pose helpers shared by the engine and the policies (policy.hpp, policy_support.hpp).
 #include <cmath>
 #include <limits>
 
 #include "teleassist/assist/policy.hpp"
+#include "teleassist/assist/policy_support.hpp"
 
 namespace teleassist::assist {
 
@@ -50,6 +51,49 @@ Vector6d MeanTwist(const Eigen::Ref<const Eigen::MatrixXd>& J, const core::Quat4
   const core::Quat4 q = mu.tail<4>();
   twist.tail<3>() = 2.0 * core::QuatMultiply(q_dot, core::QuatConjugate(q)).tail<3>();
   return twist;
+}
+
+// The helper layer (policy_support.hpp).
+
+bool HasModel(const TaskModel& task, ModelNeed need) {
+  return need == ModelNeed::kPose ? task.model != nullptr && task.adapted != nullptr
+                                  : task.phase_model != nullptr && task.adapted_phase != nullptr;
+}
+
+std::string NoModelMessage(ModelNeed need, std::string_view who_needs) {
+  return std::string(who_needs) + (need == ModelNeed::kPose
+                                       ? " a pose-input model (assistance.models)"
+                                       : " a phase model (assistance.models[].phase_model)");
+}
+
+bool CommandFinite(const OperatorCommand& command) {
+  return command.X.p.allFinite() && command.X.q.allFinite() && command.V.allFinite();
+}
+
+Vector7d ToModelSite(const core::Pose& X, const core::Pose& offset) { return PoseTimes(X, offset); }
+
+Vector6d ToModelSiteTwist(const core::Pose& X, const Vector6d& V, const core::Pose& offset) {
+  if (IsIdentity(offset)) return V;
+  Vector6d twist = V;
+  twist.head<3>() += V.tail<3>().cross(core::QuatToRotation(X.q) * offset.p);
+  return twist;
+}
+
+void ToTrackedSite(const core::Pose& offset, Vector7d* x, Vector6d* V) {
+  if (IsIdentity(offset)) return;
+  const core::Pose inverse = PoseInverse(offset);
+  const core::Quat4 q = x->tail<4>();
+  if (V != nullptr) {
+    const Eigen::Vector3d lever = core::QuatToRotation(q) * inverse.p;
+    V->head<3>() += V->tail<3>().cross(lever);
+  }
+  *x = PoseTimes(core::Pose::FromVector(*x), inverse);
+}
+
+Vector7d StateOutputPose(const hsmm::AdaptedModel& adapted, int state) {
+  Vector7d mu = adapted.mean(state).segment<7>(adapted.model().input_dim);
+  mu.tail<4>().normalize();
+  return mu;
 }
 
 }  // namespace teleassist::assist

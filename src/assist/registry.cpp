@@ -1,6 +1,7 @@
 // The policy registry: the list in policies/policies.def (registry.hpp).
 #include "teleassist/assist/registry.hpp"
 
+#include <stdexcept>
 #include <vector>
 
 namespace teleassist::assist {
@@ -9,13 +10,31 @@ namespace teleassist::assist {
 #include "policies/policies.def"
 #undef TELEASSIST_POLICY
 
-std::span<const PolicyRegistration> Policies() {
-  static const std::vector<PolicyRegistration> policies = {
+namespace {
+
+std::vector<PolicyRegistration>& Registry() {
+  static std::vector<PolicyRegistration> policies = {
 #define TELEASSIST_POLICY(name) name##Registration(),
 #include "policies/policies.def"
 #undef TELEASSIST_POLICY
   };
   return policies;
+}
+
+}  // namespace
+
+std::span<const PolicyRegistration> Policies() { return Registry(); }
+
+int AddPolicy(const PolicyRegistration& registration) {
+  if (registration.name.empty() || registration.parse == nullptr || registration.make == nullptr) {
+    throw std::invalid_argument("AddPolicy: a registration needs a name, parse and make");
+  }
+  if (FindPolicy(registration.name) >= 0) {
+    throw std::invalid_argument("AddPolicy: a policy named '" + std::string(registration.name) +
+                                "' is already registered");
+  }
+  Registry().push_back(registration);
+  return static_cast<int>(Registry().size()) - 1;
 }
 
 int FindPolicy(std::string_view name) {
@@ -32,6 +51,16 @@ std::string PolicyNames() {
     if (!names.empty()) names += ", ";
     names += r.name;
   }
+  return names;
+}
+
+}  // namespace teleassist::assist
+
+namespace teleassist::assist {
+
+teleop::ModeNames PolicyModeNames() {
+  teleop::ModeNames names;
+  for (const PolicyRegistration& r : Policies()) names.emplace_back(r.name);
   return names;
 }
 

@@ -210,6 +210,22 @@ void ConfigNode::Fail(const std::string& problem) const {
   throw ConfigError(*file_, Place(), path_.empty() ? problem : path_ + ": " + problem);
 }
 
+void ConfigNode::FailAtKey(const std::string& key_path, const std::string& problem) const {
+  ConfigNode at = *this;
+  bool found = true;
+  for (std::size_t begin = 0; found;) {
+    const std::size_t dot = key_path.find('.', begin);
+    const std::string key = key_path.substr(begin, dot == std::string::npos ? dot : dot - begin);
+    found = at.Has(key);
+    if (!found) break;
+    at = at.Child(key);
+    if (dot == std::string::npos) at.Fail(problem);
+    found = !at.IsNull();
+    begin = dot + 1;
+  }
+  Fail(key_path + " " + problem);
+}
+
 bool ConfigNode::Has(const std::string& key) const {
   return node_.IsMap() && static_cast<bool>(node_[key]);
 }

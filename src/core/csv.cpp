@@ -86,9 +86,7 @@ CsvTable ParseCsv(const std::string& text, const std::string& file) {
     std::vector<double> row(fields.size());
     for (size_t i = 0; i < fields.size(); ++i) {
       const std::string& f = fields[i];
-      const char* end = f.data() + f.size();
-      std::from_chars_result result = std::from_chars(f.data(), end, row[i]);
-      if (f.empty() || result.ec != std::errc() || result.ptr != end) {
+      if (!ParseNumber(f, &row[i])) {
         throw FileFormatError(file, std::to_string(line_number),
                               "column '" + table.columns[i] + "': not a number ('" + f + "')");
       }
@@ -114,6 +112,24 @@ CsvTable ParseCsv(const std::string& text, const std::string& file) {
 CsvTable ReadCsv(const std::filesystem::path& path) { return ParseCsv(ReadFile(path), path.string()); }
 
 std::string FormatNumber(double value) { return fmt::format("{}", value); }
+
+bool ParseNumber(std::string_view text, double* value) {
+  double v = 0.0;
+  const char* end = text.data() + text.size();
+  const std::from_chars_result r = std::from_chars(text.data(), end, v);
+  if (text.empty() || r.ec != std::errc() || r.ptr != end) return false;
+  *value = v;
+  return true;
+}
+
+bool ParseInteger(std::string_view text, long* value) {
+  long v = 0;
+  const char* end = text.data() + text.size();
+  const std::from_chars_result r = std::from_chars(text.data(), end, v);
+  if (text.empty() || r.ec != std::errc() || r.ptr != end) return false;
+  *value = v;
+  return true;
+}
 
 void WriteCsvRow(std::ostream& out, const Eigen::Ref<const Eigen::VectorXd>& row) {
   fmt::memory_buffer buffer;

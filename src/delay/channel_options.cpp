@@ -62,11 +62,7 @@ ChannelOptions ParseChannelOptions(const core::ConfigNode& node) {
   o.send_rate_hz = node.GetDouble("send_rate_hz", o.send_rate_hz);
   o.in_order = node.GetBool("in_order", o.in_order);
   const ChannelOptionsProblem problem = CheckChannelOptions(o);
-  if (problem.key != nullptr) {
-    // at the offending key when the file gives it, else at the section
-    if (node.Has(problem.key)) node.Child(problem.key).Fail(problem.problem);
-    node.Fail(std::string(problem.key) + " " + problem.problem);
-  }
+  if (problem.key != nullptr) node.FailAtKey(problem.key, problem.problem);
   return o;
 }
 

@@ -344,7 +344,22 @@ void Runner::LogEngineEvents(double t) {
             std::string(core::StatusName(static_cast<core::Status>(static_cast<int>(e.value)))) +
                 ": direct control for the tick");
         break;
+      case Kind::kModeRefused:
+        log_->Event(t, "mode_refused", e.value,
+                    e.mode < 0 ? fmt::format("operator request for mode {}, which is not "
+                                             "registered (modes: {}): stays in {}",
+                                             e.value, assist::PolicyNames(),
+                                             assist::Engine::ModeName(engine_out_.mode))
+                               : fmt::format("operator request for {}, which the models cannot "
+                                             "serve: stays in {}",
+                                             assist::Engine::ModeName(e.mode),
+                                             assist::Engine::ModeName(engine_out_.mode)));
+        break;
     }
+  }
+  if (engine_out_.dropped_events > 0) {
+    log_->Event(t, "events_dropped", engine_out_.dropped_events,
+                "engine events of this tick beyond the 8 an output holds (not logged)");
   }
 }
 

@@ -104,7 +104,8 @@ void ParseOperator(const core::ConfigNode& node, TrialOptions* o) {
                             "' (expected one of: scripted, recorded)");
   }
   if (node.Has("scripted"))
-    o->scripted = operators::ParseScriptedOptions(node.Child("scripted"), o->task);
+    o->scripted = operators::ParseScriptedOptions(node.Child("scripted"), o->task,
+                                                  assist::PolicyModeNames());
   o->scripted.task = o->task;
   if (node.Has("population")) {
     o->population = operators::ParsePopulationOptions(node.Child("population"));
@@ -115,7 +116,8 @@ void ParseOperator(const core::ConfigNode& node, TrialOptions* o) {
   // the population's member: its skill and its family's behaviour over the scripted section
   o->scripted = operators::ApplyMember(o->population, o->scripted);
   if (node.Has("recorded")) {
-    o->recorded = operators::ParseRecordedOptions(node.Child("recorded"));
+    o->recorded =
+        operators::ParseRecordedOptions(node.Child("recorded"), assist::PolicyModeNames());
     // ParseRecordedOptions resolves against the config's folder already; made absolute here so
     // that the resolved config reruns from anywhere
     if (!o->recorded.file.empty()) {

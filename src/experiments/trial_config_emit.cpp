@@ -33,7 +33,7 @@ void EmitSchedule(YamlWriter& w, const std::vector<operators::ModeSwitch>& sched
     flow += "{";
     if (s.time_s >= 0) flow += "time_s: " + core::FormatNumber(s.time_s) + ", ";
     if (!s.after_phase.empty()) flow += "after: " + s.after_phase + ", ";
-    flow += "mode: " + std::string(teleop::ModeName(s.mode)) + "}";
+    flow += "mode: " + std::string(assist::Engine::ModeName(s.mode)) + "}";
   }
   w.Raw("schedule", flow + "]",
         "mode switches: [{time_s: 2.0, mode: sc}, {after: approach, mode: ac}]");

@@ -40,9 +40,13 @@ std::unique_ptr<operators::Operator> MakeOperator(const TrialOptions& o, const c
     if (cache != nullptr && !o.recorded.derive_gripper) {
       // without a derived gripper, LoadRecording is the file as read: read once per worker
       *grip = operators::DerivedGrip{};
-      op->Reset(*cache->Recording(o.recorded.file), o.recorded);
+      const auto recording = cache->Recording(o.recorded.file);
+      operators::CheckRecordingModes(*recording, assist::PolicyModeNames());
+      op->Reset(*recording, o.recorded);
     } else {
-      op->Reset(operators::LoadRecording(o.recorded, grip), o.recorded);
+      const operators::Recording recording = operators::LoadRecording(o.recorded, grip);
+      operators::CheckRecordingModes(recording, assist::PolicyModeNames());
+      op->Reset(recording, o.recorded);
     }
     return op;
   }

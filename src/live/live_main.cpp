@@ -123,8 +123,7 @@ class Session {
     LiveOperatorOptions lo;
     lo.control_dt = 1.0 / o_.control_rate_hz;
     lo.capacity_s = o_.time_limit_s + 1.0;
-    const std::optional<teleop::Mode> mode = teleop::ParseMode(o_.assistance.mode);
-    op_.Reset(lo, X_start, mode ? static_cast<int>(*mode) : 0);
+    op_.Reset(lo, X_start, std::max(0, assist::FindPolicy(o_.assistance.mode)));
     return std::make_unique<ForwardingOperator>(&op_);
   }
 
@@ -283,7 +282,7 @@ std::string Session::Values(const experiments::TrialTick& tick) const {
   return fmt::format(
       "{} (requested {})\n{:.3f} s up + {:.3f} s down\n{}\ntask {} state {}{}\n{:.2f} "
       "s{}\n{}\n{}\n{}",
-      assist::Engine::ModeName(e.mode), teleop::ModeName(static_cast<teleop::Mode>(c.mode)),
+      assist::Engine::ModeName(e.mode), assist::Engine::ModeName(c.mode),
       o_.uplink.delay_s, o_.downlink.delay_s,
       rx.has_packet ? fmt::format("{:.3f} s", rx.age_s) : std::string("no packet yet"), e.task,
       e.state, e.fallback ? " (fallback: direct)" : "", tick.t, paused_ ? "  PAUSED" : "",
@@ -423,16 +422,15 @@ void Session::HandleInput(const experiments::TrialTick& tick) {
         c.gripper_closed = !c.gripper_closed;
         break;
       case GLFW_KEY_1:
-        c.mode = static_cast<int>(teleop::Mode::kDirect);
-        break;
       case GLFW_KEY_2:
-        c.mode = static_cast<int>(teleop::Mode::kShared);
-        break;
       case GLFW_KEY_3:
-        c.mode = static_cast<int>(teleop::Mode::kAutonomous);
-        break;
       case GLFW_KEY_4:
-        c.mode = static_cast<int>(teleop::Mode::kVirtualFixture);
+      case GLFW_KEY_5:
+      case GLFW_KEY_6:
+      case GLFW_KEY_7:
+      case GLFW_KEY_8:
+      case GLFW_KEY_9:  // the registered modes in registry order: 1 dc, 2 sc, 3 ac, 4 vfc, 5 blend
+        if (key - GLFW_KEY_1 < static_cast<int>(assist::Policies().size())) c.mode = key - GLFW_KEY_1;
         break;
       case GLFW_KEY_P:
         paused_ = !paused_;
@@ -605,8 +603,8 @@ int Run(int argc, char** argv) {
       "Mouse: left drag moves the hand in the view plane, wheel moves it in depth, right drag or\n"
       "Shift+drag rotates. Keys: arrows / PageUp / PageDown nudge 1 cm, A/D roll, C close, O "
       "open,\n"
-      "Space toggle gripper, 1-4 mode dc/sc/ac/vfc, P pause, H hand back to start, R restart the\n"
-      "trial, I inset of the "
+      "Space toggle gripper, 1-9 the registered modes (1 dc, 2 sc, 3 ac, 4 vfc, 5 blend, ...),\n"
+      "P pause, H hand back to start, R restart the trial, I inset of the "
       "true scene, G ghost (with --ghost), S screenshot, Esc/Q quit. Exit 69 without a display.",
       "teleassist-live"};
   app.add_option("config", args.config, "trial config (YAML)")->required();

@@ -10,7 +10,7 @@ void ModeScheduler::Reset(const std::vector<ModeSwitch>& schedule,
   for (std::size_t i = 0; i < schedule.size(); ++i) {
     entries_[i].time_s = schedule[i].time_s;
     entries_[i].after = i < after_index.size() ? after_index[i] : -1;
-    entries_[i].mode = static_cast<int>(schedule[i].mode);
+    entries_[i].mode = schedule[i].mode;
   }
 }
 

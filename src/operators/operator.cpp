@@ -1,6 +1,5 @@
 #include "teleassist/operators/operator.hpp"
 
-#include <optional>
 
 #include "teleassist/core/config.hpp"
 #include "teleassist/core/csv.hpp"
@@ -8,7 +7,8 @@
 namespace teleassist::operators {
 
 std::vector<ModeSwitch> ParseModeSchedule(const core::ConfigNode& node,
-                                          const std::vector<std::string>& phases) {
+                                          const std::vector<std::string>& phases,
+                                          const teleop::ModeNames& modes) {
   std::vector<ModeSwitch> schedule;
   if (node.IsNull()) return schedule;
   for (const core::ConfigNode& element : node.Elements()) {
@@ -19,13 +19,12 @@ std::vector<ModeSwitch> ParseModeSchedule(const core::ConfigNode& node,
     }
     ModeSwitch s;
     const std::string name = element.GetString("mode");
-    const std::optional<teleop::Mode> mode = teleop::ParseMode(name);
-    if (!mode) {
-      element.Child("mode").Fail("unknown mode '" + name +
-                                 "' (expected one of: dc, sc, ac, vfc, direct, shared, "
-                                 "autonomous, virtual_fixture)");
+    s.mode = teleop::FindMode(modes, name);
+    if (s.mode < 0) {
+      element.Child("mode").Fail("unknown mode '" + name + "' (expected one of: " +
+                                 teleop::ModeList(modes) +
+                                 "; direct, shared, autonomous, virtual_fixture)");
     }
-    s.mode = *mode;
     const bool has_time = element.Has("time_s"), has_after = element.Has("after");
     if (has_time == has_after) {
       element.Fail("a mode switch needs exactly one of " +

@@ -92,10 +92,10 @@ Recording FromTable(const core::CsvTable& table, const std::string& text) {
     }
     if (imode >= 0) {
       const double m = value(imode);
-      if (!(m >= 0.0 && m < teleop::kNumModes && m == std::floor(m))) {
+      if (!(m >= 0.0 && m < 1e6 && m == std::floor(m))) {
         throw core::FileFormatError(file, line,
-                                    "column 'mode': expected a mode 0 (dc), 1 (sc), 2 (ac) or 3 "
-                                    "(vfc), got " +
+                                    "column 'mode': expected a mode index (0 dc, 1 sc, 2 ac, 3 vfc, "
+                                    "then the other registered modes), got " +
                                         core::FormatNumber(m));
       }
       rec.mode.push_back(static_cast<int>(m));
@@ -123,6 +123,22 @@ Recording ReadRecording(const std::filesystem::path& path) {
 
 Recording ParseRecording(const std::string& text, const std::string& file) {
   return FromTable(core::ParseCsv(text, file), text);
+}
+
+void CheckRecordingModes(const Recording& recording, const teleop::ModeNames& modes) {
+  for (std::size_t i = 0; i < recording.mode.size(); ++i) {
+    const int m = recording.mode[i];
+    if (m >= 0 && m < static_cast<int>(modes.size())) continue;
+    std::string known;
+    for (std::size_t k = 0; k < modes.size(); ++k) {
+      known += (known.empty() ? "" : ", ") + std::to_string(k) + " " + modes[k];
+    }
+    throw core::FileFormatError(recording.source, "",
+                                "column 'mode': sample " + std::to_string(i + 1) + " (t = " +
+                                    core::FormatNumber(recording.t[i]) + " s) requests mode " +
+                                    std::to_string(m) + ", which is not registered (" + known +
+                                    ")");
+  }
 }
 
 Recording LoadRecording(const RecordedOptions& options, DerivedGrip* grip) {
@@ -183,7 +199,7 @@ void ParseDerivation(const core::ConfigNode& node, RecordedOptions* o) {
 
 }  // namespace
 
-RecordedOptions ParseRecordedOptions(const core::ConfigNode& node) {
+RecordedOptions ParseRecordedOptions(const core::ConfigNode& node, const teleop::ModeNames& modes) {
   node.ExpectKeys({"file", "start_s", "time_scale", "interpolation", "schedule", "gripper",
                    "frames", "demo", "dwell", "posture"});
   RecordedOptions o;
@@ -203,7 +219,7 @@ RecordedOptions ParseRecordedOptions(const core::ConfigNode& node) {
         .Fail("unknown interpolation '" + interpolation + "' (expected one of: linear, hold)");
   }
   o.hold = interpolation == "hold";
-  if (node.Has("schedule")) o.schedule = ParseModeSchedule(node.Child("schedule"), {});
+  if (node.Has("schedule")) o.schedule = ParseModeSchedule(node.Child("schedule"), {}, modes);
   ParseDerivation(node, &o);
   return o;
 }
@@ -220,9 +236,8 @@ void RecordedOperator::Reset(const Recording& recording, const RecordedOptions& 
             "times must be finite and strictly increasing (sample " + std::to_string(i) + ")");
     Require(std::abs(recording.pose[i].q.norm() - 1.0) <= kRecordingQuatNormTolerance,
             "quaternion of sample " + std::to_string(i) + " is not unit");
-    Require(
-        recording.mode.empty() || (recording.mode[i] >= 0 && recording.mode[i] < teleop::kNumModes),
-        "unknown mode in sample " + std::to_string(i));
+    Require(recording.mode.empty() || recording.mode[i] >= 0,
+            "negative mode in sample " + std::to_string(i));
   }
   Require(options.time_scale > 0.0 && std::isfinite(options.time_scale),
           "time_scale must be finite and > 0");

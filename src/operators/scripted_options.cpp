@@ -206,21 +206,6 @@ void ParseImprecision(const core::ConfigNode& i, ImprecisionOptions* m) {
   m->speed_variation = i.GetDouble("speed_variation", m->speed_variation);
 }
 
-// a problem at its key when the file gives it (`fitts.a_s`: under `fitts:`), else at the section
-[[noreturn]] void FailAt(const core::ConfigNode& node, const Problem& p) {
-  const std::size_t dot = p.key.find('.');
-  if (dot == std::string::npos) {
-    if (node.Has(p.key)) node.Child(p.key).Fail(p.what);
-  } else {
-    const std::string section = p.key.substr(0, dot), key = p.key.substr(dot + 1);
-    if (node.Has(section) && !node.Child(section).IsNull()) {
-      const core::ConfigNode s = node.Child(section);
-      if (s.Has(key)) s.Child(key).Fail(p.what);
-    }
-  }
-  node.Fail(p.key + " " + p.what);
-}
-
 }  // namespace
 
 std::string_view AcceptanceName(Acceptance a) {
@@ -252,7 +237,8 @@ std::vector<std::string> ScriptedPhaseNames(teleop::TaskKind task) {
   return {std::begin(kValvePhases), std::end(kValvePhases)};
 }
 
-ScriptedOptions ParseScriptedOptions(const core::ConfigNode& node, teleop::TaskKind task) {
+ScriptedOptions ParseScriptedOptions(const core::ConfigNode& node, teleop::TaskKind task,
+                                     const teleop::ModeNames& modes) {
   ScriptedOptions o;
   o.task = task;
   if (node.IsNull()) return o;
@@ -285,9 +271,10 @@ ScriptedOptions ParseScriptedOptions(const core::ConfigNode& node, teleop::TaskK
     ParseImprecision(node.Child("imprecision"), &o.imprecision);
   }
   const Problem problem = Check(o);
-  if (!problem.key.empty()) FailAt(node, problem);
+  // at its key when the file gives it (`fitts.a_s`: under `fitts:`), else at the section
+  if (!problem.key.empty()) node.FailAtKey(problem.key, problem.what);
   if (node.Has("schedule"))
-    o.schedule = ParseModeSchedule(node.Child("schedule"), ScriptedPhaseNames(task));
+    o.schedule = ParseModeSchedule(node.Child("schedule"), ScriptedPhaseNames(task), modes);
   return o;
 }
 

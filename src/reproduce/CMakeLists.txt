@@ -3,7 +3,7 @@
 # (gnuplot), videos, README.
 teleassist_add_module(reproduce
   SOURCES offline.cpp options.cpp real_valve.cpp reproduce.cpp report.cpp report_plots.cpp
-  PUBLIC teleassist::sweep teleassist::experiments teleassist::hsmm teleassist::stats
-         teleassist::core
+  PUBLIC teleassist::sweep teleassist::experiments teleassist::hsmm teleassist::assist
+         teleassist::operators teleassist::teleop teleassist::stats teleassist::core
   PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
 target_include_directories(teleassist_reproduce PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

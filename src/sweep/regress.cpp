@@ -51,9 +51,7 @@ struct BaselineRow {
 double FiniteField(const std::string& text, const std::string& file, int line,
                    const std::string& column) {
   double v = 0.0;
-  const char* end = text.data() + text.size();
-  const std::from_chars_result r = std::from_chars(text.data(), end, v);
-  if (text.empty() || r.ec != std::errc() || r.ptr != end) {
+  if (!core::ParseNumber(text, &v)) {
     throw core::FileFormatError(
         file, std::to_string(line),
         "column '" + column + "': not a number ('" + core::EchoValue(text) + "')");

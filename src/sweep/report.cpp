@@ -40,15 +40,7 @@ std::string WithInterval(const stats::Estimate& e, double scale, int digits, int
   return s;
 }
 
-bool IsNumber(const std::string& text, double* value) {
-  try {
-    std::size_t used = 0;
-    *value = std::stod(text, &used);
-    return used == text.size();
-  } catch (const std::exception&) {
-    return false;
-  }
-}
+bool IsNumber(const std::string& text, double* value) { return core::ParseNumber(text, value); }
 
 }  // namespace report_detail
 

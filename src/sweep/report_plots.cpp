@@ -18,6 +18,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// a grouping value already found numeric (IsNumber), as its number
+double Number(const std::string& text) {
+  double v = 0.0;
+  core::ParseNumber(text, &v);
+  return v;
+}
+
 std::string FileSafe(const std::string& key) {
   std::string s = key;
   for (char& c : s) {
@@ -87,7 +94,7 @@ std::vector<Series> SeriesAgainst(const Manifest& manifest, const Layout& layout
   }
   for (Series& s : series) {
     std::sort(s.points.begin(), s.points.end(), [gx](const Cell* a, const Cell* b) {
-      return std::stod(a->values[gx]) < std::stod(b->values[gx]);
+      return Number(a->values[gx]) < Number(b->values[gx]);
     });
   }
   return series;
@@ -97,7 +104,7 @@ std::vector<Series> SeriesAgainst(const Manifest& manifest, const Layout& layout
 double Dodge(const std::vector<Cell>& cells, std::size_t gx) {
   double lo = INFINITY, hi = -INFINITY;
   for (const Cell& c : cells) {
-    const double x = std::stod(c.values[gx]);
+    const double x = Number(c.values[gx]);
     lo = std::min(lo, x);
     hi = std::max(hi, x);
   }

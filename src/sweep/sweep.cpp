@@ -88,17 +88,15 @@ KeyValue ParseKeyValue(const std::string& text) {
 Shard ParseShard(const std::string& text) {
   const std::size_t slash = text.find('/');
   Shard s;
-  try {
-    if (slash == std::string::npos) throw std::invalid_argument("no slash");
-    std::size_t used = 0;
-    s.index = std::stoi(text.substr(0, slash), &used);
-    if (used != slash) throw std::invalid_argument("trailing");
-    const std::string count = text.substr(slash + 1);
-    s.count = std::stoi(count, &used);
-    if (used != count.size()) throw std::invalid_argument("trailing");
-  } catch (const std::exception&) {
+  long index = 0, count = 0;
+  if (slash == std::string::npos ||
+      !core::ParseInteger(std::string_view(text).substr(0, slash), &index) ||
+      !core::ParseInteger(std::string_view(text).substr(slash + 1), &count) || index > 1 << 30 ||
+      count > 1 << 30) {
     throw core::UsageError("--shard '" + text + "': expected I/N (e.g. 2/4)");
   }
+  s.index = static_cast<int>(index);
+  s.count = static_cast<int>(count);
   if (s.count < 1 || s.index < 1 || s.index > s.count) {
     throw core::UsageError("--shard '" + text + "': need 1 <= I <= N");
   }

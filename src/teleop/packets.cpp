@@ -25,3 +25,27 @@ std::optional<Mode> ParseMode(std::string_view name) {
 }
 
 }  // namespace teleassist::teleop
+
+namespace teleassist::teleop {
+
+const ModeNames& PaperModeNames() {
+  static const ModeNames names = {"dc", "sc", "ac", "vfc"};
+  return names;
+}
+
+int FindMode(const ModeNames& modes, std::string_view name) {
+  const std::optional<Mode> paper = ParseMode(name);
+  const std::string_view wanted = paper ? ModeName(*paper) : name;
+  for (std::size_t i = 0; i < modes.size(); ++i) {
+    if (modes[i] == wanted) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::string ModeList(const ModeNames& modes) {
+  std::string list;
+  for (const std::string& m : modes) list += (list.empty() ? "" : ", ") + m;
+  return list;
+}
+
+}  // namespace teleassist::teleop

@@ -6,16 +6,21 @@ teleassist_add_test(assist_policies_test
   SOURCES phase_dynamics_test.cpp virtual_fixture_test.cpp blend_test.cpp shared_test.cpp
   LIBS teleassist::assist)
 
-# Allocation check of the engine's and the remote controller's Step (see tests/hsmm).
+# Allocation check of the engine's and the remote controller's Step in every registered mode,
+# switching, re-planning and re-adapting (see tests/hsmm).
 if(NOT TELEASSIST_SANITIZE)
   teleassist_add_test(assist_noalloc_test SOURCES no_alloc_test.cpp
                       LIBS teleassist::assist teleassist::malloc_counter)
 endif()
 
-# Allocation check of Activate() and Step() (replaces malloc in this executable; not with a
-# sanitizer, whose allocator it would conflict with)
+# The policy contract for every registered policy (policy_contract_test.cpp; a new mode is covered
+# by registering it). Its allocation check replaces malloc in this executable, which a sanitizer's
+# own allocator would conflict with: in a sanitizer build the other checks run without it.
 if(NOT TELEASSIST_SANITIZE)
-  teleassist_add_test(assist_policies_noalloc_test
-    SOURCES policies_noalloc_test.cpp
-    LIBS teleassist::assist teleassist::malloc_counter)
+  teleassist_add_test(assist_policy_contract_test SOURCES policy_contract_test.cpp
+                      LIBS teleassist::assist teleassist::malloc_counter)
+else()
+  teleassist_add_test(assist_policy_contract_test SOURCES policy_contract_test.cpp
+                      LIBS teleassist::assist)
+  target_compile_definitions(assist_policy_contract_test PRIVATE TELEASSIST_NO_ALLOC_COUNT)
 endif()

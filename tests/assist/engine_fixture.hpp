@@ -16,6 +16,8 @@ namespace teleassist::assist::test {
 struct EngineFixture {
   hsmm::TpHsmm model;
   std::filesystem::path file;
+  hsmm::TpHsmm phase_model;        ///< a random phase-input model (D_in = 1) of the same task
+  std::filesystem::path phase_file;
   teleop::TaskObjects objects;
   core::ArmState arm;
   delay::Received<teleop::UplinkPacket> rx;
@@ -32,6 +34,11 @@ struct EngineFixture {
     }
     file = std::filesystem::temp_directory_path() / ("teleassist_assist_" + name + ".json");
     hsmm::SaveModel(file, model);
+    phase_model = hsmm::test::RandomModel(3, 2, 1, rng);
+    phase_model.dt = 0.1;
+    phase_file =
+        std::filesystem::temp_directory_path() / ("teleassist_assist_" + name + "_phase.json");
+    hsmm::SaveModel(phase_file, phase_model);
     objects.valve_angle = 1.2;
     objects.X_valve.p = Eigen::Vector3d(0.1, -0.2, 0.3);
     objects.X_valve.q = core::Quat4(0.9, 0.1, 0.3, -0.2).normalized();
@@ -43,12 +50,16 @@ struct EngineFixture {
     setup.control_dt = 1e-3;
     setup.task = teleop::TaskKind::kValve;
   }
-  ~EngineFixture() { std::filesystem::remove(file); }
+  ~EngineFixture() {
+    std::filesystem::remove(file);
+    std::filesystem::remove(phase_file);
+  }
 
-  AssistOptions Options(const std::string& mode) const {
+  /// `phase`: the task has the phase model too (every registered mode can run).
+  AssistOptions Options(const std::string& mode, bool phase = false) const {
     AssistOptions o = AssistOptions::Defaults();
     o.mode = mode;
-    o.models = {TaskModelFiles{teleop::TaskKind::kValve, file, {}}};
+    o.models = {TaskModelFiles{teleop::TaskKind::kValve, file, phase ? phase_file : std::filesystem::path{}}};
     return o;
   }
 

@@ -169,6 +169,60 @@ TEST(AssistEngine, UplinkModeRequestSwitchesWithAnEventAndBlends) {
   EXPECT_DOUBLE_EQ(out.blend, 1.0);
 }
 
+// The uplink carries a registry index: a registered mode beyond the paper's four switches like
+// any other; an index that names no registered mode, or a mode the models cannot serve (vfc
+// without a phase model), is refused with an event and the mode stays.
+TEST(AssistEngine, UplinkRequestIsARegistryIndexTheEngineValidates) {
+  EngineFixture f("request_index");
+  Engine engine(f.Options("dc"), f.setup, "trial.yaml");
+  EngineOutput out = engine.MakeOutput();
+  const int blend = FindPolicy("blend");
+  ASSERT_GE(blend, teleop::kNumModes) << "blend is a registered mode beyond teleop::Mode";
+  f.Send(f.StatePose(0), 0.0, static_cast<int>(Policies().size()));
+  ASSERT_EQ(engine.Step(f.Input(0.0), &out), core::Status::kOk);
+  EXPECT_EQ(out.mode, FindPolicy("dc"));
+  ASSERT_EQ(out.num_events, 1);
+  EXPECT_EQ(out.events[0].kind, EngineEvent::Kind::kModeRefused);
+  EXPECT_EQ(out.events[0].value, static_cast<double>(Policies().size()));
+  EXPECT_EQ(out.events[0].mode, -1);
+  f.Send(f.StatePose(0), 0.01, FindPolicy("vfc"));
+  ASSERT_EQ(engine.Step(f.Input(0.01), &out), core::Status::kOk);
+  EXPECT_EQ(out.mode, FindPolicy("dc"));
+  ASSERT_EQ(out.num_events, 1);
+  EXPECT_EQ(out.events[0].kind, EngineEvent::Kind::kModeRefused);
+  EXPECT_EQ(out.events[0].mode, FindPolicy("vfc"));
+  f.Send(f.StatePose(0), 0.02, blend);
+  ASSERT_EQ(engine.Step(f.Input(0.02), &out), core::Status::kOk);
+  EXPECT_EQ(out.mode, blend);
+  ASSERT_EQ(out.num_events, 1);
+  EXPECT_EQ(out.events[0].kind, EngineEvent::Kind::kModeSwitch);
+  EXPECT_TRUE(out.events[0].requested);
+  EXPECT_EQ(out.dropped_events, 0);
+}
+
+// More than 8 events in one tick: the first 8 are kept, the rest counted, not lost unseen. Nine
+// scheduled switches at the same time alternate dc and sc: 9 switch events.
+TEST(AssistEngine, EventsBeyondEightPerTickAreCounted) {
+  EngineFixture f("dropped");
+  AssistOptions o = f.Options("dc");
+  for (int k = 0; k < 9; ++k) o.schedule.push_back(ScheduledSwitch{0.05, k % 2 == 0 ? "sc" : "dc"});
+  Engine engine(o, f.setup, "trial.yaml");
+  EngineOutput out = engine.MakeOutput();
+  f.Send(f.StatePose(0), 0.0);
+  ASSERT_EQ(engine.Step(f.Input(0.0), &out), core::Status::kOk);
+  EXPECT_EQ(out.dropped_events, 0);
+  ASSERT_EQ(engine.Step(f.Input(0.05), &out), core::Status::kOk);
+  EXPECT_EQ(out.num_events, 8);
+  EXPECT_GE(out.dropped_events, 1);
+  for (int k = 0; k < 8; ++k) {
+    EXPECT_EQ(out.events[static_cast<std::size_t>(k)].kind, EngineEvent::Kind::kModeSwitch) << k;
+  }
+  EXPECT_EQ(out.mode, FindPolicy("sc"));  // the ninth switch happened, its event was counted
+  f.rx.fresh = false;
+  ASSERT_EQ(engine.Step(f.Input(0.06), &out), core::Status::kOk);
+  EXPECT_EQ(out.dropped_events, 0) << "the count is per tick";
+}
+
 TEST(AssistEngine, ScheduledSwitchHappensOnTheRemoteClock) {
   EngineFixture f("schedule");
   AssistOptions o = f.Options("dc");

@@ -12,6 +12,7 @@
 #include "teleassist/core/atomic_file.hpp"
 #include "teleassist/core/config.hpp"
 #include "teleassist/experiments/trial.hpp"
+#include "teleassist/teleop/packets.hpp"
 #include "testing.hpp"
 
 namespace teleassist::experiments {
@@ -218,6 +219,45 @@ TEST(AssistTrial, TargetOffsetFiveCentimetresIsCorrectedBySharedAndAutonomousCon
   }
 }
 
+// Modes by registry: the scripted operator's schedule names `blend`, a registered mode beyond the
+// paper's four (teleop::Mode), by name; the uplink carries its registry index and the engine
+// switches on the operator's request, after the approach; the trial completes in blend.
+TEST(AssistTrial, OperatorRequestsARegisteredModeBeyondThePapersFourThroughTheUplink) {
+  const int blend = assist::FindPolicy("blend");
+  ASSERT_GE(blend, teleop::kNumModes);
+  TrialOptions o = LoadTrialConfig(
+      testing::SourceDir() / "configs" / "valve_blend.yaml", testing::SourceDir(),
+      {{"assistance.mode", "dc"}, {"operator.scripted.schedule", "[{after: approach, mode: blend}]"}});
+  o.quiet = true;
+  const fs::path dir = OutDir("request_blend");
+  const TrialResult r = RunTrial(o, dir);
+  EXPECT_TRUE(r.success);
+  EXPECT_EQ(r.mode_switches, 1);
+  const std::string events = Text(dir / "events.csv");
+  EXPECT_NE(events.find(",mode," + std::to_string(blend) + ",blend (operator request; from dc)"),
+            std::string::npos)
+      << events;
+  // the trajectory: direct control (mode 0, no α) first, blend with its α at the end
+  std::ifstream in(dir / "trajectory.csv");
+  std::string header, line, first, last;
+  std::getline(in, header);
+  std::getline(in, first);
+  while (std::getline(in, line)) last = line;
+  const auto column = [&](const std::string& row, const std::string& name) {
+    std::stringstream h(header), v(row);
+    std::string key, value;
+    while (std::getline(h, key, ',') && std::getline(v, value, ',')) {
+      if (key == name) return value;
+    }
+    return std::string("missing");
+  };
+  EXPECT_EQ(column(first, "mode"), "0");
+  EXPECT_EQ(column(last, "mode"), std::to_string(blend));
+  EXPECT_EQ(column(first, "alpha"), "nan");
+  EXPECT_NE(column(last, "alpha"), "nan");
+  EXPECT_NE(column(last, "alpha"), "missing");
+}
+
 TrialOptions Switching(const std::vector<assist::ScheduledSwitch>& schedule, double blend_s) {
   TrialOptions o = WithScriptedOperator(Example("valve_ac.yaml"));
   o.assistance.mode = "dc";
@@ -293,17 +333,29 @@ TEST(AssistTrial, MislabelledTaskIsRecognisedFromTheOperatorStream) {
 
 class Deterministic : public ::testing::TestWithParam<const char*> {};
 
+// Same config and seed: byte-identical logs (each file present and not empty, so that two missing
+// files cannot pass as equal); another seed (the operator's imprecision) gives another trajectory,
+// so the comparison can tell runs apart.
 TEST_P(Deterministic, SameConfigAndSeedGiveIdenticalLogs) {
   const std::string config = GetParam();
   TrialOptions o = Example(config);
   o.time_limit_s = 8.0;
   // folders of their own: ctest runs the modes' tests in parallel
   const fs::path a = OutDir("det_a_" + config), b = OutDir("det_b_" + config);
+  const fs::path c = OutDir("det_c_" + config);
   RunTrial(o, a);
   RunTrial(o, b);
   for (const char* file : {"trajectory.csv", "events.csv", "metrics.json"}) {
+    ASSERT_TRUE(fs::exists(a / file) && fs::exists(b / file)) << config << " " << file;
+    EXPECT_FALSE(Text(a / file).empty()) << config << " " << file;
     EXPECT_EQ(Text(a / file), Text(b / file)) << config << " " << file;
   }
+  TrialOptions other = o;
+  other.seed = o.seed + 1;
+  RunTrial(other, c);
+  ASSERT_TRUE(fs::exists(c / "trajectory.csv")) << config;
+  EXPECT_NE(Text(c / "trajectory.csv"), Text(a / "trajectory.csv"))
+      << config << ": another seed gave the same trajectory";
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, Deterministic,

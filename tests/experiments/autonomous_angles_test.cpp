@@ -21,6 +21,9 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 // delay; autonomous control, which does not wait for the delayed video, gets 25 s (before the
 // fix: 60° never, 67.5° at 51 s after six grasps, 22.5° no grasp at all).
 constexpr double kOpenWithin = 25.0;
+// The trials run past the bound, so that a slower opening is seen as one (a trial cut at the
+// bound would report no success, completion −1, and the bound could not fail on its own).
+constexpr double kTimeLimit = kOpenWithin + 15.0;
 
 TrialOptions AtAngle(double degrees) {
   TrialOptions o =
@@ -28,7 +31,7 @@ TrialOptions AtAngle(double degrees) {
   o.quiet = true;
   o.valve_angle_rad = degrees * kDeg;
   o.compose.workcell.valve_angle = o.valve_angle_rad;
-  o.time_limit_s = kOpenWithin;
+  o.time_limit_s = kTimeLimit;
   o.name = "ac_at_" + std::to_string(static_cast<int>(degrees * 10.0));
   return o;
 }
@@ -42,7 +45,8 @@ TEST_P(AutonomousAngle, OpensTheValveWithOneGrasp) {
       RunTrial(o, fs::temp_directory_path() / ("teleassist_autonomous_angles_" + o.name));
   EXPECT_TRUE(r.success) << degrees << "°: valve at " << r.final_valve_angle_rad / kDeg
                          << "°, end error " << r.end_error_m << " m, " << r.grasps << " grasps";
-  EXPECT_LE(r.completion_time_s, kOpenWithin);
+  EXPECT_GE(r.completion_time_s, 0.0) << degrees << "°: never opened";
+  EXPECT_LE(r.completion_time_s, kOpenWithin) << degrees << "°";
   EXPECT_EQ(r.grasps, 1) << degrees << "°";
   EXPECT_EQ(r.fallback_ticks, 0) << degrees << "°";
   EXPECT_EQ(r.mujoco_warnings, 0) << degrees << "°";

@@ -9,6 +9,8 @@
 
 #include "random_model.hpp"
 #include "teleassist/gauss/gaussian.hpp"
+#include "teleassist/hsmm/forward.hpp"
+#include "teleassist/hsmm/plan.hpp"
 #include "testing.hpp"
 
 namespace teleassist::hsmm {
@@ -257,7 +259,28 @@ TEST(AdaptTest, NoInputModelIsValidForRecognition) {
   Eigen::VectorXd xi(7), log_b(3);
   ASSERT_EQ(AugmentedObservation(m, adapted.mean(1), 0.0, xi), core::Status::kOk);
   adapted.LogEmission(xi, log_b);
-  EXPECT_TRUE(log_b.allFinite());
+  ASSERT_TRUE(log_b.allFinite());
+  Eigen::Index best = -1;
+  log_b.maxCoeff(&best);
+  EXPECT_EQ(best, 1) << "the observation at state 1's mean is state 1's: " << log_b.transpose();
+  // recognition: the online filter, from state 0 (the initial state), moves to state 1 as the
+  // observations stay at state 1's mean, and its log-likelihood stays finite
+  OccupancyFilter filter(m);
+  ASSERT_EQ(filter.Reset(log_b), core::Status::kOk);
+  EXPECT_EQ(filter.MostLikelyState(), 0);
+  for (int step = 0; step < 6; ++step) ASSERT_EQ(filter.GridStep(log_b), core::Status::kOk);
+  EXPECT_EQ(filter.MostLikelyState(), 1) << filter.occupancy().transpose();
+  EXPECT_TRUE(std::isfinite(filter.log_likelihood()));
+  // planning: from the observation alone (its most likely state first) and from the filter
+  Planner planner(adapted, 20);
+  PlanResult plan = planner.MakeResult();
+  ASSERT_EQ(planner.Step(xi, &plan), core::Status::kOk);
+  EXPECT_EQ(plan.states(0), 1);
+  EXPECT_TRUE(plan.means.allFinite());
+  ASSERT_EQ(planner.Step(filter, &plan), core::Status::kOk);
+  EXPECT_EQ(plan.states(0), 1);
+  EXPECT_EQ(plan.states(plan.states.size() - 1), 2) << "the chain ends in its last state";
+  EXPECT_TRUE(plan.means.allFinite());
 }
 
 }  // namespace

@@ -367,6 +367,39 @@ TEST_F(LiveTest, TheGhostIsDrawnIntoTheDelayedView) {
   EXPECT_TRUE(nlohmann::json::parse(ReadText(out / "live.json"))["ghost"].get<bool>());
 }
 
+// Modes by registry in the live window: key 5 requests the fifth registered mode, `blend`, beyond
+// the paper's four; the uplink carries its index, the engine switches, and the recording's mode
+// column (index 4) replays the switch in a batch trial, row for row
+TEST_F(LiveTest, DigitKeyRequestsARegisteredModeBeyondThePapersFourAndTheReplayKeepsIt) {
+  const fs::path dir = testing::MakeTempDir("live_blend");
+  const fs::path out = dir / "run";
+  const std::string window = Start(WriteConfig(dir, 0.1), out, {});
+  ASSERT_FALSE(window.empty()) << ReadText(dir / "run.log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  Xdo("key 5");
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  Xdo("key q");
+  ASSERT_EQ(WaitExit(pid_, 20), 0) << ReadText(dir / "run.log");
+  const std::string events = ReadText(out / "events.csv");
+  EXPECT_NE(events.find(",mode,4,blend (operator request; from dc)"), std::string::npos) << events;
+  const core::CsvTable rec = core::ReadCsv(out / "operator.csv");
+  const int last = static_cast<int>(rec.values.rows()) - 1;
+  ASSERT_GT(last, 500);
+  EXPECT_EQ(rec.values(0, rec.ColumnIndex("mode")), 0.0);
+  EXPECT_EQ(rec.values(last, rec.ColumnIndex("mode")), 4.0);
+  const fs::path replay = dir / "replay";
+  ASSERT_EQ(std::system((std::string(TELEASSIST_PROGRAM) + " trial " +
+                         (out / "replay.yaml").string() + " --quiet --out " + replay.string() +
+                         " > " + (dir / "replay.log").string() + " 2>&1")
+                            .c_str()),
+            0)
+      << ReadText(dir / "replay.log");
+  const std::vector<std::string> a = RowsWithout(ReadText(out / "trajectory.csv"), {"phase"});
+  const std::vector<std::string> b = RowsWithout(ReadText(replay / "trajectory.csv"), {"phase"});
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i], b[i]) << "row " << i;
+}
+
 // R restarts the trial: the run that is written is the restarted one, without the input given
 // before the restart (the hand moved 5 cm and shared control requested)
 TEST_F(LiveTest, ResetRestartsTheTrialFromTheStart) {

@@ -87,8 +87,24 @@ TEST(RecordingTest, EveryBadFileNamesFileLineAndProblem) {
             "rec.csv:3: quaternion (qw, qx, qy, qz) has norm 0.9, expected 1 (within 0.01)");
   EXPECT_EQ(FormatErrorOf("t,x,y,z,qw,qx,qy,qz,gripper\n0,0,0,0,1,0,0,0,0\n1,0,0,0,1,0,0,0,0.5\n"),
             "rec.csv:3: column 'gripper': expected 0 (open) or 1 (closed), got 0.5");
-  EXPECT_EQ(FormatErrorOf("t,x,y,z,qw,qx,qy,qz,mode\n0,0,0,0,1,0,0,0,4\n1,0,0,0,1,0,0,0,0\n"),
-            "rec.csv:2: column 'mode': expected a mode 0 (dc), 1 (sc), 2 (ac) or 3 (vfc), got 4");
+  EXPECT_EQ(FormatErrorOf("t,x,y,z,qw,qx,qy,qz,mode\n0,0,0,0,1,0,0,0,1.5\n1,0,0,0,1,0,0,0,0\n"),
+            "rec.csv:2: column 'mode': expected a mode index (0 dc, 1 sc, 2 ac, 3 vfc, then the "
+            "other registered modes), got 1.5");
+  EXPECT_EQ(FormatErrorOf("t,x,y,z,qw,qx,qy,qz,mode\n0,0,0,0,1,0,0,0,-1\n1,0,0,0,1,0,0,0,0\n"),
+            "rec.csv:2: column 'mode': expected a mode index (0 dc, 1 sc, 2 ac, 3 vfc, then the "
+            "other registered modes), got -1");
+  // an index beyond the modes offered: refused against the list (the trial passes the registry)
+  const Recording five =
+      ParseRecording("t,x,y,z,qw,qx,qy,qz,mode\n0,0,0,0,1,0,0,0,0\n0.5,0,0,0,1,0,0,0,4\n", "rec.csv");
+  EXPECT_NO_THROW(CheckRecordingModes(five, {"dc", "sc", "ac", "vfc", "blend"}));
+  try {
+    CheckRecordingModes(five, teleop::PaperModeNames());
+    ADD_FAILURE() << "mode 4 of 4 modes accepted";
+  } catch (const core::FileFormatError& e) {
+    EXPECT_STREQ(e.what(),
+                 "rec.csv: column 'mode': sample 2 (t = 0.5 s) requests mode 4, which is not "
+                 "registered (0 dc, 1 sc, 2 ac, 3 vfc)");
+  }
   EXPECT_EQ(FormatErrorOf("t,x,y,z,qw,qx,qy,qz\n0,0,0,0,1,0,0,0\n"),
             "rec.csv: 1 sample: a recording needs at least 2");
   EXPECT_EQ(FormatErrorOf("t,x,y,z,qw,qx,qy,qz\n"),
@@ -264,7 +280,7 @@ TEST(RecordedOperatorTest, ScheduleFiresOnceAtItsTime) {
   RecordedOptions o;
   ModeSwitch s;
   s.time_s = 0.25;
-  s.mode = teleop::Mode::kShared;
+  s.mode = static_cast<int>(teleop::Mode::kShared);
   o.schedule = {s};
   RecordedOperator op;
   op.Reset(ParseRecording("t,x,y,z,qw,qx,qy,qz\n0,0,0,0,1,0,0,0\n1,0,0,0,1,0,0,0\n", "b.csv"), o);
@@ -306,7 +322,13 @@ TEST(RecordedOptionsTest, ParsesAndResolvesTheFileAgainstTheConfigFolder) {
   EXPECT_EQ(o.time_scale, 2.0);
   ASSERT_EQ(o.schedule.size(), 1u);
   EXPECT_EQ(o.schedule[0].time_s, 3.0);
-  EXPECT_EQ(o.schedule[0].mode, teleop::Mode::kShared);
+  EXPECT_EQ(o.schedule[0].mode, static_cast<int>(teleop::Mode::kShared));
+  // a mode beyond the paper's four, by name, when the modes offered have it (its index)
+  const RecordedOptions blend = ParseRecordedOptions(
+      core::ConfigNode::Parse("file: a.csv\nschedule: [{time_s: 1, mode: blend}]\n", "/t/trial.yaml"),
+      {"dc", "sc", "ac", "vfc", "blend"});
+  ASSERT_EQ(blend.schedule.size(), 1u);
+  EXPECT_EQ(blend.schedule[0].mode, 4);
   const core::ConfigNode absolute =
       core::ConfigNode::Parse("file: /data/d.csv\n", "/trials/a/trial.yaml");
   EXPECT_EQ(ParseRecordedOptions(absolute).file, std::filesystem::path("/data/d.csv"));
@@ -357,7 +379,7 @@ TEST(RecordedOptionsTest, BadKeysAndValuesAreLocated) {
             "trial.yaml:3:6: unknown key 'schedule[0].after' (expected one of: time_s, mode)");
   EXPECT_EQ(ConfigErrorOf(parse("file: a.csv\nschedule:\n  - {time_s: 1, mode: xx}\n")),
             "trial.yaml:3:23: schedule[0].mode: unknown mode 'xx' (expected one of: dc, sc, ac, "
-            "vfc, direct, shared, autonomous, virtual_fixture)");
+            "vfc; direct, shared, autonomous, virtual_fixture)");
   EXPECT_EQ(ConfigErrorOf(parse("file: a.csv\nschedule:\n  - {mode: sc}\n")),
             "trial.yaml:3:5: schedule[0]: a mode switch needs exactly one of 'time_s'");
 }

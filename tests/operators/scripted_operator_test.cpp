@@ -297,9 +297,9 @@ TEST(ScriptedOperatorTest, ModeScheduleFiresAtTheTimeAndAfterAPhase) {
   ScriptedOptions o = Defaults(TaskKind::kValve);
   ModeSwitch at_time, after_approach;
   at_time.time_s = 1.0;
-  at_time.mode = teleop::Mode::kShared;
+  at_time.mode = static_cast<int>(teleop::Mode::kShared);
   after_approach.after_phase = "approach";
-  after_approach.mode = teleop::Mode::kAutonomous;
+  after_approach.mode = static_cast<int>(teleop::Mode::kAutonomous);
   o.schedule = {at_time, after_approach};
   const LoopOptions loop = Loop(TaskKind::kValve, 0.5);
   ScriptedOperator op;
@@ -383,7 +383,16 @@ TEST(ScriptedOptionsTest, ParsesEverySetting) {
   ASSERT_EQ(o.schedule.size(), 2u);
   EXPECT_EQ(o.schedule[0].time_s, 2.0);
   EXPECT_EQ(o.schedule[1].after_phase, "approach");
-  EXPECT_EQ(o.schedule[1].mode, teleop::Mode::kAutonomous);
+  EXPECT_EQ(o.schedule[1].mode, static_cast<int>(teleop::Mode::kAutonomous));
+  // any mode the remote side offers, by name: its index in the list
+  const ScriptedOptions blend = ParseScriptedOptions(
+      core::ConfigNode::Parse("schedule: [{after: approach, mode: blend}]\n", "trial.yaml"),
+      TaskKind::kValve, {"dc", "sc", "ac", "vfc", "blend"});
+  ASSERT_EQ(blend.schedule.size(), 1u);
+  EXPECT_EQ(blend.schedule[0].mode, 4);
+  EXPECT_EQ(ConfigErrorOf("schedule: [{time_s: 1, mode: blend}]\n"),
+            "trial.yaml:1:30: schedule[0].mode: unknown mode 'blend' (expected one of: dc, sc, "
+            "ac, vfc; direct, shared, autonomous, virtual_fixture)");
   // an empty section: every default
   const ScriptedOptions d =
       ParseScriptedOptions(core::ConfigNode::Parse("{}", "t.yaml"), TaskKind::kTarget);

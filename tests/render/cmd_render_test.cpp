@@ -41,6 +41,40 @@ Result RunProgram(const std::string& args, const std::filesystem::path& dir) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
 }
 
+// pixels of an RGB image that are the scene's red box (r high, g and b low)
+int RedPixels(const std::vector<unsigned char>& rgb) {
+  int n = 0;
+  for (std::size_t i = 0; i + 2 < rgb.size(); i += 3) {
+    n += rgb[i] > 150 && rgb[i + 1] < 90 && rgb[i + 2] < 90;
+  }
+  return n;
+}
+
+// the stdout of a shell command, without its last newline
+std::string Output(const std::string& command) {
+  std::string out;
+  if (FILE* p = popen(command.c_str(), "r")) {
+    char buffer[256];
+    while (fgets(buffer, sizeof buffer, p) != nullptr) out += buffer;
+    pclose(p);
+  }
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return out;
+}
+
+// the row (image y) of the red box's centre, −1 without red
+double RedRow(const std::vector<unsigned char>& rgb, unsigned w) {
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t i = 0; i + 2 < rgb.size(); i += 3) {
+    if (rgb[i] > 150 && rgb[i + 1] < 90 && rgb[i + 2] < 90) {
+      sum += static_cast<double>((i / 3) / w);
+      ++n;
+    }
+  }
+  return n > 0 ? sum / n : -1.0;
+}
+
 class RenderCommandTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -62,6 +96,9 @@ TEST_F(RenderCommandTest, WritesAPng) {
   ASSERT_EQ(lodepng::decode(rgb, w, h, png.string(), LCT_RGB, 8), 0u);
   EXPECT_EQ(w, 96u);
   EXPECT_EQ(h, 64u);
+  // the scene is in the picture: the red box in front of the camera, on a grey floor
+  EXPECT_GT(RedPixels(rgb), 20) << "no red box in the still";
+  EXPECT_LT(RedPixels(rgb), static_cast<int>(w * h) / 2);
 }
 
 TEST_F(RenderCommandTest, WritesAVideoOfThePassiveModel) {
@@ -72,6 +109,27 @@ TEST_F(RenderCommandTest, WritesAVideoOfThePassiveModel) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_GT(std::filesystem::file_size(video), 500u);
   EXPECT_NE(r.err.find("10 frames at 20 fps"), std::string::npos) << r.err;
+  // the file is what it says: 10 decodable frames of 64x48 (ffprobe counts them) ...
+  EXPECT_EQ(Output("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                   "stream=width,height,nb_read_frames -of csv=p=0 '" +
+                   video.string() + "'"),
+            "64,48,10");
+  // ... of the passive model: the free box falls, so it is lower in the last frame than in the
+  // first (image rows grow downward)
+  std::vector<double> rows;
+  for (const int frame : {0, 9}) {
+    const std::filesystem::path png = dir_ / ("frame" + std::to_string(frame) + ".png");
+    ASSERT_EQ(std::system(("ffmpeg -v error -y -i '" + video.string() + "' -vf 'select=eq(n\\," +
+                           std::to_string(frame) + ")' -frames:v 1 '" + png.string() + "'")
+                              .c_str()),
+              0);
+    std::vector<unsigned char> rgb;
+    unsigned w = 0, h = 0;
+    ASSERT_EQ(lodepng::decode(rgb, w, h, png.string(), LCT_RGB, 8), 0u);
+    rows.push_back(RedRow(rgb, w));
+  }
+  ASSERT_GE(rows[0], 0.0) << "no red box in the first frame";
+  EXPECT_GT(rows[1], rows[0] + 1.0) << "the box did not fall: rows " << rows[0] << ", " << rows[1];
 }
 
 TEST_F(RenderCommandTest, ErrorsHaveTheirExitCodes) {

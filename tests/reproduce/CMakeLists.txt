@@ -10,4 +10,7 @@ teleassist_add_test(reproduce_cli_test
   LIBS teleassist::reproduce)
 target_include_directories(reproduce_cli_test PRIVATE ${PROJECT_SOURCE_DIR}/src/reproduce)
 target_compile_definitions(reproduce_cli_test PRIVATE TELEASSIST_PROGRAM="$<TARGET_FILE:teleassist>")
+# the plots are decoded and looked at, not only found (lodepng, as the render tests)
+target_include_directories(reproduce_cli_test PRIVATE ${LODEPNG_INCLUDE_DIR})
+target_link_libraries(reproduce_cli_test PRIVATE ${LODEPNG_LIBRARY})
 add_dependencies(reproduce_cli_test teleassist)

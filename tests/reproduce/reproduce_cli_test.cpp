@@ -2,10 +2,12 @@
 // as a user runs it: demonstrations, learning, Tables I and II through the full simulation,
 // tables, plots, README; a second run reuses every finished trial and writes the same tables.
 #include <gtest/gtest.h>
+#include <lodepng.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -46,6 +48,18 @@ std::vector<std::vector<std::string>> Rows(const fs::path& csv) {
   return rows;
 }
 
+// How many distinct colours a PNG has (0 when it does not decode), and its size: a plot that
+// gnuplot drew has axes, labels and lines in several colours; an empty or blank file has not.
+int Colours(const fs::path& png, unsigned* w, unsigned* h) {
+  std::vector<unsigned char> rgb;
+  if (lodepng::decode(rgb, *w, *h, png.string(), LCT_RGB, 8) != 0) return 0;
+  std::set<unsigned> colours;
+  for (std::size_t i = 0; i + 2 < rgb.size(); i += 3) {
+    colours.insert(rgb[i] << 16 | rgb[i + 1] << 8 | rgb[i + 2]);
+  }
+  return static_cast<int>(colours.size());
+}
+
 TEST(ReproduceCli, QuickPlanRunsEndToEndAndResumes) {
   const fs::path out = testing::MakeTempDir("reproduce_cli") / "quick";
   const testing::ShellResult first = Reproduce(out);
@@ -57,6 +71,18 @@ TEST(ReproduceCli, QuickPlanRunsEndToEndAndResumes) {
         "models/valve_testbed.json", "models/valve_testbed_phase.json"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
+  for (const char* plot : {"plots/table1_valve.png", "plots/table2_target.png",
+                           "plots/paths_valve.png", "plots/model_valve.png"}) {
+    unsigned w = 0, h = 0;
+    EXPECT_GT(Colours(out / plot, &w, &h), 8) << plot << ": not a drawn plot";
+    EXPECT_GE(w, 200u) << plot;
+    EXPECT_GE(h, 150u) << plot;
+  }
+  // the README reports both tables and links the plots it has
+  const std::string readme = core::ReadFile(out / "README.md");
+  EXPECT_NE(readme.find("Table I"), std::string::npos);
+  EXPECT_NE(readme.find("Table II"), std::string::npos);
+  EXPECT_NE(readme.find("plots/"), std::string::npos);
   // every mode has a Table I row per set and a Table II row (header + rows)
   std::map<std::string, int> protocols;
   for (const std::vector<std::string>& row : Rows(out / "table1.csv")) ++protocols[row.front()];

@@ -140,6 +140,9 @@ struct EngineEvent {
     kPolicyStatus,     ///< value: the status code (the tick fell back to direct control)
     kBeyondReach,      ///< value: how far (m) the arm stays from the farthest model state
     kStalled,          ///< value: the arm's distance (m) from the reference it could not reach
+    /// An uplink mode request the engine cannot serve: value: the requested index, which names no
+    /// registered mode (mode −1) or one the models cannot serve (mode: that index).
+    kModeRefused,
   };
   Kind kind = Kind::kModeSwitch;
   double value = 0.0;
@@ -149,7 +152,7 @@ struct EngineEvent {
 
 /// Per-tick input.
 struct EngineInput {
-  double time = 0.0;
+  double time = 0.0;  ///< simulated time of the tick (s), the remote side's clock; non-decreasing
   const delay::Received<teleop::UplinkPacket>* uplink = nullptr;  ///< newest operator packet
   const core::ArmState* arm = nullptr;                            ///< remote arm
   const teleop::TaskObjects* objects = nullptr;                   ///< sensed task objects
@@ -170,6 +173,9 @@ struct EngineOutput {
   double support_distance = 0.0;      ///< smallest Mahalanobis distance of the command
   std::array<EngineEvent, 8> events;  ///< what happened this tick
   int num_events = 0;
+  /// Events of this tick that did not fit into `events` (beyond its 8): the trial reports the
+  /// count (an `events_dropped` event) rather than losing them unseen.
+  int dropped_events = 0;
 };
 
 /// Everything the engine needs from the trial besides its options.
@@ -230,7 +236,7 @@ class Engine {
   void Gripper(EngineOutput* out);
   void PredictCommand(PolicyInput* in) const;
   void Belief(EngineOutput* out) const;
-  void AddEvent(EngineOutput* out, EngineEvent::Kind kind, double value) const;
+  EngineEvent* AddEvent(EngineOutput* out, EngineEvent::Kind kind, double value) const;
   PolicyInput MakePolicyInput(const EngineInput& in) const;
   void CheckReach(EngineOutput* out);
   void CheckStall(const EngineInput& in, EngineOutput* out);

@@ -73,17 +73,21 @@ struct TaskModel {
 };
 
 /// The operator's command as the remote side has it: the newest uplink packet.
+///
+/// Frames and units throughout the assist module: W is the world frame (the robot base frame),
+/// positions in m, quaternions [w, x, y, z] (unit), twists V = [v; ω] in W with v the linear
+/// velocity of the site's origin (m/s) and ω the angular velocity (rad/s), times in s.
 struct OperatorCommand {
-  bool valid = false;  ///< false until the first packet arrives
-  core::Pose X;        ///< commanded pose of the tracked site (W)
-  Vector6d V = Vector6d::Zero();
+  bool valid = false;  ///< false until the first packet arrives (X is then the arm's own pose)
+  core::Pose X;        ///< commanded pose of the tracked site in W (m, unit quaternion)
+  Vector6d V = Vector6d::Zero();  ///< its twist [v; ω] in W (m/s, rad/s) at the tracked site
   bool gripper_closed = false;
   double age_s = 0.0;  ///< how old the packet is (s)
 };
 
 /// What a policy sees in one tick.
 struct PolicyInput {
-  double time = 0.0;                    ///< s
+  double time = 0.0;                    ///< simulated time of the tick (s; EngineInput::time)
   double dt = 1e-3;                     ///< control period (s)
   OperatorCommand command;              ///< as received (or predicted to the present, when enabled)
   const core::ArmState* arm = nullptr;  ///< remote arm, measured
@@ -99,12 +103,19 @@ enum class ReferenceKind {
   kPlan,  ///< stepwise plan (plan), tracked by the finite-horizon LQT
 };
 
-/// What a policy answers in one tick.
+/// What a policy answers in one tick. Every pose and twist is of the tracked site in W (a policy
+/// that works at the model's site maps its answer back: policy_support.hpp, ToTrackedSite).
 struct PolicyOutput {
   ReferenceKind kind = ReferenceKind::kPose;
-  Vector7d mu = (Vector7d() << 0, 0, 0, 1, 0, 0, 0).finished();  ///< reference pose [p; q]
-  Matrix7d Sigma = Matrix7d::Identity() * 1e-4;                  ///< its covariance (7×7)
-  Vector6d V_ff = Vector6d::Zero();  ///< reference twist [v; ω] (feed-forward)
+  /// Reference pose [p; q] of the tracked site in W: p in m, q a quaternion [w, x, y, z] (a
+  /// policy's q may be slightly off the unit sphere; the tracker's chart normalises it,
+  /// control/pose_space.hpp).
+  Vector7d mu = (Vector7d() << 0, 0, 0, 1, 0, 0, 0).finished();
+  /// Its covariance (7×7, over [p; q]: m² in the position block, unit² in the quaternion block,
+  /// m·unit across); the LQR tracks with Q = Σ⁻¹, so a small Σ tracks stiffly.
+  Matrix7d Sigma = Matrix7d::Identity() * 1e-4;
+  /// Reference twist [v; ω] of the tracked site in W (m/s, rad/s): the tracker's feed-forward.
+  Vector6d V_ff = Vector6d::Zero();
   /// kPlan: the plan (owned by the policy) and whether this tick made a new one (the tracker
   /// then takes it, starting at plan_start_s).
   const hsmm::PlanResult* plan = nullptr;

@@ -12,6 +12,7 @@
 
 #include "teleassist/assist/policy.hpp"
 #include "teleassist/core/config.hpp"
+#include "teleassist/teleop/packets.hpp"
 
 namespace teleassist::assist {
 
@@ -46,11 +47,23 @@ PolicyRegistration RegisterPolicy(std::string_view name, std::string_view summar
   return r;
 }
 
-/// Every registered policy, in the order of policies.def (its index is the mode number in logs).
+/// Every registered policy: those of policies.def in its order, then those added with AddPolicy
+/// (the index is the mode number in logs and in an uplink mode request).
 std::span<const PolicyRegistration> Policies();
+/// Registers a policy at run time, after policies.def's, and returns its index: for a program or a
+/// test that brings its own mode without editing policies.def (the contract suite,
+/// tests/assist/policy_contract_test.cpp, covers it as it does the built-in ones). Call it before
+/// any engine is built and before Policies() is iterated, from one thread (e.g. at static
+/// initialisation); the name must be new, and name and summary must live as long as the program
+/// (string literals). @throws std::invalid_argument on a duplicate or empty
+/// name or a registration without parse or make.
+int AddPolicy(const PolicyRegistration& registration);
 /// Index of the policy named `name`, −1 when there is none.
 int FindPolicy(std::string_view name);
 /// "dc, sc, ac, vfc, ..." for messages.
 std::string PolicyNames();
+/// Every registered policy's name in registry order: the modes an operator may request by name
+/// (teleop::ModeNames, which the operators' schedules and the uplink's index use).
+teleop::ModeNames PolicyModeNames();
 
 }  // namespace teleassist::assist

@@ -80,6 +80,11 @@ class ConfigNode {
 
   /// A ConfigError at this node: `file:line:col: <path>: <problem>`.
   [[noreturn]] void Fail(const std::string& problem) const;
+  /// The "parse the section, check the values, fail at the key" shape: a ConfigError at the key
+  /// `key_path` below this node (dotted, e.g. `fitts.a_s`, each section on the way present and not
+  /// null) when the file gives that key, else at this node as `<key_path> <problem>` (a value the
+  /// check found wrong came from a default or from another key).
+  [[noreturn]] void FailAtKey(const std::string& key_path, const std::string& problem) const;
 
  private:
   ConfigNode(YAML::Node node, std::shared_ptr<const std::string> file, std::string path);

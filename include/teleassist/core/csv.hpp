@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <ostream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace teleassist::core {
@@ -35,6 +36,13 @@ CsvTable ParseCsv(const std::string& text, const std::string& file);
 /// Formats a double so that it reads back to the same value (shortest round-trip form);
 /// the same value always gives the same text, so logs are byte-identical across runs.
 std::string FormatNumber(double value);
+
+/// `text` as a number when the whole of it is one (std::from_chars: no leading space or '+', "nan"
+/// and "inf" are numbers, an out-of-range value is not): the reader of FormatNumber's text, of CSV
+/// fields, sweep values and baselines. False (and *value untouched) otherwise.
+bool ParseNumber(std::string_view text, double* value);
+/// Same for a whole decimal integer (an optional '-', digits).
+bool ParseInteger(std::string_view text, long* value);
 
 /// Writes a header and rows with FormatNumber.
 void WriteCsvRow(std::ostream& out, const Eigen::Ref<const Eigen::VectorXd>& row);

@@ -20,7 +20,7 @@ namespace teleassist::live {
 struct LiveCommand {
   core::Pose X_target;  ///< desired remote end-effector pose (W)
   bool gripper_closed = false;
-  int mode = 0;  ///< int(teleop::Mode)
+  int mode = 0;  ///< the requested mode's registry index (assist::Policies(), uplink index)
 };
 
 struct LiveOperatorOptions {

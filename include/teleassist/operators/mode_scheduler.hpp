@@ -16,7 +16,7 @@ class ModeScheduler {
   void Reset(const std::vector<ModeSwitch>& schedule, const std::vector<int>& after_index);
   /// Phase `phase` has been completed (the operator moved on from it): its switches become due.
   void PhaseCompleted(int phase);
-  /// The mode (int(teleop::Mode)) to request at time t, or -1.
+  /// The mode (ModeSwitch::mode, an uplink index) to request at time t, or -1.
   int Poll(double t);
 
  private:

@@ -35,7 +35,7 @@ struct OperatorOutput {
   core::Pose X_cmd;                                   ///< desired remote end-effector pose (W)
   teleop::Vector6d V_cmd = teleop::Vector6d::Zero();  ///< its twist [v; ω]
   bool gripper_closed = false;
-  int mode_request = -1;  ///< a mode switch requested this tick (int(teleop::Mode)), else -1
+  int mode_request = -1;  ///< a mode switch requested this tick (its teleop::ModeNames index), else -1
   bool done = false;      ///< the task looks done to the operator (it has stopped acting)
   /// It has given up: the feedback shows the task not done and it has no retries left (a failed
   /// state, ScriptedOptions::failed_state). It has stopped acting; the trial ends.
@@ -52,15 +52,16 @@ struct OperatorOutput {
 struct ModeSwitch {
   double time_s = -1.0;
   std::string after_phase;
-  teleop::Mode mode = teleop::Mode::kDirect;
+  int mode = 0;  ///< the mode's index in the teleop::ModeNames the schedule was parsed with
 };
 
 /// Reads a `schedule:` sequence `[{time_s: 2.0, mode: sc}, {after: approach, mode: ac}]`: each
-/// element has `mode` (teleop::ParseMode names) and exactly one of `time_s` (>= 0) and `after` (one
-/// of `phases`; an empty list refuses `after`). An absent or null node is an empty schedule.
-/// @throws core::ConfigError naming file:line:col and the key.
+/// element has `mode` (a name of `modes`, teleop::FindMode) and exactly one of `time_s` (>= 0) and
+/// `after` (one of `phases`; an empty list refuses `after`). An absent or null node is an empty
+/// schedule. @throws core::ConfigError naming file:line:col and the key.
 std::vector<ModeSwitch> ParseModeSchedule(const core::ConfigNode& node,
-                                          const std::vector<std::string>& phases);
+                                          const std::vector<std::string>& phases,
+                                          const teleop::ModeNames& modes);
 
 class Operator {
  public:

@@ -3,7 +3,9 @@
 /// Replays a recording of timestamped hand poses: the demonstration format (docs/FORMATS.md:
 /// t,x,y,z,qw,qx,qy,qz, optional dx..dqz which are ignored), so the real Baxter recordings in
 /// data/baxter_valve replay as they are, plus optional columns `gripper` (0 open, 1
-/// closed) and `mode` (int(teleop::Mode), a switch when it changes). The poses are remote
+/// closed) and `mode` (a mode's index in the remote side's teleop::ModeNames, the assistance
+/// registry's order: 0 dc, 1 sc, 2 ac, 3 vfc, then the other registered modes; a switch when it
+/// changes; the trial refuses an index that names no registered mode). The poses are remote
 /// end-effector poses in W; the runner drives the master arm through the inverse clutch map.
 ///
 /// Between samples positions are interpolated linearly and orientations by slerp (shorter way);
@@ -40,9 +42,13 @@ inline constexpr double kRecordingQuatNormTolerance = 1e-2;
 
 /// Reads a recording. @throws core::MissingInputError; core::FileFormatError naming file:line on a
 /// missing column, a non-number, non-increasing times, a quaternion far from unit norm
-/// (|‖q‖ − 1| > 1e-2), a gripper value other than 0/1, an unknown mode, fewer than 2 samples.
+/// (|‖q‖ − 1| > 1e-2), a gripper value other than 0/1, a mode that is not an index (an integer
+/// >= 0; CheckRecordingModes checks it against the modes offered), fewer than 2 samples.
 Recording ReadRecording(const std::filesystem::path& path);
 Recording ParseRecording(const std::string& text, const std::string& file);
+/// @throws core::FileFormatError naming the recording, the sample and its time when its mode
+///   column requests an index `modes` does not have.
+void CheckRecordingModes(const Recording& recording, const teleop::ModeNames& modes);
 
 struct RecordedOptions {
   std::filesystem::path file;  ///< the recording
@@ -80,8 +86,9 @@ Recording LoadRecording(const RecordedOptions& options, DerivedGrip* grip = null
 /// Reads a `recorded:` operator config section {file, start_s, time_scale, interpolation (linear or
 /// hold), schedule, gripper (column or derive), frames, demo, dwell {speed_m_s, time_s,
 /// distance_m}, posture (config or path)}; a relative `file` or `frames` is resolved against the
-/// config file's folder. ConfigErrors as usual.
-RecordedOptions ParseRecordedOptions(const core::ConfigNode& node);
+/// config file's folder. ConfigErrors as usual. A schedule's modes are names of `modes`.
+RecordedOptions ParseRecordedOptions(const core::ConfigNode& node,
+                                     const teleop::ModeNames& modes = teleop::PaperModeNames());
 
 class RecordedOperator final : public Operator {
  public:

@@ -186,8 +186,10 @@ std::vector<std::string> ScriptedPhaseNames(teleop::TaskKind task);
 /// `imprecision:`, mode switches under `schedule: [{time_s: 2.0, mode: sc}, {after: approach, mode:
 /// ac}]`, `after` naming a phase of `task`). Every key optional; unknown keys and out-of-range
 /// values are ConfigErrors naming file:line:col. `task` and `open_angle_rad` come from the trial,
-/// not from this section.
-ScriptedOptions ParseScriptedOptions(const core::ConfigNode& node, teleop::TaskKind task);
+/// not from this section. A schedule's modes are names of `modes` (the trial passes the engine's
+/// registry, so any registered mode can be requested).
+ScriptedOptions ParseScriptedOptions(const core::ConfigNode& node, teleop::TaskKind task,
+                                     const teleop::ModeNames& modes = teleop::PaperModeNames());
 
 class ScriptedOperator final : public Operator {
  public:

@@ -6,7 +6,9 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "teleassist/core/quaternion.hpp"
 
@@ -28,6 +30,18 @@ std::string_view ModeName(Mode mode);
 /// Inverse of ModeName (also accepts "direct", "shared", "autonomous", "virtual_fixture").
 std::optional<Mode> ParseMode(std::string_view name);
 
+/// The modes a remote side offers, by name, in the order of their index in an uplink mode request:
+/// the assistance engine's registry (assist::PolicyModeNames(), assist::Policies()), whose first
+/// four are Mode's. The operators do not link the engine; whoever builds them passes its list.
+using ModeNames = std::vector<std::string>;
+/// The paper's four, {"dc", "sc", "ac", "vfc"} (Mode order): for operators built without an engine.
+const ModeNames& PaperModeNames();
+/// Index of `name` in `modes`; the paper's long names ("direct", ..., ParseMode) stand for their
+/// short ones. −1 when `modes` has no such mode.
+int FindMode(const ModeNames& modes, std::string_view name);
+/// "dc, sc, ac, vfc, ..." for messages.
+std::string ModeList(const ModeNames& modes);
+
 /// Operator side → remote side. All poses in the world frame W (the robot base frame).
 struct UplinkPacket {
   double send_time = 0.0;  ///< simulation time at which the operator side sent it (s)
@@ -36,7 +50,9 @@ struct UplinkPacket {
   core::Pose X_cmd;
   Vector6d V_cmd = Vector6d::Zero();  ///< its twist [v; ω] (m/s, rad/s)
   bool gripper_closed = false;        ///< gripper command
-  /// A mode switch requested by the operator with this packet (-1: none), as int(Mode).
+  /// A mode switch requested by the operator with this packet (-1: none): the mode's index in the
+  /// remote side's ModeNames (the engine's registry; int(Mode) for the paper's four). The engine
+  /// refuses, with an event, an index it has no runnable mode for.
   int mode_request = -1;
 };
 
@@ -62,7 +78,7 @@ struct DownlinkPacket {
   /// the screw, the valve open); the operator still only sees it one delay later.
   bool success = false;
   TaskObjects objects;
-  int mode = 0;  ///< the mode the remote side is in, as int(Mode)
+  int mode = 0;  ///< the mode the remote side is in (its registry index, as mode_request)
 };
 
 }  // namespace teleassist::teleop

@@ -33,6 +33,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "teleassist/assist/policy_support.hpp"
 #include "teleassist/assist/registry.hpp"
 #include "teleassist/core/config.hpp"
 #include "teleassist/core/yaml_writer.hpp"
@@ -111,35 +112,21 @@ class AutonomousPolicy : public Policy {
       : options_(options),
         weighting_(context.frame_weighting),
         hold_covariance_(context.direct_covariance) {
-    bool any = false;
-    for (TaskModel* task : context.tasks) {
-      if (task->model) {
-        planner_.push_back(std::make_unique<hsmm::Planner>(*task->adapted, options.horizon_steps));
-        plan_.push_back(planner_.back()->MakeResult());
-        relevance_.push_back(
-            weighting_ == hsmm::FrameWeighting::kRelevance
-                ? hsmm::FrameRelevance(*task->model)
-                : Eigen::MatrixXd::Constant(task->model->num_states, task->model->num_frames, 1.0));
-        any = true;
-      } else {
-        planner_.push_back(nullptr);
-        plan_.emplace_back();
-        relevance_.emplace_back();
-      }
-    }
-    for (int held = 0; held < 2; ++held) {
-      marginal_mean_[held].resize(planner_.size());
-      marginal_cov_[held].resize(planner_.size());
-      marginal_generation_[held].assign(planner_.size(), 0);
-    }
-    for (std::size_t k = 0; k < planner_.size(); ++k) {
-      if (!planner_[k]) continue;
+    tasks_ = PerTaskWorkspaces<Workspace>(
+        context, ModelNeed::kPose, "autonomous control needs", [&](const TaskModel& task) {
+          Workspace w;
+          w.planner = std::make_unique<hsmm::Planner>(*task.adapted, options.horizon_steps);
+          w.plan = w.planner->MakeResult();
+          w.relevance = weighting_ == hsmm::FrameWeighting::kRelevance
+                            ? hsmm::FrameRelevance(*task.model)
+                            : Eigen::MatrixXd::Constant(task.model->num_states,
+                                                        task.model->num_frames, 1.0);
+          return w;
+        });
+    for (std::size_t k = 0; k < tasks_.size(); ++k) {
+      if (!tasks_[k].planner) continue;
       OutputMarginals(*context.tasks[k], k, false);
       OutputMarginals(*context.tasks[k], k, true);
-    }
-    if (!any) {
-      throw std::invalid_argument(
-          "autonomous control needs a pose-input model (assistance.models)");
     }
   }
 
@@ -157,9 +144,9 @@ class AutonomousPolicy : public Policy {
 
   core::Status Step(const PolicyInput& in, PolicyOutput* out) override {
     const std::size_t k = static_cast<std::size_t>(in.task_index);
-    hsmm::Planner* planner = planner_[k].get();
+    hsmm::Planner* planner = tasks_[k].planner.get();
     if (planner == nullptr || !in.task->filter_started) return core::Status::kNoSupport;
-    hsmm::PlanResult& plan = plan_[k];
+    hsmm::PlanResult& plan = tasks_[k].plan;
     const HeldJoint held =
         in.objects != nullptr ? FindHeldJoint(in.task->frames, *in.objects) : HeldJoint{};
     const bool was_held = held_;
@@ -172,7 +159,7 @@ class AutonomousPolicy : public Policy {
       if (!core::IsUsable(status)) return status;
       OutputMarginals(*in.task, k, held_);
       Reference(k, held_, &plan);
-      ToTrackedSite(in.task->site_offset, &plan);
+      PlanToTrackedSite(in.task->site_offset, &plan);
       last_plan_s_ = in.time;
       plan_start_s_ = in.time - plan.start_offset_s;
       planned_task_ = k;
@@ -210,10 +197,11 @@ class AutonomousPolicy : public Policy {
   void OutputMarginals(const TaskModel& task, std::size_t k, bool held) {
     const hsmm::AdaptedModel& a = *task.adapted;
     const int h = held ? 1 : 0;
-    if (marginal_generation_[h][k] == a.generation() && !marginal_mean_[h][k].empty()) return;
+    Workspace& ws = tasks_[k];
+    if (ws.marginal_generation[h] == a.generation() && !ws.marginal_mean[h].empty()) return;
     const int din = a.model().input_dim;
-    marginal_mean_[h][k].resize(static_cast<std::size_t>(a.num_states()));
-    marginal_cov_[h][k].resize(static_cast<std::size_t>(a.num_states()));
+    ws.marginal_mean[h].resize(static_cast<std::size_t>(a.num_states()));
+    ws.marginal_cov[h].resize(static_cast<std::size_t>(a.num_states()));
     for (int i = 0; i < a.num_states(); ++i) {
       Matrix7d precision = Matrix7d::Zero();
       Vector7d eta = Vector7d::Zero();
@@ -221,7 +209,7 @@ class AutonomousPolicy : public Policy {
       double total = 0.0;
       for (int j = 0; j < a.num_frames(); ++j) {
         if (held && teleop::TaskFrameMoves(task.frames[static_cast<std::size_t>(j)])) continue;
-        total += relevance_[k](i, j);
+        total += ws.relevance(i, j);
       }
       for (int j = 0; j < a.num_frames(); ++j) {
         if (held && teleop::TaskFrameMoves(task.frames[static_cast<std::size_t>(j)])) continue;
@@ -233,20 +221,20 @@ class AutonomousPolicy : public Policy {
         const Eigen::LLT<Matrix7d> llt(flip * sigma * flip);
         // the relevance renormalised over the frames that take part; 1 for the plain product
         const double w = weighting_ == hsmm::FrameWeighting::kProduct ? 1.0
-                         : total > 0.0                                ? relevance_[k](i, j) / total
+                         : total > 0.0                                ? ws.relevance(i, j) / total
                                                                       : 1.0;
         const Matrix7d lambda = w * llt.solve(Matrix7d::Identity());
         precision += lambda;
         eta += lambda * mu;
       }
       const Eigen::LLT<Matrix7d> llt(precision);
-      Matrix7d& cov = marginal_cov_[h][k][static_cast<std::size_t>(i)];
+      Matrix7d& cov = ws.marginal_cov[h][static_cast<std::size_t>(i)];
       cov = llt.solve(Matrix7d::Identity());
-      Vector7d& mean = marginal_mean_[h][k][static_cast<std::size_t>(i)];
+      Vector7d& mean = ws.marginal_mean[h][static_cast<std::size_t>(i)];
       mean = cov * eta;
       mean.tail<4>().normalize();
     }
-    marginal_generation_[h][k] = a.generation();
+    ws.marginal_generation[h] = a.generation();
   }
 
   // Row t of the reference: the state z_t's output marginal (Eq. 11, `argmax`), or the Gaussian
@@ -256,8 +244,8 @@ class AutonomousPolicy : public Policy {
   // uncertain which state it is in and the reference moves over the duration uncertainty instead
   // of jumping; in a state it is the state's own Gaussian, as Eq. 11.
   void Reference(std::size_t k, bool held, hsmm::PlanResult* plan) const {
-    const auto& means = marginal_mean_[held ? 1 : 0][k];
-    const auto& covs = marginal_cov_[held ? 1 : 0][k];
+    const auto& means = tasks_[k].marginal_mean[held ? 1 : 0];
+    const auto& covs = tasks_[k].marginal_cov[held ? 1 : 0];
     for (Eigen::Index t = 0; t < plan->means.rows(); ++t) {
       const std::size_t z = static_cast<std::size_t>(plan->states(t));
       Eigen::MatrixXd& cov = plan->covariances[static_cast<std::size_t>(t)];
@@ -286,12 +274,12 @@ class AutonomousPolicy : public Policy {
   }
 
   // the plan's poses are the model's site; the tracker follows the tracked site
-  static void ToTrackedSite(const core::Pose& offset, hsmm::PlanResult* plan) {
+  static void PlanToTrackedSite(const core::Pose& offset, hsmm::PlanResult* plan) {
     if (IsIdentity(offset)) return;
-    const core::Pose inverse = PoseInverse(offset);
     for (Eigen::Index t = 0; t < plan->means.rows(); ++t) {
-      const Vector7d row = plan->means.row(t).transpose();
-      plan->means.row(t) = PoseTimes(core::Pose::FromVector(row), inverse).transpose();
+      Vector7d row = plan->means.row(t).transpose();
+      ToTrackedSite(offset, &row);
+      plan->means.row(t) = row.transpose();
     }
   }
 
@@ -361,13 +349,17 @@ class AutonomousPolicy : public Policy {
   Options options_;
   hsmm::FrameWeighting weighting_;
   Matrix7d hold_covariance_;  // direct control's: the held hand's reference on the joint
-  std::vector<std::unique_ptr<hsmm::Planner>> planner_;  // per task
-  std::vector<hsmm::PlanResult> plan_;
-  std::vector<Eigen::MatrixXd> relevance_;  // per task: w_ij (K × P), or ones (plain product)
-  // per [held], per task, per state
-  std::vector<std::vector<Vector7d>> marginal_mean_[2];
-  std::vector<std::vector<Matrix7d>> marginal_cov_[2];
-  std::vector<std::uint64_t> marginal_generation_[2];
+  // per task: the planner (null without a pose model) and its plan, the relevance w_ij (K × P, or
+  // ones for the plain product), and per [held] per state the output marginals
+  struct Workspace {
+    std::unique_ptr<hsmm::Planner> planner;
+    hsmm::PlanResult plan;
+    Eigen::MatrixXd relevance;
+    std::vector<Vector7d> marginal_mean[2];
+    std::vector<Matrix7d> marginal_cov[2];
+    std::uint64_t marginal_generation[2] = {0, 0};
+  };
+  std::vector<Workspace> tasks_;
   bool plan_due_ = true, closed_ = false, held_ = false;
   double closed_since_s_ = 0.0;
   double lead_ = 0.0;  // the held reference's lead of the last tick (rad)

@@ -28,6 +28,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "teleassist/assist/policy_support.hpp"
 #include "teleassist/assist/registry.hpp"
 #include "teleassist/core/config.hpp"
 #include "teleassist/core/yaml_writer.hpp"
@@ -77,44 +78,32 @@ class BlendPolicy : public Policy {
   };
 
   BlendPolicy(const PolicyContext& context, const Options& options)
-      : options_(options), direct_covariance_(context.direct_covariance) {
-    bool any = false;
-    for (TaskModel* task : context.tasks) {
-      if (task->model) {
-        gmr_.push_back(std::make_unique<hsmm::Gmr>(*task->adapted));
-        result_.push_back(gmr_.back()->MakeResult());
-        any = true;
-      } else {
-        gmr_.push_back(nullptr);
-        result_.emplace_back();
-      }
-    }
-    if (!any) throw std::invalid_argument("blending needs a pose-input model (assistance.models)");
-  }
+      : options_(options),
+        direct_covariance_(context.direct_covariance),
+        tasks_(PerTaskWorkspaces<Workspace>(context, ModelNeed::kPose, "blending needs",
+                                            [](const TaskModel& task) {
+                                              Workspace w;
+                                              w.gmr = std::make_unique<hsmm::Gmr>(*task.adapted);
+                                              w.result = w.gmr->MakeResult();
+                                              return w;
+                                            })) {}
 
   core::Status Step(const PolicyInput& in, PolicyOutput* out) override {
-    const std::size_t k = static_cast<std::size_t>(in.task_index);
-    hsmm::Gmr* gmr = gmr_[k].get();
-    if (gmr == nullptr) return core::Status::kNoSupport;
-    hsmm::GmrResult& r = result_[k];
+    Workspace& w = tasks_[static_cast<std::size_t>(in.task_index)];
+    if (!w.gmr) return core::Status::kNoSupport;
+    if (!CommandFinite(in.command)) return core::Status::kNotFinite;
+    hsmm::GmrResult& r = w.result;
 
     // the prediction: GMR at the model's site, its twist, back at the tracked site
     const core::Pose& offset = in.task->site_offset;
     const core::Pose& X_op = in.command.X;
-    const Vector7d x = PoseTimes(X_op, offset);
-    Vector6d V_in = in.command.V;
-    const Eigen::Vector3d lever = core::QuatToRotation(X_op.q) * offset.p;
-    V_in.head<3>() += V_in.tail<3>().cross(lever);
-    const core::Status status = gmr->Step(x, &r);
+    const Vector7d x = ToModelSite(X_op, offset);
+    const Vector6d V_in = ToModelSiteTwist(X_op, in.command.V, offset);
+    const core::Status status = w.gmr->Step(x, &r);
     if (status != core::Status::kOk) return status;
     Vector7d predicted = r.mean;
     Vector6d V_pred = MeanTwist(r.jacobian, x.tail<4>(), V_in, predicted);
-    if (!IsIdentity(offset)) {
-      const core::Pose inverse = PoseInverse(offset);
-      const Eigen::Vector3d back = core::QuatToRotation(predicted.tail<4>()) * inverse.p;
-      predicted = PoseTimes(core::Pose::FromVector(predicted), inverse);
-      V_pred.head<3>() += V_pred.tail<3>().cross(back);
-    }
+    ToTrackedSite(offset, &predicted, &V_pred);
 
     // α from the confidence
     double c = 0.0;
@@ -147,10 +136,13 @@ class BlendPolicy : public Policy {
   }
 
  private:
+  struct Workspace {
+    std::unique_ptr<hsmm::Gmr> gmr;  // null: the task has no pose model
+    hsmm::GmrResult result;
+  };
   Options options_;
   Matrix7d direct_covariance_;
-  std::vector<std::unique_ptr<hsmm::Gmr>> gmr_;  // per task (null without a pose model)
-  std::vector<hsmm::GmrResult> result_;
+  std::vector<Workspace> tasks_;  // per task
 };
 
 }  // namespace

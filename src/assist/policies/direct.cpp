@@ -1,4 +1,5 @@
 // Direct control (DC): the operator's pose passes through, tracked with the trial's tracking σ.
+#include "teleassist/assist/policy_support.hpp"
 #include "teleassist/assist/registry.hpp"
 #include "teleassist/core/yaml_writer.hpp"
 
@@ -19,6 +20,8 @@ class DirectPolicy : public Policy {
       : covariance_(context.direct_covariance) {}
 
   core::Status Step(const PolicyInput& in, PolicyOutput* out) override {
+    // a command that is not finite is no reference (the engine falls back, holding the arm)
+    if (!CommandFinite(in.command)) return core::Status::kNotFinite;
     out->kind = ReferenceKind::kPose;
     out->mu << in.command.X.p, in.command.X.q;
     out->Sigma = covariance_;

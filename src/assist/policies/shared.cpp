@@ -46,6 +46,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "teleassist/assist/policy_support.hpp"
 #include "teleassist/assist/registry.hpp"
 #include "teleassist/core/config.hpp"
 #include "teleassist/core/yaml_writer.hpp"
@@ -119,24 +120,22 @@ class SharedPolicy : public Policy {
       : options_(options),
         operator_precision_(context.direct_covariance.inverse()),
         hold_covariance_(context.direct_covariance) {
-    bool any = false;
     hsmm::GmrOptions g;
     g.compute_jacobian = options.feed_forward;
     g.weighting = context.frame_weighting;
     g.responsibility = options.responsibility == Options::Responsibility::kAdaptedOutput
                            ? hsmm::GmrOptions::Responsibility::kAdaptedOutput
                            : hsmm::GmrOptions::Responsibility::kInput;
-    for (TaskModel* task : context.tasks) {
-      gmr_.push_back(task->model ? std::make_unique<hsmm::Gmr>(*task->adapted, g) : nullptr);
-      result_.push_back(task->model ? gmr_.back()->MakeResult() : hsmm::GmrResult{});
-      cache_.emplace_back();
-      reach_.push_back(task->model && task->kind == teleop::TaskKind::kValve && options.valve_grasp
-                           ? MakeReach(*task->model, g)
-                           : nullptr);
-      any = any || task->model != nullptr;
-    }
-    if (!any)
-      throw std::invalid_argument("shared control needs a pose-input model (assistance.models)");
+    tasks_ = PerTaskWorkspaces<Workspace>(
+        context, ModelNeed::kPose, "shared control needs", [&](const TaskModel& task) {
+          Workspace w;
+          w.gmr = std::make_unique<hsmm::Gmr>(*task.adapted, g);
+          w.result = w.gmr->MakeResult();
+          if (task.kind == teleop::TaskKind::kValve && options.valve_grasp) {
+            w.reach = MakeReach(*task.model, g);
+          }
+          return w;
+        });
   }
 
   core::Status Activate(const PolicyInput& in) override {
@@ -146,10 +145,11 @@ class SharedPolicy : public Policy {
   }
 
   core::Status Step(const PolicyInput& in, PolicyOutput* out) override {
-    const std::size_t k = static_cast<std::size_t>(in.task_index);
-    hsmm::Gmr* gmr = gmr_[k].get();
+    Workspace& w = tasks_[static_cast<std::size_t>(in.task_index)];
+    hsmm::Gmr* gmr = w.gmr.get();
     if (gmr == nullptr) return core::Status::kNoSupport;
-    Reach* reach = in.objects != nullptr ? reach_[k].get() : nullptr;
+    if (!CommandFinite(in.command)) return core::Status::kNotFinite;
+    Reach* reach = in.objects != nullptr ? w.reach.get() : nullptr;
     const bool was_held = held_;
     HeldJoint joint;
     if (reach != nullptr && Holding(in)) {
@@ -167,7 +167,8 @@ class SharedPolicy : public Policy {
                  hold_covariance_, out);
       return core::Status::kOk;
     }
-    const Vector7d x = PoseTimes(in.command.X, in.task->site_offset);
+    const core::Pose& offset = in.task->site_offset;
+    const Vector7d x = ToModelSite(in.command.X, offset);
     const std::uint64_t generation = in.task->adapted->generation();
     if (reach != nullptr) {
       // The reach model has the engine's frames; its grasp state's hand follows the handle where
@@ -192,11 +193,11 @@ class SharedPolicy : public Policy {
       }
       gmr = reach->gmr.get();
     }
-    hsmm::GmrResult& r = reach != nullptr ? reach->result : result_[k];
+    hsmm::GmrResult& r = reach != nullptr ? reach->result : w.result;
     // GMR only when its input or the adapted model changed: commands arrive with the uplink's
     // packets (100 Hz by default) while the engine ticks at the control rate (1 kHz), and the same
     // input gives the same result (the hemisphere rule then keeps the previous one's)
-    Cache& cache = reach != nullptr ? reach->cache : cache_[k];
+    Cache& cache = reach != nullptr ? reach->cache : w.cache;
     // the filter's belief as Eq. (7)'s responsibilities (the reach rule's model has states of its
     // own, so it keeps Eq. 7)
     const bool filter = options_.responsibility == Options::Responsibility::kFilter &&
@@ -231,13 +232,12 @@ class SharedPolicy : public Policy {
       jacobian_ = A * r.jacobian + (Matrix7d::Identity() - A);
     }
     if (options_.feed_forward) {
-      out->V_ff = MeanTwist(jacobian_, x.tail<4>(), in.command.V, out->mu);
+      // the command's twist at the model's site, the mean's twist there (μ̇ = J ẋ)
+      out->V_ff = MeanTwist(jacobian_, x.tail<4>(),
+                            ToModelSiteTwist(in.command.X, in.command.V, offset), out->mu);
     }
-    if (!IsIdentity(in.task->site_offset)) {
-      // back to the tracked site: X_tracked = X_model ⊗ offset⁻¹
-      const core::Pose inverse = PoseInverse(in.task->site_offset);
-      out->mu = PoseTimes(core::Pose::FromVector(out->mu), inverse);
-    }
+    // back to the tracked site, the pose and its twist (X_model ⊗ offset⁻¹)
+    ToTrackedSite(offset, &out->mu, &out->V_ff);
     return core::Status::kOk;
   }
 
@@ -375,10 +375,15 @@ class SharedPolicy : public Policy {
   Matrix7d operator_precision_;  // Σ_dc⁻¹
   Matrix7d hold_covariance_;     // Σ_dc: the held hand's reference on the arc
   Matrix7d jacobian_;            // ∂μ/∂x of the reference (the GMR's, or fused)
-  std::vector<std::unique_ptr<hsmm::Gmr>> gmr_;  // per task (null without a pose model)
-  std::vector<hsmm::GmrResult> result_;
-  std::vector<Cache> cache_;                   // per task: the input of the result in result_
-  std::vector<std::unique_ptr<Reach>> reach_;  // per task: the valve's reach model, or null
+  // per task: the GMR (null without a pose model), its result and the input it holds, and the
+  // valve's reach model (null unless valve_grasp)
+  struct Workspace {
+    std::unique_ptr<hsmm::Gmr> gmr;
+    hsmm::GmrResult result;
+    Cache cache;
+    std::unique_ptr<Reach> reach;
+  };
+  std::vector<Workspace> tasks_;
   bool held_ = false;
   HeldTurn turn_;
 };

@@ -46,6 +46,7 @@
 #include <string>
 
 #include "teleassist/assist/phase_dynamics.hpp"
+#include "teleassist/assist/policy_support.hpp"
 #include "teleassist/assist/registry.hpp"
 #include "teleassist/core/config.hpp"
 #include "teleassist/core/yaml_writer.hpp"
@@ -124,27 +125,21 @@ class VirtualFixturePolicy : public Policy {
         operator_precision_(context.direct_covariance.inverse()),
         hold_covariance_(context.direct_covariance) {
     weight_ << 1.0, 1.0, 1.0, Eigen::Vector4d::Constant(options.orientation_weight);
-    bool any = false;
-    for (TaskModel* task : context.tasks) {
-      fixtures_.emplace_back(options.dynamics);
-      Fixture& f = fixtures_.back();
-      if (!task->phase_model) continue;
-      hsmm::GmrOptions gmr_options;
-      gmr_options.weighting = context.frame_weighting;
-      f.gmr = std::make_unique<hsmm::Gmr>(*task->adapted_phase, gmr_options);
-      f.result = f.gmr->MakeResult();
-      hsmm::GmrOptions path_options = gmr_options;
-      path_options.compute_jacobian = false;
-      f.path_gmr = std::make_unique<hsmm::Gmr>(*task->adapted_phase, path_options);
-      f.path_result = f.path_gmr->MakeResult();
-      f.path = std::make_unique<SampledPath>(7, kPathSamples, 3);
-      f.projection = f.path->MakeProjection();
-      any = true;
-    }
-    if (!any) {
-      throw std::invalid_argument(
-          "virtual fixtures need a phase model (assistance.models[].phase_model)");
-    }
+    fixtures_ = PerTaskWorkspaces<Fixture>(
+        context, ModelNeed::kPhase, "virtual fixtures need", [&](const TaskModel& task) {
+          Fixture f(options.dynamics);
+          hsmm::GmrOptions gmr_options;
+          gmr_options.weighting = context.frame_weighting;
+          f.gmr = std::make_unique<hsmm::Gmr>(*task.adapted_phase, gmr_options);
+          f.result = f.gmr->MakeResult();
+          hsmm::GmrOptions path_options = gmr_options;
+          path_options.compute_jacobian = false;
+          f.path_gmr = std::make_unique<hsmm::Gmr>(*task.adapted_phase, path_options);
+          f.path_result = f.path_gmr->MakeResult();
+          f.path = std::make_unique<SampledPath>(7, kPathSamples, 3);
+          f.projection = f.path->MakeProjection();
+          return f;
+        });
   }
 
   core::Status Activate(const PolicyInput& in) override {
@@ -165,11 +160,10 @@ class VirtualFixturePolicy : public Policy {
 
     // ξ^x and ξ̇^x: the command at the model's site, quaternion in μ̂_s's hemisphere
     const core::Pose& offset = in.task->site_offset;
-    Vector7d x = PoseTimes(in.command.X, offset);
+    Vector7d x = ToModelSite(in.command.X, offset);
     const Eigen::Vector3d omega = in.command.V.tail<3>();
     Vector7d x_dot;
-    x_dot.head<3>() =
-        in.command.V.head<3>() + omega.cross(core::QuatToRotation(in.command.X.q) * offset.p);
+    x_dot.head<3>() = ToModelSiteTwist(in.command.X, in.command.V, offset).head<3>();
     if (x.tail<4>().dot(f.result.mean.tail<4>()) < 0.0) x.tail<4>() *= -1.0;
     x_dot.tail<4>() = 0.5 * core::QuatMultiply(core::Quat4(0.0, omega(0), omega(1), omega(2)),
                                                core::Quat4(x.tail<4>()));
@@ -224,13 +218,7 @@ class VirtualFixturePolicy : public Policy {
     out->V_ff.head<3>() = mu_dot.head<3>();
     out->V_ff.tail<3>() =
         2.0 * core::QuatMultiply(core::Quat4(mu_dot.tail<4>()), core::QuatConjugate(q)).tail<3>();
-    if (!IsIdentity(offset)) {
-      // back to the tracked site: X_tracked = X_model ⊗ offset⁻¹, v_tracked = v + ω × (R r)
-      const core::Pose inverse = PoseInverse(offset);
-      const Eigen::Vector3d arm = core::QuatToRotation(q) * inverse.p;
-      out->mu = PoseTimes(core::Pose::FromVector(out->mu), inverse);
-      out->V_ff.head<3>() += out->V_ff.tail<3>().cross(arm);
-    }
+    ToTrackedSite(offset, &out->mu, &out->V_ff);  // X_model ⊗ offset⁻¹, v + ω × (R r⁻¹)
     out->gripper = -1;
     out->phase = f.dynamics.s();
     out->alpha = std::numeric_limits<double>::quiet_NaN();
@@ -246,6 +234,7 @@ class VirtualFixturePolicy : public Policy {
   enum class Start { kSearch, kSearchOnFirstPacket, kDone };
 
   struct Fixture {
+    Fixture() = default;  // a task without a phase model (gmr null)
     explicit Fixture(const PhaseDynamicsOptions& o) : dynamics(o) {}
     std::unique_ptr<hsmm::Gmr> gmr;  // null: the task has no phase model
     hsmm::GmrResult result;          // GMR at result_s (valid when cached)
@@ -309,7 +298,7 @@ class VirtualFixturePolicy : public Policy {
     const bool due =
         f->start == Start::kSearch || (f->start == Start::kSearchOnFirstPacket && in.command.valid);
     if (!due) return core::Status::kOk;
-    const Vector7d x = PoseTimes(in.command.X, in.task->site_offset);
+    const Vector7d x = ToModelSite(in.command.X, in.task->site_offset);
     core::Status status = SamplePath(f);
     if (status != core::Status::kOk) return status;
     status = f->path->Nearest(x, weight_, 0.0, &f->projection);
