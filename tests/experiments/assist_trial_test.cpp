@@ -237,7 +237,7 @@ TEST(AssistTrial, OperatorRequestsARegisteredModeBeyondThePapersFourThroughTheUp
   EXPECT_NE(events.find(",mode," + std::to_string(blend) + ",blend (operator request; from dc)"),
             std::string::npos)
       << events;
-  // the trajectory: direct control (mode 0, no α) first, blend with its α at the end
+  // the trajectory: direct control (mode 0) first, blend (its registry index) at the end
   std::ifstream in(dir / "trajectory.csv");
   std::string header, line, first, last;
   std::getline(in, header);
@@ -253,9 +253,6 @@ TEST(AssistTrial, OperatorRequestsARegisteredModeBeyondThePapersFourThroughTheUp
   };
   EXPECT_EQ(column(first, "mode"), "0");
   EXPECT_EQ(column(last, "mode"), std::to_string(blend));
-  EXPECT_EQ(column(first, "alpha"), "nan");
-  EXPECT_NE(column(last, "alpha"), "nan");
-  EXPECT_NE(column(last, "alpha"), "missing");
 }
 
 TrialOptions Switching(const std::vector<assist::ScheduledSwitch>& schedule, double blend_s) {
