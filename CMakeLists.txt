@@ -30,6 +30,15 @@ find_package(urdfdom REQUIRED)
 find_package(tinyxml2 REQUIRED)
 find_library(OSMESA_LIBRARY NAMES OSMesa REQUIRED)
 find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
+# render loads OSMesa at its first renderer (dlopen) by the soname of the library found here
+execute_process(COMMAND ${CMAKE_OBJDUMP} -p ${OSMESA_LIBRARY} OUTPUT_VARIABLE osmesa_headers
+                ERROR_QUIET)
+if(osmesa_headers MATCHES "SONAME +([^ \n]+)")
+  set(OSMESA_SONAME "${CMAKE_MATCH_1}")
+else()
+  get_filename_component(OSMESA_SONAME "${OSMESA_LIBRARY}" NAME)
+endif()
+message(STATUS "OSMesa, loaded at the first render: ${OSMESA_SONAME}")
 find_library(LODEPNG_LIBRARY NAMES lodepng REQUIRED)
 find_path(LODEPNG_INCLUDE_DIR lodepng.h REQUIRED)
 

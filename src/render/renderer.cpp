@@ -1,11 +1,10 @@
 #include "teleassist/render/renderer.hpp"
 
-#include <GL/osmesa.h>
-
 #include <algorithm>
 #include <cstring>
 #include <stdexcept>
 
+#include "osmesa.hpp"
 #include "teleassist/core/error.hpp"
 #include "teleassist/sim/handlers.hpp"
 #include "teleassist/sim/simulation.hpp"
@@ -20,6 +19,7 @@ constexpr int kMaxGeoms = 10000;  // visual geoms in the scene
 
 struct Renderer::Impl {
   const mjModel* m = nullptr;
+  const internal::OsMesa* osmesa = nullptr;  // loaded by the constructor
   OSMesaContext gl = nullptr;
   std::vector<unsigned char> gl_buffer;  // OSMesa's (unused) window buffer
   mjvScene scene;
@@ -31,16 +31,16 @@ struct Renderer::Impl {
   std::vector<std::uint8_t> raw;  // mjr_readPixels output, bottom row first
 
   void MakeCurrent(int width, int height) {
-    if (OSMesaGetCurrentContext() == gl) return;
-    if (!OSMesaMakeCurrent(gl, gl_buffer.data(), GL_UNSIGNED_BYTE, width, height)) {
+    if (osmesa->GetCurrentContext() == gl) return;
+    if (!osmesa->MakeCurrent(gl, gl_buffer.data(), GL_UNSIGNED_BYTE, width, height)) {
       throw core::InternalError("render: OSMesaMakeCurrent failed");
     }
   }
   ~Impl() {
-    if (gl != nullptr) OSMesaMakeCurrent(gl, gl_buffer.data(), GL_UNSIGNED_BYTE, 1, 1);
+    if (gl != nullptr) osmesa->MakeCurrent(gl, gl_buffer.data(), GL_UNSIGNED_BYTE, 1, 1);
     if (context_made) mjr_freeContext(&context);
     if (scene_made) mjv_freeScene(&scene);
-    if (gl != nullptr) OSMesaDestroyContext(gl);
+    if (gl != nullptr) osmesa->DestroyContext(gl);
   }
 };
 
@@ -64,11 +64,12 @@ Renderer::Renderer(const mjModel* m, const RenderOptions& options)
   impl.camera = sim::ModelCamera(m, options.camera);
 
   // an OSMesa context current on this thread
-  impl.gl = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
+  impl.osmesa = &internal::LoadOsMesa();
+  impl.gl = impl.osmesa->CreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
   if (impl.gl == nullptr) throw core::InternalError("render: OSMesaCreateContextExt failed");
   impl.gl_buffer.resize(static_cast<std::size_t>(width_) * height_ * 4);
   impl.MakeCurrent(width_, height_);
-  if (const unsigned char* name = glGetString(GL_RENDERER)) {
+  if (const unsigned char* name = impl.osmesa->GetString(GL_RENDERER)) {
     gl_renderer_ = reinterpret_cast<const char*>(name);
   }
 
