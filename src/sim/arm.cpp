@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "teleassist/core/error.hpp"
 #include "teleassist/sim/simulation.hpp"
@@ -99,7 +100,19 @@ Arm::Arm(const mjModel* m, const std::string& prefix, const std::string& site,
   }
   jacp_.setZero(3, nv_);
   jacr_.setZero(3, nv_);
-  full_M_.setZero(nv_, nv_);
+}
+
+// M(dof a, dof b) of two of the arm's dofs: qM holds, from dof_Madr[i] on, row i at i and at its
+// ancestors in dof_parentid order (zero elsewhere), as mj_fullM reads it
+double Arm::MassEntry(const mjModel* m, const mjData* d, int a, int b) const {
+  int i = dof_ids_[a], j = dof_ids_[b];
+  if (i < j) std::swap(i, j);  // a dof's ancestors have smaller indices
+  int adr = m->dof_Madr[i];
+  for (int k = i; k > j && k >= 0; k = m->dof_parentid[k]) {
+    if (m->dof_parentid[k] < j) return 0.0;  // j is not an ancestor of i
+    ++adr;
+  }
+  return d->qM[adr];
 }
 
 void Arm::CheckModel(const mjModel* m, const char* caller) const {
@@ -142,10 +155,11 @@ void Arm::Read(const mjModel* m, const mjData* d, core::ArmState* state,
     state->J.block<3, 1>(3, i) = jacr_.col(dof_ids_[i]);
   }
 
-  // arm block of the joint-space mass matrix
-  mj_fullM(m, full_M_.data(), d->qM);
+  // arm block of the joint-space mass matrix, read from MuJoCo's sparse qM (the entries mj_fullM
+  // would copy, without filling the whole nv × nv matrix for each arm)
   for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) state->M(i, j) = full_M_(dof_ids_[i], dof_ids_[j]);
+    state->M(i, i) = d->qM[m->dof_Madr[dof_ids_[i]]];
+    for (int j = 0; j < i; ++j) state->M(i, j) = state->M(j, i) = MassEntry(m, d, i, j);
   }
 
   // velocity-product spatial acceleration of the site's body, [rot; lin] at the subtree com:

@@ -8,6 +8,11 @@
 /// Per tick: Σ̂_6 = G Σ̂_7 Gᵀ in the chart at the target orientation (G from PoseChart), W = Σ̂_6⁻¹
 /// by Cholesky, gains by DoubleIntegratorLqr (closed form), error e = [p − p̂; Log(q ⊗ q̂*)],
 /// a_d = −K_p e − K_v V (desired end-effector acceleration, 6, world frame).
+///
+/// W and K depend on (μ̂, Σ̂) only, which change with a new command (every uplink packet, or a new
+/// GMR query) rather than every tick: a step whose μ̂ and Σ̂ equal the previous successful step's
+/// bit for bit reuses that step's W and K (the same bits the computation would give), and only
+/// the error and a_d are computed.
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -46,9 +51,18 @@ class PoseRegulator {
   core::Status Step(const PoseRegulatorInput& input, PoseRegulatorOutput* output);
 
  private:
+  // the gains for (μ̂, Σ̂) of the previous successful step
+  bool Cached(const PoseRegulatorInput& input) const;
+  core::Status Gains(const PoseRegulatorInput& input, const core::Quat4& q, double norm,
+                     PoseRegulatorOutput* output);
   bool reset_ = false;
   DoubleIntegratorLqr lqr_;
   Eigen::LLT<Matrix6d> llt_;
+  bool cache_valid_ = false;
+  Eigen::Matrix<double, 7, 1> cached_mu_;
+  Eigen::Matrix<double, 7, 7> cached_Sigma_;
+  Matrix6d cached_W_;
+  Eigen::Matrix<double, 6, 12> cached_K_;
 };
 
 }  // namespace teleassist::control

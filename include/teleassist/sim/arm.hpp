@@ -90,6 +90,7 @@ class Arm {
 
  private:
   void CheckModel(const mjModel* m, const char* caller) const;
+  double MassEntry(const mjModel* m, const mjData* d, int a, int b) const;
 
   std::string prefix_;
   int site_id_ = -1;
@@ -99,8 +100,7 @@ class Arm {
   Eigen::VectorXd ctrl_per_torque_;  // 1 / (gear · gain) per actuator
   core::ArmLimits limits_;
   // scratch for Read(), sized for the model at construction
-  mutable Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jacp_, jacr_,
-      full_M_;
+  mutable Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jacp_, jacr_;
 };
 
 }  // namespace teleassist::sim
