@@ -68,7 +68,7 @@ run_sweep() {  # file jobs pin(yes/no)
 
 # CPU seconds per bare mj_step (BM_BareStep: 6001 steps per iteration, median of 3)
 bare_step() {
-  taskset -c "$cpu" "$bench" --benchmark_filter='^BM_BareStep$' --benchmark_repetitions=3 \
+  taskset -c "$cpu" "$bench" --benchmark_filter='^BM_BareStep(/|$)' --benchmark_repetitions=3 \
     --benchmark_report_aggregates_only=true --benchmark_min_time=0.5 --benchmark_color=false 2>/dev/null |
     awk '$1 ~ /_median$/ { scale = ($5 == "ms") ? 1e-3 : ($5 == "us") ? 1e-6 : ($5 == "s") ? 1 : 1e-9
                            printf "%.9g\n", $4 * scale / 6001 }'

@@ -100,19 +100,23 @@ Arm::Arm(const mjModel* m, const std::string& prefix, const std::string& site,
   }
   jacp_.setZero(3, nv_);
   jacr_.setZero(3, nv_);
+  mass_adr_.resize(static_cast<std::size_t>(n * n));
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) mass_adr_[static_cast<std::size_t>(j * n + i)] = MassAddress(m, i, j);
+  }
 }
 
-// M(dof a, dof b) of two of the arm's dofs: qM holds, from dof_Madr[i] on, row i at i and at its
-// ancestors in dof_parentid order (zero elsewhere), as mj_fullM reads it
-double Arm::MassEntry(const mjModel* m, const mjData* d, int a, int b) const {
+// where M(dof a, dof b) of two of the arm's dofs is in qM, or −1 for a structural zero: qM holds,
+// from dof_Madr[i] on, row i at i and at its ancestors in dof_parentid order, as mj_fullM reads it
+int Arm::MassAddress(const mjModel* m, int a, int b) const {
   int i = dof_ids_[a], j = dof_ids_[b];
   if (i < j) std::swap(i, j);  // a dof's ancestors have smaller indices
   int adr = m->dof_Madr[i];
-  for (int k = i; k > j && k >= 0; k = m->dof_parentid[k]) {
-    if (m->dof_parentid[k] < j) return 0.0;  // j is not an ancestor of i
+  for (int k = i; k > j; k = m->dof_parentid[k]) {
+    if (m->dof_parentid[k] < j) return -1;  // j is not an ancestor of i
     ++adr;
   }
-  return d->qM[adr];
+  return adr;
 }
 
 void Arm::CheckModel(const mjModel* m, const char* caller) const {
@@ -157,9 +161,11 @@ void Arm::Read(const mjModel* m, const mjData* d, core::ArmState* state,
 
   // arm block of the joint-space mass matrix, read from MuJoCo's sparse qM (the entries mj_fullM
   // would copy, without filling the whole nv × nv matrix for each arm)
-  for (int i = 0; i < n; ++i) {
-    state->M(i, i) = d->qM[m->dof_Madr[dof_ids_[i]]];
-    for (int j = 0; j < i; ++j) state->M(i, j) = state->M(j, i) = MassEntry(m, d, i, j);
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const int adr = mass_adr_[static_cast<std::size_t>(j * n + i)];
+      state->M(i, j) = adr >= 0 ? d->qM[adr] : 0.0;
+    }
   }
 
   // velocity-product spatial acceleration of the site's body, [rot; lin] at the subtree com:

@@ -90,13 +90,14 @@ class Arm {
 
  private:
   void CheckModel(const mjModel* m, const char* caller) const;
-  double MassEntry(const mjModel* m, const mjData* d, int a, int b) const;
+  int MassAddress(const mjModel* m, int a, int b) const;
 
   std::string prefix_;
   int site_id_ = -1;
   int nv_ = 0;
   int nbody_ = 0;
   std::vector<int> joint_ids_, dof_ids_, qpos_ids_, actuator_ids_;
+  std::vector<int> mass_adr_;  // qM index of M(i, j) for the arm's dofs (column-major), −1: zero
   Eigen::VectorXd ctrl_per_torque_;  // 1 / (gear · gain) per actuator
   core::ArmLimits limits_;
   // scratch for Read(), sized for the model at construction
