@@ -117,5 +117,10 @@ if [ "$long" -gt 0 ]; then
                  if (t > last[p] - 10) { fin += v; k2++ }
                }
                printf "worker %s: %d trials, RSS %.1f MB over its first 10, %.1f MB over its last 10, peak %.1f MB\n",
-                 p, last[p], first / k1 / 1024, fin / k2 / 1024, max / 1024 } }' "$work/rss.txt"
+                 p, last[p], first / k1 / 1024, fin / k2 / 1024, max / 1024
+               samples = "  RSS (kB) after trial"
+               step = int(last[p] / 10); if (step < 1) step = 1
+               for (t = 1; t <= last[p]; t += (t == 1 && step > 1 ? step - 1 : step))
+                 if ((p, t) in rss) samples = samples sprintf(" %d: %d,", t, rss[p, t])
+               print substr(samples, 1, length(samples) - 1) } }' "$work/rss.txt"
 fi
