@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -104,6 +105,16 @@ SampledPath::SampledPath(int dim, int samples, int quaternion_offset)
   segment_distance_ = Eigen::VectorXd::Zero(samples - 1);
   x_flipped_ = Eigen::VectorXd::Zero(dim);
   active_ = Eigen::VectorXi::Zero(dim);
+  remembered_x_ = Eigen::VectorXd::Zero(dim);
+  remembered_weight_ = Eigen::VectorXd::Zero(dim);
+}
+
+bool SampledPath::Remembers(const Eigen::Ref<const Eigen::VectorXd>& x,
+                            const Eigen::Ref<const Eigen::VectorXd>& weight) const {
+  const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(x.size());
+  return remembered_ && x.size() == remembered_x_.size() && weight.size() == x.size() &&
+         std::memcmp(x.data(), remembered_x_.data(), bytes) == 0 &&
+         std::memcmp(weight.data(), remembered_weight_.data(), bytes) == 0;
 }
 
 SampledPath::Projection SampledPath::MakeProjection() const {
@@ -115,13 +126,30 @@ SampledPath::Projection SampledPath::MakeProjection() const {
 core::Status SampledPath::Nearest(const Eigen::Ref<const Eigen::VectorXd>& x,
                                   const Eigen::Ref<const Eigen::VectorXd>& weight, double hint,
                                   Projection* out) {
-  const Eigen::Index n = points_.rows(), segments = points_.cols() - 1;
+  const Eigen::Index n = points_.rows();
   if (x.size() != n || weight.size() != n || out->tangent.size() != n) {
     return core::Status::kSizeMismatch;
   }
-  if (!x.allFinite() || !weight.allFinite() || !points_.allFinite() || !std::isfinite(hint)) {
-    return core::Status::kNotFinite;
+  if (!std::isfinite(hint)) return core::Status::kNotFinite;
+  double best = remembered_best_;
+  if (!Remembers(x, weight)) {
+    remembered_ = false;
+    if (!x.allFinite() || !weight.allFinite() || !points_.allFinite()) {
+      return core::Status::kNotFinite;
+    }
+    best = Project(x, weight);
+    remembered_x_ = x;
+    remembered_weight_ = weight;
+    remembered_best_ = best;
+    remembered_ = true;
   }
+  return Choose(best, hint, out);
+}
+
+// every segment's projection of x (segment_s_, segment_distance_ squared); the smallest distance
+double SampledPath::Project(const Eigen::Ref<const Eigen::VectorXd>& x,
+                            const Eigen::Ref<const Eigen::VectorXd>& weight) {
+  const Eigen::Index n = points_.rows(), segments = points_.cols() - 1;
   const double h = spacing();
   const int qo = quaternion_offset_;
   // x and x with its quaternion negated (the segments pick the one in their hemisphere), and the
@@ -157,6 +185,13 @@ core::Status SampledPath::Nearest(const Eigen::Ref<const Eigen::VectorXd>& x,
     segment_distance_(k) = e2;  // squared here, the root only for the chosen one
     best = std::min(best, e2);
   }
+  return best;
+}
+
+// the tie rule among the segments' projections
+core::Status SampledPath::Choose(double best, double hint, Projection* out) const {
+  const Eigen::Index segments = points_.cols() - 1;
+  const double h = spacing();
   const double tie = std::sqrt(best) + kTieDistance;
   const double tie2 = tie * tie;
   // the tie rule among the local minima (one per branch of the path that passes near x): the

@@ -70,8 +70,8 @@ Window::Window(const mjModel* m, const WindowOptions& options)
   }
   glfwMakeContextCurrent(impl.window);
   glfwSwapInterval(0);  // the simulation paces itself; never block on vsync
-  // glGetString through the context's own loader: the process also links libOSMesa (the batch
-  // renderer), whose gl* symbols would shadow libGL's
+  // glGetString through the context's own loader: a process that also made a batch renderer has
+  // libOSMesa loaded globally (render/osmesa.cpp), whose gl* symbols could shadow libGL's
   using GetString = const unsigned char* (*)(unsigned int);
   if (auto get = reinterpret_cast<GetString>(glfwGetProcAddress("glGetString"))) {
     if (const unsigned char* name = get(GL_RENDERER)) {

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "testing.hpp"
 
@@ -233,6 +234,43 @@ TEST(PhaseDynamicsTest, OnADwellTheCartKeepsItsPhase) {
             core::Status::kNotFinite);
   EXPECT_THAT([] { SampledPath bad(7, 1, 3); },
               ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("samples 1")));
+}
+
+// Nearest() reuses the segments' projections while x and the weight repeat and the points are
+// untouched (phase_dynamics.hpp): every call must give the bits a fresh path gives, after the
+// points were rewritten, the weight changed, a bad call, or with another hint.
+TEST(PhaseDynamicsTest, RepeatedNearestGivesTheBitsOfAFreshPath) {
+  SampledPath path = DwellPath();
+  const auto shifted = [](SampledPath* p) {
+    for (int i = 0; i <= 100; ++i) p->points().col(i) += Eigen::Vector3d(0.0, 0.004, 0.01);
+  };
+  const Eigen::Vector3d x(0.1, 0.002, -0.03), w = Eigen::Vector3d::Ones();
+  const Eigen::Vector3d w_z(0.0, 0.0, 1.0), bad = Eigen::Vector3d::Constant(std::nan(""));
+  struct Call {
+    const Eigen::Vector3d* x;
+    const Eigen::Vector3d* w;
+    double hint;
+    bool shift;  // rewrite the points first
+  };
+  const std::vector<Call> calls = {{&x, &w, 0.55, false},  {&x, &w, 0.9, false},
+                                   {&x, &w, 0.55, true},    {&x, &w_z, 0.55, false},
+                                   {&bad, &w, 0.5, false},  {&x, &w, 0.2, false},
+                                   {&x, &w, 0.2, false}};
+  SampledPath fresh = DwellPath();
+  for (std::size_t i = 0; i < calls.size(); ++i) {
+    if (calls[i].shift) {
+      shifted(&path);
+      shifted(&fresh);
+    }
+    SampledPath once = fresh;  // a copy that has never seen a call
+    SampledPath::Projection p = path.MakeProjection(), q = once.MakeProjection();
+    const core::Status status = path.Nearest(*calls[i].x, *calls[i].w, calls[i].hint, &p);
+    ASSERT_EQ(status, once.Nearest(*calls[i].x, *calls[i].w, calls[i].hint, &q)) << "call " << i;
+    if (status != core::Status::kOk) continue;
+    EXPECT_EQ(p.s, q.s) << "call " << i;
+    EXPECT_EQ(p.distance, q.distance) << "call " << i;
+    EXPECT_TRUE(p.tangent == q.tangent) << "call " << i;
+  }
 }
 
 TEST(PhaseDynamicsTest, BadInputsLeaveThePhaseAndSayWhy) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "synthetic_arm.hpp"
 #include "testing.hpp"
@@ -69,6 +70,42 @@ TEST(PoseRegulatorTest, BadInputsGiveAStatusAndZeroOutput) {
   in.Sigma(0, 0) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(reg.Step(in, &out), core::Status::kNotFinite);
   EXPECT_THROW(PoseRegulator(0.0, 1.0), std::invalid_argument);
+}
+
+// The gains are reused while mu and Sigma repeat (pose_regulator.hpp): every step must give the
+// bits a fresh regulator gives for that input alone, whatever came before it (a new Sigma under
+// the same mu, a failed step, the measured pose moving).
+TEST(PoseRegulatorTest, RepeatedTargetsGiveTheBitsOfAFreshRegulator) {
+  std::mt19937 rng(7);
+  const double dt = 0.001, r = 1e-3;
+  const core::Quat4 q = synthetic::RandomUnitQuat(rng);
+  const PoseRegulatorInput a = IsotropicInput(q, 0.02, 0.1);
+  PoseRegulatorInput a_moved = a, a_wider = a, b = IsotropicInput(q, 0.01, 0.3), bad = a;
+  a_moved.X_WE.p += Eigen::Vector3d(0.01, -0.02, 0.005);
+  a_moved.V_WE << 0.1, 0.0, -0.05, 0.2, 0.0, 0.1;
+  a_wider.Sigma(0, 0) *= 4.0;  // the same mean, another covariance
+  b.mu(0) += 0.05;
+  bad.Sigma(1, 1) = -1.0;
+  PoseRegulator reg(dt, r);
+  const std::vector<const PoseRegulatorInput*> sequence = {&a,       &a_moved, &a_wider, &a_moved,
+                                                           &b,       &a,       &bad,     &a_moved,
+                                                           &a_moved, &a_wider};
+  for (std::size_t i = 0; i < sequence.size(); ++i) {
+    PoseRegulatorOutput out, fresh_out;
+    PoseRegulator fresh(dt, r);
+    const core::Status status = reg.Step(*sequence[i], &out);
+    ASSERT_EQ(status, fresh.Step(*sequence[i], &fresh_out)) << "step " << i;
+    if (status != core::Status::kOk) continue;
+    EXPECT_TRUE(out.W == fresh_out.W) << "step " << i;
+    EXPECT_TRUE(out.K == fresh_out.K) << "step " << i;
+    EXPECT_TRUE(out.a_d == fresh_out.a_d) << "step " << i;
+    EXPECT_TRUE(out.error == fresh_out.error) << "step " << i;
+  }
+  // and the covariance matters: the wider one gives a weaker position gain
+  PoseRegulatorOutput narrow, wide;
+  ASSERT_EQ(reg.Step(a, &narrow), core::Status::kOk);
+  ASSERT_EQ(reg.Step(a_wider, &wide), core::Status::kOk);
+  EXPECT_LT(wide.K(0, 0), narrow.K(0, 0));
 }
 
 }  // namespace

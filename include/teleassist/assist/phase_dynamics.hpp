@@ -119,8 +119,12 @@ class SampledPath {
 
   int samples() const { return static_cast<int>(points_.cols()); }
   double spacing() const { return 1.0 / (samples() - 1); }
-  /// Column i is μ̂(s_i); write all of them before Nearest().
-  Eigen::MatrixXd& points() { return points_; }
+  /// Column i is μ̂(s_i); write all of them before Nearest(). Taking the points to write forgets
+  /// the segments Nearest() remembered.
+  Eigen::MatrixXd& points() {
+    remembered_ = false;
+    return points_;
+  }
   const Eigen::MatrixXd& points() const { return points_; }
 
   struct Projection {
@@ -132,18 +136,32 @@ class SampledPath {
   Projection MakeProjection() const;
 
   /// The nearest point of the polyline to x (W-weighted distance, each segment projected
-  /// exactly), with the tie rule of kTieDistance.
+  /// exactly), with the tie rule of kTieDistance. The segments' projections depend on x, the
+  /// weight and the points only: a call with x and the weight equal bit for bit to the previous
+  /// successful call's, the points untouched since, reuses them (the command is new with every
+  /// uplink packet, not every tick) and applies only the tie rule for the new hint.
   /// @return kOk; kSizeMismatch; kNotFinite (x, weight or the points not finite).
   core::Status Nearest(const Eigen::Ref<const Eigen::VectorXd>& x,
                        const Eigen::Ref<const Eigen::VectorXd>& weight, double hint,
                        Projection* out);
 
  private:
+  bool Remembers(const Eigen::Ref<const Eigen::VectorXd>& x,
+                 const Eigen::Ref<const Eigen::VectorXd>& weight) const;
+  double Project(const Eigen::Ref<const Eigen::VectorXd>& x,
+                 const Eigen::Ref<const Eigen::VectorXd>& weight);
+  core::Status Choose(double best, double hint, Projection* out) const;
+
   Eigen::MatrixXd points_;
   int quaternion_offset_ = -1;
   Eigen::VectorXd segment_s_, segment_distance_;  // per segment: its projection (scratch)
   Eigen::VectorXd x_flipped_;                     // scratch
   Eigen::VectorXi active_;                        // the entries with W > 0 (scratch)
+  // the previous successful call's x and weight, the nearest squared distance, and whether the
+  // segments above are still theirs
+  Eigen::VectorXd remembered_x_, remembered_weight_;
+  double remembered_best_ = 0.0;
+  bool remembered_ = false;
 };
 
 }  // namespace teleassist::assist

@@ -298,7 +298,8 @@ class VirtualFixturePolicy : public Policy {
   // reference's, in which ξ̇^x is expressed)
   static void AlignTangent(const Vector7d& mu, Fixture* f) {
     const int i = static_cast<int>(std::lround(f->projection.s * (kPathSamples - 1)));
-    if (f->path->points().col(i).tail<4>().dot(mu.tail<4>()) < 0.0) {
+    const SampledPath& path = *f->path;  // read only: Nearest() keeps what it remembered
+    if (path.points().col(i).tail<4>().dot(mu.tail<4>()) < 0.0) {
       f->projection.tangent.tail<4>() *= -1.0;
     }
   }
