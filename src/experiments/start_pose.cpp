@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <random>
 #include <stdexcept>
@@ -222,18 +223,33 @@ JointPath SolveJointPath(const sim::Model& model, const sim::Arm& arm, const std
   return best;
 }
 
-double ReachResidual(const sim::Model& model, const sim::Arm& arm, const core::Pose& X,
-                     const Eigen::VectorXd& q_hint) {
-  Ik ik(model, arm, 0.0);
-  const core::ArmLimits& limits = arm.limits();
+// position-only IK (the orientation free): its workspace's state is set from q before every
+// evaluation, so one workspace serves any number of calls with the same results
+struct ReachChecker::Impl {
+  Impl(const sim::Model& model, const sim::Arm& arm) : ik(model, arm, 0.0), limits(arm.limits()) {}
+  Ik ik;
+  const core::ArmLimits& limits;
+};
+
+ReachChecker::ReachChecker(const sim::Model& model, const sim::Arm& arm)
+    : impl_(std::make_unique<Impl>(model, arm)) {}
+
+ReachChecker::~ReachChecker() = default;
+
+double ReachChecker::Distance(const core::Pose& X, const Eigen::VectorXd& q_hint) {
   double best = std::numeric_limits<double>::infinity();
   for (const Eigen::VectorXd& start : Starts(q_hint)) {
-    Eigen::VectorXd q = start.cwiseMax(limits.q_min).cwiseMin(limits.q_max);
-    const Residual r = ik.Solve(X, kFirstIterations, &q);
+    Eigen::VectorXd q = start.cwiseMax(impl_->limits.q_min).cwiseMin(impl_->limits.q_max);
+    const Residual r = impl_->ik.Solve(X, kFirstIterations, &q);
     if (r.position <= kReachPosition) return r.position;
     best = std::min(best, r.position);
   }
   return best;
+}
+
+double ReachResidual(const sim::Model& model, const sim::Arm& arm, const core::Pose& X,
+                     const Eigen::VectorXd& q_hint) {
+  return ReachChecker(model, arm).Distance(X, q_hint);
 }
 
 void JointPathAt(const JointPath& path, double time, Eigen::VectorXd* q) {

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -69,6 +70,22 @@ JointPath SolveJointPath(const sim::Model& model, const sim::Arm& arm, const std
 /// bound of how far the pose itself is out of reach. Deterministic.
 double ReachResidual(const sim::Model& model, const sim::Arm& arm, const core::Pose& X,
                      const Eigen::VectorXd& q_hint);
+
+/// ReachResidual() with one inverse-kinematics workspace (its mjData) for all calls: the same
+/// results, one mj_makeData per checker instead of one per call (the engine asks once per model
+/// state). `model` and `arm` must outlive it.
+class ReachChecker {
+ public:
+  ReachChecker(const sim::Model& model, const sim::Arm& arm);
+  ~ReachChecker();
+  ReachChecker(const ReachChecker&) = delete;
+  ReachChecker& operator=(const ReachChecker&) = delete;
+  double Distance(const core::Pose& X, const Eigen::VectorXd& q_hint);  ///< ReachResidual()
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 /// The joint positions of `path` at time `time` (linear between samples, held before the first
 /// and after the last) into *q (sized dof(); no allocation).

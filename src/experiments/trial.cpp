@@ -119,6 +119,7 @@ class Runner {
   teleop::ClutchMap clutch_;
   Eigen::VectorXd master_q0_, remote_q0_;  // the config's, or the recorded path's posture
   std::optional<internal::RecordedPostures> postures_;  // operator.recorded.posture: path
+  std::optional<internal::ReachChecker> reach_;         // the engine's reach checks
   Eigen::VectorXd q_posture_;
   operators::DerivedGrip grip_;  // operator.recorded.gripper: derive
   core::Pose X_start_;
@@ -174,8 +175,8 @@ void Runner::ResetStages() {
   downlink_.Reset(o_.downlink, o_.seed * 2 + 2);
   const double control_dt = 1.0 / o_.control_rate_hz;
   engine_setup_ = EngineSetupFor(o_, m_, d_, remote_state_.X_WE, control_dt, cache_);
-  engine_setup_.reach_residual = [this](const core::Pose& X) {
-    return internal::ReachResidual(model_, remote_, X, remote_state_.q);
+  engine_setup_.reach_residual = [this](const core::Pose& X) {  // asked by the model modes
+    return (reach_ ? *reach_ : reach_.emplace(model_, remote_)).Distance(X, remote_state_.q);
   };
   engine_ = std::make_unique<assist::Engine>(o_.assistance, engine_setup_, o_.config_file);
   engine_out_ = engine_->MakeOutput();

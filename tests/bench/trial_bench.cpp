@@ -40,7 +40,9 @@ std::filesystem::path OutDir(const char* name) {
   return dir;
 }
 
-// the same composed model, stepped bare from the same start pose
+// the same composed model, stepped bare from its reference pose (mj_resetData, no torques: the
+// arms fall onto the table, 1.9 contacts per step, so a step costs more than in a trial: 167 k
+// against 114 k instructions; docs/PERFORMANCE.md, section Sweeps at the physics limit)
 void BM_BareStep(benchmark::State& state) {
   const TrialOptions o = Options();
   const sim::Model model = sim::Model::FromString(robot::ComposeWorkcell(o.compose), "bench.xml");
