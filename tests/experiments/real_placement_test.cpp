@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <vector>
 
 #include "../../src/experiments/start_pose.hpp"
 #include "teleassist/core/atomic_file.hpp"
@@ -90,6 +91,27 @@ TEST(JointPathAt, InterpolatesBetweenSamplesAndHoldsOutside) {
 // (BAXTER.md's, w1 = +1.2 rad); continued from that start, the wrist twist w2 or another joint
 // runs into its limit on seven of the eight recordings (demonstration 6 starts in a hand
 // orientation whose nearest solution is on the flipped branch already).
+// The reach checker keeps one IK workspace for all its calls (start_pose.hpp): each answer must
+// be the bits of a fresh ReachResidual(), whatever the checker solved before (reachable poses of
+// the recordings, one out of reach, repeats).
+TEST(ReachChecker, AnswersAsAFreshReachResidualAfterAnyCalls) {
+  const TrialOptions o = ReplayConfig();
+  const sim::Model model = sim::Model::FromString(robot::ComposeWorkcell(o.compose), "p.xml");
+  const sim::Arm remote(model.get(), "remote_", o.remote_site());
+  const operators::Recording rec = operators::ReadRecording(Demo(1));
+  core::Pose far = rec.pose.front();
+  far.p.x() += 2.0;  // 2 m further: out of reach
+  const std::vector<core::Pose> poses = {rec.pose.front(), far, rec.pose[rec.pose.size() / 2],
+                                         rec.pose.front(), far};
+  internal::ReachChecker checker(model, remote);
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const double fresh = internal::ReachResidual(model, remote, poses[i], o.remote_q0);
+    EXPECT_EQ(checker.Distance(poses[i], o.remote_q0), fresh) << "pose " << i;
+  }
+  EXPECT_LE(checker.Distance(rec.pose.front(), o.remote_q0), 1e-3);
+  EXPECT_GT(checker.Distance(far, o.remote_q0), 0.5);
+}
+
 TEST(RecordedPosture, TheRecordingsStayWithinTheLimitsOnlyWithTheWristFlipped) {
   const TrialOptions o = ReplayConfig();
   const sim::Model model = sim::Model::FromString(robot::ComposeWorkcell(o.compose), "p.xml");
