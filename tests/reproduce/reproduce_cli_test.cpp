@@ -3,10 +3,12 @@
 // tables, plots, README; a second run reuses every finished trial, writes the same tables and,
 // with --check, judges the quick plan's claims of configs/claims.yaml (labels reproduce, claims).
 #include <gtest/gtest.h>
+#include <lodepng.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -47,6 +49,18 @@ std::vector<std::vector<std::string>> Rows(const fs::path& csv) {
   return rows;
 }
 
+// How many distinct colours a PNG has (0 when it does not decode), and its size: a plot that
+// gnuplot drew has axes, labels and lines in several colours; an empty or blank file has not.
+int Colours(const fs::path& png, unsigned* w, unsigned* h) {
+  std::vector<unsigned char> rgb;
+  if (lodepng::decode(rgb, *w, *h, png.string(), LCT_RGB, 8) != 0) return 0;
+  std::set<unsigned> colours;
+  for (std::size_t i = 0; i + 2 < rgb.size(); i += 3) {
+    colours.insert(rgb[i] << 16 | rgb[i + 1] << 8 | rgb[i + 2]);
+  }
+  return static_cast<int>(colours.size());
+}
+
 TEST(ReproduceCli, QuickPlanRunsEndToEndAndResumes) {
   const fs::path out = testing::MakeTempDir("reproduce_cli") / "quick";
   const testing::ShellResult first = Reproduce(out);
@@ -58,15 +72,35 @@ TEST(ReproduceCli, QuickPlanRunsEndToEndAndResumes) {
         "models/valve_testbed.json", "models/valve_testbed_phase.json"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
+  for (const char* plot : {"plots/table1_valve.png", "plots/table2_target.png",
+                           "plots/paths_valve.png", "plots/model_valve.png"}) {
+    unsigned w = 0, h = 0;
+    EXPECT_GT(Colours(out / plot, &w, &h), 8) << plot << ": not a drawn plot";
+    EXPECT_GE(w, 200u) << plot;
+    EXPECT_GE(h, 150u) << plot;
+  }
+  // the README reports both tables and links the plots it has
+  const std::string readme = core::ReadFile(out / "README.md");
+  EXPECT_NE(readme.find("Table I"), std::string::npos);
+  EXPECT_NE(readme.find("Table II"), std::string::npos);
+  EXPECT_NE(readme.find("plots/"), std::string::npos);
   // every mode has a Table I row per set and a Table II row (header + rows)
   std::map<std::string, int> protocols;
   for (const std::vector<std::string>& row : Rows(out / "table1.csv")) ++protocols[row.front()];
   EXPECT_EQ(protocols["simulation"], 2 * 4 * 2);  // tasks × modes × {train, test}
   EXPECT_EQ(protocols["offline"], 2 * 4 * 2);
+  // the valve's offline error per segment on the test set: (modes) × 4 segments
+  std::map<std::string, int> segments;
+  for (const std::vector<std::string>& row : Rows(out / "table1_segments.csv")) {
+    ++segments[row.front()];
+  }
+  EXPECT_EQ(segments["offline"], 4 * 4);
   if (fs::exists(testing::ValveDataDir() / "frames.csv")) {
-    // the real recordings: one task, the paper's product and its relevance weighting
-    EXPECT_EQ(protocols["offline_real"], 4 * 2 * 2);
+    // the real recordings: one task, the paper's product, its relevance weighting, and relevance
+    // with the robot's base as a third frame
+    EXPECT_EQ(protocols["offline_real"], 4 * 2 * 3);
     EXPECT_EQ(protocols["simulation_real"], 4 * 2);
+    EXPECT_EQ(segments["offline_real"], (1 + 3 * 3) * 4);  // dc once, 3 models × 3 modes
   } else {
     EXPECT_EQ(protocols["offline_real"], 0);
     EXPECT_NE(core::ReadFile(out / "table1.md").find("were not found"), std::string::npos);
