@@ -68,7 +68,7 @@ run_sweep() {  # file jobs pin(yes/no)
 
 # CPU seconds per bare mj_step (BM_BareStep: 6001 steps per iteration, median of 3)
 bare_step() {
-  taskset -c "$cpu" "$bench" --benchmark_filter='^BM_BareStep$' --benchmark_repetitions=3 \
+  taskset -c "$cpu" "$bench" --benchmark_filter='^BM_BareStep(/|$)' --benchmark_repetitions=3 \
     --benchmark_report_aggregates_only=true --benchmark_min_time=0.5 --benchmark_color=false 2>/dev/null |
     awk '$1 ~ /_median$/ { scale = ($5 == "ms") ? 1e-3 : ($5 == "us") ? 1e-6 : ($5 == "s") ? 1 : 1e-9
                            printf "%.9g\n", $4 * scale / 6001 }'
@@ -117,5 +117,10 @@ if [ "$long" -gt 0 ]; then
                  if (t > last[p] - 10) { fin += v; k2++ }
                }
                printf "worker %s: %d trials, RSS %.1f MB over its first 10, %.1f MB over its last 10, peak %.1f MB\n",
-                 p, last[p], first / k1 / 1024, fin / k2 / 1024, max / 1024 } }' "$work/rss.txt"
+                 p, last[p], first / k1 / 1024, fin / k2 / 1024, max / 1024
+               samples = "  RSS (kB) after trial"
+               step = int(last[p] / 10); if (step < 1) step = 1
+               for (t = 1; t <= last[p]; t += (t == 1 && step > 1 ? step - 1 : step))
+                 if ((p, t) in rss) samples = samples sprintf(" %d: %d,", t, rss[p, t])
+               print substr(samples, 1, length(samples) - 1) } }' "$work/rss.txt"
 fi
