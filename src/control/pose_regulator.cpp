@@ -17,14 +17,13 @@ void PoseRegulator::Reset(double dt, double r) {
 
 // bit for bit (memcmp: −0 differs from +0, as it may in the gains' computation)
 bool PoseRegulator::Cached(const PoseRegulatorInput& input) const {
-  return cache_valid_ &&
-         std::memcmp(input.mu.data(), cached_mu_.data(), sizeof(double) * 7) == 0 &&
+  return cache_valid_ && std::memcmp(input.mu.data(), cached_mu_.data(), sizeof(double) * 7) == 0 &&
          std::memcmp(input.Sigma.data(), cached_Sigma_.data(), sizeof(double) * 49) == 0;
 }
 
 // W = Σ̂_6⁻¹ and K for (μ̂, Σ̂), remembered for the next step
-core::Status PoseRegulator::Gains(const PoseRegulatorInput& input, const core::Quat4& q, double norm,
-                                  PoseRegulatorOutput* output) {
+core::Status PoseRegulator::Gains(const PoseRegulatorInput& input, const core::Quat4& q,
+                                  double norm, PoseRegulatorOutput* output) {
   cache_valid_ = false;
   // tangent-space covariance at the target orientation: G = blkdiag(I, H(q̂)/|q|) (J_l⁻¹(0) = I)
   Eigen::Matrix<double, 6, 7> G = Eigen::Matrix<double, 6, 7>::Zero();

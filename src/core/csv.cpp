@@ -109,7 +109,9 @@ CsvTable ParseCsv(const std::string& text, const std::string& file) {
   return table;
 }
 
-CsvTable ReadCsv(const std::filesystem::path& path) { return ParseCsv(ReadFile(path), path.string()); }
+CsvTable ReadCsv(const std::filesystem::path& path) {
+  return ParseCsv(ReadFile(path), path.string());
+}
 
 std::string FormatNumber(double value) { return fmt::format("{}", value); }
 

@@ -104,8 +104,8 @@ void ParseOperator(const core::ConfigNode& node, TrialOptions* o) {
                             "' (expected one of: scripted, recorded)");
   }
   if (node.Has("scripted"))
-    o->scripted = operators::ParseScriptedOptions(node.Child("scripted"), o->task,
-                                                  assist::PolicyModeNames());
+    o->scripted =
+        operators::ParseScriptedOptions(node.Child("scripted"), o->task, assist::PolicyModeNames());
   o->scripted.task = o->task;
   if (node.Has("population")) {
     o->population = operators::ParsePopulationOptions(node.Child("population"));

@@ -117,8 +117,7 @@ void EmitScripted(YamlWriter& w, const operators::ScriptedOptions& s, bool popul
     w.Number("endpoint_scatter_rad", s.imprecision.endpoint_scatter_rad,
              "std of a stroke's end orientation per axis");
     w.Number("tremor_rms_m", s.imprecision.tremor_rms_m, "RMS tremor displacement");
-    w.Number("tremor_frequency_hz", s.imprecision.tremor_frequency_hz,
-             "centre of the tremor band");
+    w.Number("tremor_frequency_hz", s.imprecision.tremor_frequency_hz, "centre of the tremor band");
     w.Number("speed_variation", s.imprecision.speed_variation,
              "std of log(stroke duration factor)");
     w.End();

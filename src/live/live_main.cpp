@@ -282,8 +282,8 @@ std::string Session::Values(const experiments::TrialTick& tick) const {
   return fmt::format(
       "{} (requested {})\n{:.3f} s up + {:.3f} s down\n{}\ntask {} state {}{}\n{:.2f} "
       "s{}\n{}\n{}\n{}",
-      assist::Engine::ModeName(e.mode), assist::Engine::ModeName(c.mode),
-      o_.uplink.delay_s, o_.downlink.delay_s,
+      assist::Engine::ModeName(e.mode), assist::Engine::ModeName(c.mode), o_.uplink.delay_s,
+      o_.downlink.delay_s,
       rx.has_packet ? fmt::format("{:.3f} s", rx.age_s) : std::string("no packet yet"), e.task,
       e.state, e.fallback ? " (fallback: direct)" : "", tick.t, paused_ ? "  PAUSED" : "",
       rx.has_packet && rx.packet.success ? "yes" : "no", c.gripper_closed ? "closed" : "open",
@@ -430,7 +430,8 @@ void Session::HandleInput(const experiments::TrialTick& tick) {
       case GLFW_KEY_7:
       case GLFW_KEY_8:
       case GLFW_KEY_9:  // the registered modes in registry order: 1 dc, 2 sc, 3 ac, 4 vfc, 5 blend
-        if (key - GLFW_KEY_1 < static_cast<int>(assist::Policies().size())) c.mode = key - GLFW_KEY_1;
+        if (key - GLFW_KEY_1 < static_cast<int>(assist::Policies().size()))
+          c.mode = key - GLFW_KEY_1;
         break;
       case GLFW_KEY_P:
         paused_ = !paused_;

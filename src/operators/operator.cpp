@@ -1,6 +1,5 @@
 #include "teleassist/operators/operator.hpp"
 
-
 #include "teleassist/core/config.hpp"
 #include "teleassist/core/csv.hpp"
 
@@ -21,8 +20,8 @@ std::vector<ModeSwitch> ParseModeSchedule(const core::ConfigNode& node,
     const std::string name = element.GetString("mode");
     s.mode = teleop::FindMode(modes, name);
     if (s.mode < 0) {
-      element.Child("mode").Fail("unknown mode '" + name + "' (expected one of: " +
-                                 teleop::ModeList(modes) +
+      element.Child("mode").Fail("unknown mode '" + name +
+                                 "' (expected one of: " + teleop::ModeList(modes) +
                                  "; direct, shared, autonomous, virtual_fixture)");
     }
     const bool has_time = element.Has("time_s"), has_after = element.Has("after");

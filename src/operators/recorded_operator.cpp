@@ -93,10 +93,11 @@ Recording FromTable(const core::CsvTable& table, const std::string& text) {
     if (imode >= 0) {
       const double m = value(imode);
       if (!(m >= 0.0 && m < 1e6 && m == std::floor(m))) {
-        throw core::FileFormatError(file, line,
-                                    "column 'mode': expected a mode index (0 dc, 1 sc, 2 ac, 3 vfc, "
-                                    "then the other registered modes), got " +
-                                        core::FormatNumber(m));
+        throw core::FileFormatError(
+            file, line,
+            "column 'mode': expected a mode index (0 dc, 1 sc, 2 ac, 3 vfc, "
+            "then the other registered modes), got " +
+                core::FormatNumber(m));
       }
       rec.mode.push_back(static_cast<int>(m));
     }
@@ -134,10 +135,10 @@ void CheckRecordingModes(const Recording& recording, const teleop::ModeNames& mo
       known += (known.empty() ? "" : ", ") + std::to_string(k) + " " + modes[k];
     }
     throw core::FileFormatError(recording.source, "",
-                                "column 'mode': sample " + std::to_string(i + 1) + " (t = " +
-                                    core::FormatNumber(recording.t[i]) + " s) requests mode " +
-                                    std::to_string(m) + ", which is not registered (" + known +
-                                    ")");
+                                "column 'mode': sample " + std::to_string(i + 1) +
+                                    " (t = " + core::FormatNumber(recording.t[i]) +
+                                    " s) requests mode " + std::to_string(m) +
+                                    ", which is not registered (" + known + ")");
   }
 }
 

@@ -1,5 +1,5 @@
-// The scripted operator's options: range checks (ValidateScriptedOptions) and the `scripted:` config
-// section (ParseScriptedOptions). The operator's state machine is in scripted_operator.cpp.
+// The scripted operator's options: range checks (ValidateScriptedOptions) and the `scripted:`
+// config section (ParseScriptedOptions). The operator's state machine is in scripted_operator.cpp.
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -33,18 +33,21 @@ Problem CheckMotion(const ScriptedOptions& o) {
   if (!Positive(o.angular_speed_rad_s)) {
     return {"angular_speed_rad_s", "must be a rate > 0 rad/s" + Got(o.angular_speed_rad_s)};
   }
-  if (!NonNegative(o.min_move_s)) return {"min_move_s", "must be a time >= 0 s" + Got(o.min_move_s)};
+  if (!NonNegative(o.min_move_s))
+    return {"min_move_s", "must be a time >= 0 s" + Got(o.min_move_s)};
   if (!Positive(o.turn_speed_rad_s)) {
     return {"turn_speed_rad_s", "must be a rate > 0 rad/s" + Got(o.turn_speed_rad_s)};
   }
   if (!NonNegative(o.approach_distance_m)) {
     return {"approach_distance_m", "must be a distance >= 0 m" + Got(o.approach_distance_m)};
   }
-  if (!Positive(o.tolerance_m)) return {"tolerance_m", "must be a distance > 0 m" + Got(o.tolerance_m)};
+  if (!Positive(o.tolerance_m))
+    return {"tolerance_m", "must be a distance > 0 m" + Got(o.tolerance_m)};
   if (!Positive(o.tolerance_rad)) {
     return {"tolerance_rad", "must be an angle > 0 rad" + Got(o.tolerance_rad)};
   }
-  if (!NonNegative(o.reaction_s)) return {"reaction_s", "must be a time >= 0 s" + Got(o.reaction_s)};
+  if (!NonNegative(o.reaction_s))
+    return {"reaction_s", "must be a time >= 0 s" + Got(o.reaction_s)};
   if (!NonNegative(o.settle_s)) return {"settle_s", "must be a time >= 0 s" + Got(o.settle_s)};
   if (!Positive(o.rest_speed_m_s)) {
     return {"rest_speed_m_s", "must be a speed > 0 m/s" + Got(o.rest_speed_m_s)};
@@ -52,7 +55,8 @@ Problem CheckMotion(const ScriptedOptions& o) {
   if (!Positive(o.rest_rate_rad_s)) {
     return {"rest_rate_rad_s", "must be a rate > 0 rad/s" + Got(o.rest_rate_rad_s)};
   }
-  if (!NonNegative(o.patience_s)) return {"patience_s", "must be a time >= 0 s" + Got(o.patience_s)};
+  if (!NonNegative(o.patience_s))
+    return {"patience_s", "must be a time >= 0 s" + Got(o.patience_s)};
   if (o.max_corrections < 0) {
     return {"max_corrections", "must be >= 0, got " + std::to_string(o.max_corrections)};
   }
@@ -79,7 +83,8 @@ Problem CheckBehaviour(const ScriptedOptions& o) {
     if (!Positive(w)) return {key, "must be a width > 0 m" + Got(w)};
   }
   if (!Positive(f.orientation_width_rad)) {
-    return {"fitts.orientation_width_deg", "must be an angle > 0°" + Got(f.orientation_width_rad / kDeg)};
+    return {"fitts.orientation_width_deg",
+            "must be an angle > 0°" + Got(f.orientation_width_rad / kDeg)};
   }
   if (!Positive(f.grip_width_rad)) {
     return {"fitts.grip_width_deg", "must be an angle > 0°" + Got(f.grip_width_rad / kDeg)};
@@ -88,8 +93,8 @@ Problem CheckBehaviour(const ScriptedOptions& o) {
     return {"fitts.turn_width_deg", "must be an angle > 0°" + Got(f.turn_width_rad / kDeg)};
   }
   if (o.adaptation.unfollowed_strokes < 0) {
-    return {"adaptation.unfollowed_strokes",
-            "must be >= 0 (0: never adapts), got " + std::to_string(o.adaptation.unfollowed_strokes)};
+    return {"adaptation.unfollowed_strokes", "must be >= 0 (0: never adapts), got " +
+                                                 std::to_string(o.adaptation.unfollowed_strokes)};
   }
   if (!(o.adaptation.follow_ratio > 0.0 && o.adaptation.follow_ratio <= 1.0)) {
     return {"adaptation.follow_ratio", "must be in (0, 1]" + Got(o.adaptation.follow_ratio)};
@@ -197,8 +202,8 @@ void ParseBehaviour(const core::ConfigNode& node, ScriptedOptions* o) {
 }
 
 void ParseImprecision(const core::ConfigNode& i, ImprecisionOptions* m) {
-  i.ExpectKeys({"endpoint_scatter_m", "endpoint_scatter_rad", "tremor_rms_m",
-                "tremor_frequency_hz", "speed_variation"});
+  i.ExpectKeys({"endpoint_scatter_m", "endpoint_scatter_rad", "tremor_rms_m", "tremor_frequency_hz",
+                "speed_variation"});
   m->endpoint_scatter_m = i.GetDouble("endpoint_scatter_m", m->endpoint_scatter_m);
   m->endpoint_scatter_rad = i.GetDouble("endpoint_scatter_rad", m->endpoint_scatter_rad);
   m->tremor_rms_m = i.GetDouble("tremor_rms_m", m->tremor_rms_m);
@@ -208,9 +213,7 @@ void ParseImprecision(const core::ConfigNode& i, ImprecisionOptions* m) {
 
 }  // namespace
 
-std::string_view AcceptanceName(Acceptance a) {
-  return a == Acceptance::kView ? "view" : "insist";
-}
+std::string_view AcceptanceName(Acceptance a) { return a == Acceptance::kView ? "view" : "insist"; }
 
 std::string_view TimingName(Timing t) { return t == Timing::kFitts ? "fitts" : "speed"; }
 
@@ -242,12 +245,29 @@ ScriptedOptions ParseScriptedOptions(const core::ConfigNode& node, teleop::TaskK
   ScriptedOptions o;
   o.task = task;
   if (node.IsNull()) return o;
-  node.ExpectKeys({"perception", "acceptance", "timing", "speed_m_s", "angular_speed_rad_s",
-                   "min_move_s", "turn_speed_rad_s", "fitts", "approach_distance_m",
-                   "tolerance_m", "tolerance_rad", "reaction_s", "settle_s", "rest_speed_m_s",
-                   "rest_rate_rad_s", "patience_s", "max_corrections",
-                   "grasp_timeout_s", "relearn_factor", "adaptation", "failed_state",
-                   "imprecision", "schedule"});
+  node.ExpectKeys({"perception",
+                   "acceptance",
+                   "timing",
+                   "speed_m_s",
+                   "angular_speed_rad_s",
+                   "min_move_s",
+                   "turn_speed_rad_s",
+                   "fitts",
+                   "approach_distance_m",
+                   "tolerance_m",
+                   "tolerance_rad",
+                   "reaction_s",
+                   "settle_s",
+                   "rest_speed_m_s",
+                   "rest_rate_rad_s",
+                   "patience_s",
+                   "max_corrections",
+                   "grasp_timeout_s",
+                   "relearn_factor",
+                   "adaptation",
+                   "failed_state",
+                   "imprecision",
+                   "schedule"});
   if (node.Has("perception") && !node.Child("perception").IsNull()) {
     ParsePerception(node.Child("perception"), &o);
   }

@@ -94,8 +94,7 @@ OfflineTable OfflineErrors(const std::string& name, teleop::TaskKind task,
         const bool in_test =
             std::find(test.begin(), test.end(), static_cast<int>(c) + 1) != test.end();
         const std::optional<SegmentBounds> segments =
-            task == teleop::TaskKind::kValve ? ValveSegments(demos[c], kGraspHalf_s)
-                                             : std::nullopt;
+            task == teleop::TaskKind::kValve ? ValveSegments(demos[c], kGraspHalf_s) : std::nullopt;
         for (std::size_t d = 0; d < demos.size(); ++d) {
           const Eigen::MatrixX3d path = ModePath(mode, &om.model, &om.phase_model, seen[c], seen[d],
                                                  om.phase_steepness, om.info.variant.weighting);

@@ -77,7 +77,7 @@ struct ErrorKey {
 /// The valve task's segments for Table I's error per segment (table1_segments.cpp).
 inline constexpr int kSegments = 4;
 inline constexpr std::array<const char*, kSegments> kSegmentNames = {"reach", "grasp", "turn",
-                                                                      "retreat"};
+                                                                     "retreat"};
 /// Half the grasp segment about the gripper's closing (s).
 inline constexpr double kGraspHalf_s = 0.5;
 /// One Table I pair's outcome.

@@ -287,8 +287,8 @@ std::vector<std::string> WritePlots(const ReproduceOptions& plan,
           if (cell == table2[t].end()) continue;
           t2.push_back({label, cell->second.time.mean, {}});
           if (cell->second.compared) {
-            ratios.push_back({label, cell->second.vs_dc.ratio,
-                              {PaperTable2(data.plan->name, mode, true), {}}});
+            ratios.push_back(
+                {label, cell->second.vs_dc.ratio, {PaperTable2(data.plan->name, mode, true), {}}});
           }
         }
         if (mode == "dc") break;

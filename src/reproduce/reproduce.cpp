@@ -246,7 +246,8 @@ void RunJobs(const std::string& name, std::vector<Job>* jobs, const fs::path& tr
              const RunOptions& r, Summary* summary) {
   sweep::Sweep s;
   s.name = name;
-  s.keys = {"task", "model", "mode", "family", "member", "configuration", "demonstration", "repeat"};
+  s.keys = {"task",   "model",         "mode",          "family",
+            "member", "configuration", "demonstration", "repeat"};
   std::string ids;
   for (std::size_t i = 0; i < jobs->size(); ++i) {
     const Job& j = (*jobs)[i];

@@ -49,7 +49,8 @@ std::optional<SegmentBounds> ValveSegments(const hsmm::Demonstration& c, double 
   if (!CloseOpen(c, &close, &open)) return std::nullopt;
   const Eigen::Index n = c.pose.rows();
   const auto at = [&](double time) {
-    return static_cast<Eigen::Index>(std::lower_bound(c.t.data(), c.t.data() + n, time) - c.t.data());
+    return static_cast<Eigen::Index>(std::lower_bound(c.t.data(), c.t.data() + n, time) -
+                                     c.t.data());
   };
   const Eigen::Index g0 = std::min(close, at(c.t(close) - grasp_half_s));
   const Eigen::Index g1 = std::clamp(at(c.t(close) + grasp_half_s), close, std::min(open, n));
@@ -131,8 +132,8 @@ void Table1Segments(const std::string& title, const std::string& table,
       md << "| " << model << " | " << mode << " |";
       for (int s = 0; s < kSegments; ++s) {
         stats::BootstrapOptions o;
-        o.seed = stats::SeedFor(seed, fmt::format("table1_segments/{}/{}/{}/{}", table, model,
-                                                  mode, kSegmentNames[s]));
+        o.seed = stats::SeedFor(
+            seed, fmt::format("table1_segments/{}/{}/{}/{}", table, model, mode, kSegmentNames[s]));
         const SegmentCell c = Segment(it->second, dc_pairs, mode == "dc", s, o);
         md << ' ' << (c.n == 0 ? "–" : fmt::format("{:.3g}", c.mean.mean.value)) << " ("
            << (std::isnan(c.ratio.value) ? "–" : WithInterval(c.ratio, 2, static_cast<int>(c.n)))

@@ -102,7 +102,8 @@ Arm::Arm(const mjModel* m, const std::string& prefix, const std::string& site,
   jacr_.setZero(3, nv_);
   mass_adr_.resize(static_cast<std::size_t>(n * n));
   for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < n; ++i) mass_adr_[static_cast<std::size_t>(j * n + i)] = MassAddress(m, i, j);
+    for (int i = 0; i < n; ++i)
+      mass_adr_[static_cast<std::size_t>(j * n + i)] = MassAddress(m, i, j);
   }
 }
 

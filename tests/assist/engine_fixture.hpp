@@ -16,7 +16,7 @@ namespace teleassist::assist::test {
 struct EngineFixture {
   hsmm::TpHsmm model;
   std::filesystem::path file;
-  hsmm::TpHsmm phase_model;        ///< a random phase-input model (D_in = 1) of the same task
+  hsmm::TpHsmm phase_model;  ///< a random phase-input model (D_in = 1) of the same task
   std::filesystem::path phase_file;
   teleop::TaskObjects objects;
   core::ArmState arm;
@@ -59,7 +59,8 @@ struct EngineFixture {
   AssistOptions Options(const std::string& mode, bool phase = false) const {
     AssistOptions o = AssistOptions::Defaults();
     o.mode = mode;
-    o.models = {TaskModelFiles{teleop::TaskKind::kValve, file, phase ? phase_file : std::filesystem::path{}}};
+    o.models = {TaskModelFiles{teleop::TaskKind::kValve, file,
+                               phase ? phase_file : std::filesystem::path{}}};
     return o;
   }
 

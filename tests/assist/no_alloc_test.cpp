@@ -76,7 +76,8 @@ std::vector<int> AllPolicies() {
 
 INSTANTIATE_TEST_SUITE_P(Registry, AssistNoAlloc, ::testing::ValuesIn(AllPolicies()),
                          [](const ::testing::TestParamInfo<int>& info) {
-                           return std::string(Policies()[static_cast<std::size_t>(info.param)].name);
+                           return std::string(
+                               Policies()[static_cast<std::size_t>(info.param)].name);
                          });
 
 }  // namespace

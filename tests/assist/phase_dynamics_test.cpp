@@ -252,10 +252,9 @@ TEST(PhaseDynamicsTest, RepeatedNearestGivesTheBitsOfAFreshPath) {
     double hint;
     bool shift;  // rewrite the points first
   };
-  const std::vector<Call> calls = {{&x, &w, 0.55, false},  {&x, &w, 0.9, false},
-                                   {&x, &w, 0.55, true},    {&x, &w_z, 0.55, false},
-                                   {&bad, &w, 0.5, false},  {&x, &w, 0.2, false},
-                                   {&x, &w, 0.2, false}};
+  const std::vector<Call> calls = {
+      {&x, &w, 0.55, false},  {&x, &w, 0.9, false}, {&x, &w, 0.55, true}, {&x, &w_z, 0.55, false},
+      {&bad, &w, 0.5, false}, {&x, &w, 0.2, false}, {&x, &w, 0.2, false}};
   SampledPath fresh = DwellPath();
   for (std::size_t i = 0; i < calls.size(); ++i) {
     if (calls[i].shift) {

@@ -76,8 +76,7 @@ std::unique_ptr<TaskModel> MakeTask(teleop::TaskKind kind, unsigned seed, bool p
     task->adapted = std::make_unique<hsmm::AdaptedModel>(*task->model);
     task->filter = std::make_unique<hsmm::OccupancyFilter>(*task->model);
     task->belief = task->filter->MakeOutput();
-    if (task->filter->Reset(Eigen::VectorXd::Zero(task->model->num_states)) ==
-        core::Status::kOk) {
+    if (task->filter->Reset(Eigen::VectorXd::Zero(task->model->num_states)) == core::Status::kOk) {
       task->filter_started = true;
       task->belief.occupancy = task->filter->occupancy();
       task->belief.state = task->filter->MostLikelyState();
@@ -118,7 +117,8 @@ struct Bench {
     in.command.valid = true;
     const hsmm::TpHsmm* m = in.task->model ? in.task->model.get() : nullptr;
     in.command.X.p = m ? Eigen::Vector3d(m->mu[0][0].head<3>()) : Eigen::Vector3d(0.5, 0, 0.2);
-    in.command.X.q = m ? core::Quat4(m->mu[0][0].segment<4>(3).normalized()) : core::Quat4(1, 0, 0, 0);
+    in.command.X.q =
+        m ? core::Quat4(m->mu[0][0].segment<4>(3).normalized()) : core::Quat4(1, 0, 0, 0);
     in.command.V << 0.1, 0.0, -0.1, 0.2, 0.1, 0.0;
     in.command.X.p += in.command.V.head<3>() * in.time;
     arm.X_WE = in.command.X;
@@ -137,8 +137,7 @@ std::unique_ptr<Policy> Make(int index, const PolicyContext& context) {
 
 bool Finite(const PolicyOutput& out) {
   if (!out.mu.allFinite() || !out.Sigma.allFinite() || !out.V_ff.allFinite()) return false;
-  return out.kind != ReferenceKind::kPlan ||
-         (out.plan != nullptr && out.plan->means.allFinite());
+  return out.kind != ReferenceKind::kPlan || (out.plan != nullptr && out.plan->means.allFinite());
 }
 
 // the bits of an answer, NaN-safe
@@ -262,7 +261,10 @@ TEST_P(PolicyContract, NonFiniteCommandFallsBackOrStaysFinite) {
     if (which == 2) in.command.V(3) = std::numeric_limits<double>::infinity();
     const core::Status s = policy->Step(in, &out);
     EXPECT_TRUE(!core::IsUsable(s) || Finite(out))
-        << name() << ": a non-finite command (" << (which == 0 ? "position" : which == 1 ? "quaternion" : "twist")
+        << name() << ": a non-finite command ("
+        << (which == 0   ? "position"
+            : which == 1 ? "quaternion"
+                         : "twist")
         << ") gave " << core::StatusName(s) << " with a non-finite reference";
     // and a finite command afterwards is served again
     in = bench.Input(0, 11);

@@ -8,7 +8,8 @@
 //
 // Mode `test_probe`: the reference is the operator's pose moved `weight` of the way toward the
 // output pose of the filter's most likely state (positions linearly, orientations by normalised
-// lerp in one hemisphere), with direct control's covariance and (1 − weight) of the command's twist.
+// lerp in one hemisphere), with direct control's covariance and (1 − weight) of the command's
+// twist.
 #include <string>
 
 #include "teleassist/assist/policy_support.hpp"

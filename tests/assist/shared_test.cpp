@@ -135,8 +135,7 @@ TEST(SharedControl, FeedForwardIsTheReferencesTwistAtANonIdentitySiteOffset) {
     in.command.valid = true;
     in.command.X.p = X0.p + t * v;
     in.command.X.q = core::QuatMultiply(
-        core::FromEigen(Eigen::Quaterniond(Eigen::AngleAxisd(t * w.norm(), w.normalized()))),
-        X0.q);
+        core::FromEigen(Eigen::Quaterniond(Eigen::AngleAxisd(t * w.norm(), w.normalized()))), X0.q);
     in.command.V << v, w;
     return in;
   };

@@ -183,7 +183,8 @@ TEST(OperationalSpaceTrackerTest, JointsAboveTheSpeedLimitAreBrakedInProportionT
   EXPECT_EQ(braked_out.speed_limited_joints, 4);
   for (int i = 0; i < 7; ++i) {
     const double excess = std::max(0.0, std::abs(arm.qd(i)) - 1.0);
-    const double brake = excess > 0.0 ? -std::copysign(arm.M(i, i) * 40.0 * excess, arm.qd(i)) : 0.0;
+    const double brake =
+        excess > 0.0 ? -std::copysign(arm.M(i, i) * 40.0 * excess, arm.qd(i)) : 0.0;
     EXPECT_NEAR(braked_out.tau(i) - free_out.tau(i), brake, 1e-9) << "joint " << i;
   }
   // a negative fraction, or a brake without speed limits, is refused at Reset

@@ -87,9 +87,8 @@ TEST(PoseRegulatorTest, RepeatedTargetsGiveTheBitsOfAFreshRegulator) {
   b.mu(0) += 0.05;
   bad.Sigma(1, 1) = -1.0;
   PoseRegulator reg(dt, r);
-  const std::vector<const PoseRegulatorInput*> sequence = {&a,       &a_moved, &a_wider, &a_moved,
-                                                           &b,       &a,       &bad,     &a_moved,
-                                                           &a_moved, &a_wider};
+  const std::vector<const PoseRegulatorInput*> sequence = {
+      &a, &a_moved, &a_wider, &a_moved, &b, &a, &bad, &a_moved, &a_moved, &a_wider};
   for (std::size_t i = 0; i < sequence.size(); ++i) {
     PoseRegulatorOutput out, fresh_out;
     PoseRegulator fresh(dt, r);

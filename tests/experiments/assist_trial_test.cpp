@@ -225,9 +225,10 @@ TEST(AssistTrial, TargetOffsetFiveCentimetresIsCorrectedBySharedAndAutonomousCon
 TEST(AssistTrial, OperatorRequestsARegisteredModeBeyondThePapersFourThroughTheUplink) {
   const int blend = assist::FindPolicy("blend");
   ASSERT_GE(blend, teleop::kNumModes);
-  TrialOptions o = LoadTrialConfig(
-      testing::SourceDir() / "configs" / "valve_blend.yaml", testing::SourceDir(),
-      {{"assistance.mode", "dc"}, {"operator.scripted.schedule", "[{after: approach, mode: blend}]"}});
+  TrialOptions o =
+      LoadTrialConfig(testing::SourceDir() / "configs" / "valve_blend.yaml", testing::SourceDir(),
+                      {{"assistance.mode", "dc"},
+                       {"operator.scripted.schedule", "[{after: approach, mode: blend}]"}});
   o.quiet = true;
   const fs::path dir = OutDir("request_blend");
   const TrialResult r = RunTrial(o, dir);

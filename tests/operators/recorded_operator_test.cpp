@@ -94,8 +94,8 @@ TEST(RecordingTest, EveryBadFileNamesFileLineAndProblem) {
             "rec.csv:2: column 'mode': expected a mode index (0 dc, 1 sc, 2 ac, 3 vfc, then the "
             "other registered modes), got -1");
   // an index beyond the modes offered: refused against the list (the trial passes the registry)
-  const Recording five =
-      ParseRecording("t,x,y,z,qw,qx,qy,qz,mode\n0,0,0,0,1,0,0,0,0\n0.5,0,0,0,1,0,0,0,4\n", "rec.csv");
+  const Recording five = ParseRecording(
+      "t,x,y,z,qw,qx,qy,qz,mode\n0,0,0,0,1,0,0,0,0\n0.5,0,0,0,1,0,0,0,4\n", "rec.csv");
   EXPECT_NO_THROW(CheckRecordingModes(five, {"dc", "sc", "ac", "vfc", "blend"}));
   try {
     CheckRecordingModes(five, teleop::PaperModeNames());
@@ -325,7 +325,8 @@ TEST(RecordedOptionsTest, ParsesAndResolvesTheFileAgainstTheConfigFolder) {
   EXPECT_EQ(o.schedule[0].mode, static_cast<int>(teleop::Mode::kShared));
   // a mode beyond the paper's four, by name, when the modes offered have it (its index)
   const RecordedOptions blend = ParseRecordedOptions(
-      core::ConfigNode::Parse("file: a.csv\nschedule: [{time_s: 1, mode: blend}]\n", "/t/trial.yaml"),
+      core::ConfigNode::Parse("file: a.csv\nschedule: [{time_s: 1, mode: blend}]\n",
+                              "/t/trial.yaml"),
       {"dc", "sc", "ac", "vfc", "blend"});
   ASSERT_EQ(blend.schedule.size(), 1u);
   EXPECT_EQ(blend.schedule[0].mode, 4);

@@ -42,7 +42,7 @@ TEST(ReproduceOptions, CommittedPlanIsThePapersProtocol) {
   EXPECT_TRUE(full.table2.population.enabled);
   EXPECT_EQ(full.table2.population.size, 20);
   EXPECT_EQ(full.table2.families, (std::vector<operators::Family>{operators::Family::kAccepting,
-                                                                   operators::Family::kInsisting}));
+                                                                  operators::Family::kInsisting}));
   // the quick plan keeps the listed variants and fewer repeats
   const ReproduceOptions quick = LoadReproduceOptions(file, true);
   ASSERT_EQ(quick.tasks[1].models.size(), 1u);
@@ -169,11 +169,16 @@ TEST(ReproduceSegments, WithoutAGripperColumnTheGraspIsDerivedFromTheDwells) {
   for (int k = 0; k < 100; ++k) {
     const double t = c.t(k);
     Eigen::Vector3d p;
-    if (t < 2.0) p << 0.3 - 0.1 * (2.0 - t), 0.0, 0.0;
-    else if (t <= 3.0) p << 0.3, 0.0, 0.0;
-    else if (t < 6.0) p << 0.3, 0.1 * (t - 3.0), 0.0;
-    else if (t <= 7.0) p << 0.3, 0.3, 0.0;
-    else p << 0.3, 0.3, 0.1 * (t - 7.0);
+    if (t < 2.0)
+      p << 0.3 - 0.1 * (2.0 - t), 0.0, 0.0;
+    else if (t <= 3.0)
+      p << 0.3, 0.0, 0.0;
+    else if (t < 6.0)
+      p << 0.3, 0.1 * (t - 3.0), 0.0;
+    else if (t <= 7.0)
+      p << 0.3, 0.3, 0.0;
+    else
+      p << 0.3, 0.3, 0.1 * (t - 7.0);
     c.pose.row(k).head<3>() = p.transpose();
   }
   const std::optional<SegmentBounds> b = ValveSegments(c, 0.5);

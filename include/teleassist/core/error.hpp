@@ -98,13 +98,14 @@ class IoError : public Error {
       : Error(ExitCode::kIoError, file + ": " + problem) {}
 };
 
-[[noreturn]] void FailCheck(const char* file, int line, const char* condition, const std::string& what);
+[[noreturn]] void FailCheck(const char* file, int line, const char* condition,
+                            const std::string& what);
 
 }  // namespace teleassist::core
 
 /// Always-on check of an invariant (a bug if it fails): prints `file:line: internal check failed`
 /// and aborts. Not for user input: that gets an exception.
-#define TELEASSIST_CHECK(condition, what)                                         \
-  do {                                                                            \
+#define TELEASSIST_CHECK(condition, what)                                                    \
+  do {                                                                                       \
     if (!(condition)) ::teleassist::core::FailCheck(__FILE__, __LINE__, #condition, (what)); \
   } while (false)

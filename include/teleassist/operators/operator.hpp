@@ -35,14 +35,15 @@ struct OperatorOutput {
   core::Pose X_cmd;                                   ///< desired remote end-effector pose (W)
   teleop::Vector6d V_cmd = teleop::Vector6d::Zero();  ///< its twist [v; ω]
   bool gripper_closed = false;
-  int mode_request = -1;  ///< a mode switch requested this tick (its teleop::ModeNames index), else -1
-  bool done = false;      ///< the task looks done to the operator (it has stopped acting)
+  int mode_request =
+      -1;             ///< a mode switch requested this tick (its teleop::ModeNames index), else -1
+  bool done = false;  ///< the task looks done to the operator (it has stopped acting)
   /// It has given up: the feedback shows the task not done and it has no retries left (a failed
   /// state, ScriptedOptions::failed_state). It has stopped acting; the trial ends.
   bool gave_up = false;
   /// It has noticed the assistance at work and stopped correcting (ScriptedOptions::adaptation).
   bool adapted = false;
-  int phase = 0;          ///< index of the current phase (PhaseName() for its name)
+  int phase = 0;  ///< index of the current phase (PhaseName() for its name)
 };
 
 /// A scheduled mode switch: at `time_s` (when >= 0), or after phase `after_phase` (when not

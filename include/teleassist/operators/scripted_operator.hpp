@@ -78,7 +78,8 @@ enum class Acceptance : int {
   kInsist = 0,
   /// What it sees: the remote hand at the via-point of the objects as the feedback shows them
   /// (the delayed view of the remote scene), the grasp and success as the feedback shows them; it
-  /// corrects by the error it sees and looks again at the scene (its belief error × relearn_factor).
+  /// corrects by the error it sees and looks again at the scene (its belief error ×
+  /// relearn_factor).
   kView = 1,
 };
 std::string_view AcceptanceName(Acceptance a);  ///< "insist", "view"
@@ -96,8 +97,8 @@ std::string_view TimingName(Timing t);  ///< "speed", "fitts"
 /// Fitts' law constants and the widths W of the via-points (Timing::kFitts; docs/OPERATOR.md).
 /// The widths also set, under kFitts, the tolerance of the acceptance test: W / 2.
 struct FittsOptions {
-  double a_s = 0.46;              ///< intercept a (s)
-  double b_s_per_bit = 0.347;     ///< slope b (s/bit): 1 / 2.88 bits/s, a replica-master teleoperator
+  double a_s = 0.46;           ///< intercept a (s)
+  double b_s_per_bit = 0.347;  ///< slope b (s/bit): 1 / 2.88 bits/s, a replica-master teleoperator
   double approach_width_m = 0.04;  ///< the approach point (free space before the handle / target)
   double grasp_width_m = 0.04;     ///< the handle: the grasp's capture (2 × the 2 cm tolerance)
   double insert_width_m = 0.02;    ///< the target: 2 × the 1 cm success tolerance
@@ -105,7 +106,7 @@ struct FittsOptions {
   /// Valve: the grip's orientation, 10°: 2 × the valve's 5° angle tolerance (the grip turns with
   /// the handle, so an error about the axis shows as the same angle of the wheel).
   double grip_width_rad = 0.17453292519943295;
-  double turn_width_rad = 0.17453292519943295;        ///< 10°: 2 × the valve's 5° open tolerance
+  double turn_width_rad = 0.17453292519943295;  ///< 10°: 2 × the valve's 5° open tolerance
 };
 
 /// How soon an operator stops correcting when the remote arm does not follow its strokes (the
@@ -140,26 +141,26 @@ struct ScriptedOptions {
   teleop::PerceptionError perception;  ///< what the operator believes wrongly
   Acceptance acceptance = Acceptance::kInsist;
   Timing timing = Timing::kSpeed;
-  double speed_m_s = 0.12;             ///< mean hand speed of a stroke
-  double angular_speed_rad_s = 0.8;    ///< mean hand rotation speed of a stroke
-  double min_move_s = 1.0;             ///< shortest stroke (a precise docking move)
-  double turn_speed_rad_s = 0.5;       ///< valve turning speed (rad of valve angle per second)
-  FittsOptions fitts;                  ///< Timing::kFitts
-  double approach_distance_m = 0.08;   ///< approach pose offset along the grasp / tool axis
-  double tolerance_m = 0.008;          ///< perceived error that triggers a correction (kSpeed)
-  double tolerance_rad = 0.05;         ///< same in orientation, and in valve angle after a turn
-  double reaction_s = 0.3;             ///< from a view to the stroke it prompts (kSpeed: the first)
-  double settle_s = 0.3;               ///< feedback must be this recent past the stroke end
+  double speed_m_s = 0.12;            ///< mean hand speed of a stroke
+  double angular_speed_rad_s = 0.8;   ///< mean hand rotation speed of a stroke
+  double min_move_s = 1.0;            ///< shortest stroke (a precise docking move)
+  double turn_speed_rad_s = 0.5;      ///< valve turning speed (rad of valve angle per second)
+  FittsOptions fitts;                 ///< Timing::kFitts
+  double approach_distance_m = 0.08;  ///< approach pose offset along the grasp / tool axis
+  double tolerance_m = 0.008;         ///< perceived error that triggers a correction (kSpeed)
+  double tolerance_rad = 0.05;        ///< same in orientation, and in valve angle after a turn
+  double reaction_s = 0.3;            ///< from a view to the stroke it prompts (kSpeed: the first)
+  double settle_s = 0.3;              ///< feedback must be this recent past the stroke end
   /// Under kFitts (and once adapted), the operator judges what it sees only when the remote arm
   /// looks at rest: slower than rest_speed_m_s and rest_rate_rad_s, or patience_s after it could
   /// first have judged (a person waits for the arm to stop; move and wait).
   double rest_speed_m_s = 0.03;
   double rest_rate_rad_s = 0.1;
   double patience_s = 10.0;
-  int max_corrections = 4;             ///< per via-point
-  double grasp_timeout_s = 1.0;        ///< wait for the grasp to show, past the round trip
-  double relearn_factor = 0.5;         ///< perception error × this after a failed attempt
-  double open_angle_rad = 0.0;         ///< valve: the angle the operator turns to (from the trial)
+  int max_corrections = 4;       ///< per via-point
+  double grasp_timeout_s = 1.0;  ///< wait for the grasp to show, past the round trip
+  double relearn_factor = 0.5;   ///< perception error × this after a failed attempt
+  double open_angle_rad = 0.0;   ///< valve: the angle the operator turns to (from the trial)
   AdaptationOptions adaptation;
   FailedStateOptions failed_state;
   ImprecisionOptions imprecision;

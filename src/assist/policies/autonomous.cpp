@@ -117,10 +117,10 @@ class AutonomousPolicy : public Policy {
           Workspace w;
           w.planner = std::make_unique<hsmm::Planner>(*task.adapted, options.horizon_steps);
           w.plan = w.planner->MakeResult();
-          w.relevance = weighting_ == hsmm::FrameWeighting::kRelevance
-                            ? hsmm::FrameRelevance(*task.model)
-                            : Eigen::MatrixXd::Constant(task.model->num_states,
-                                                        task.model->num_frames, 1.0);
+          w.relevance =
+              weighting_ == hsmm::FrameWeighting::kRelevance
+                  ? hsmm::FrameRelevance(*task.model)
+                  : Eigen::MatrixXd::Constant(task.model->num_states, task.model->num_frames, 1.0);
           return w;
         });
     for (std::size_t k = 0; k < tasks_.size(); ++k) {
